@@ -1,0 +1,38 @@
+# Thin wrapper over CMake presets. `make run` and `make test` install what is missing first.
+PRESET   ?= release
+BUILD    := build/$(PRESET)
+DSSDEM   := $(BUILD)/src/dssdem
+THREADS  ?= $(shell nproc)
+RUN_CASE ?= cases/paper/K5e5-F0.2-100-D-M.toml
+RUN_OUT  ?= results/K5e5-F0.2-100-D-M
+RUN_ARGS ?=
+
+.PHONY: all bootstrap build run test bench validate clean
+
+all: build
+
+bootstrap:
+	@tools/bootstrap
+
+build: bootstrap
+	@cmake --preset $(PRESET) >/dev/null
+	@cmake --build --preset $(PRESET) -j $(THREADS)
+
+run: build
+	$(DSSDEM) run $(RUN_CASE) --out $(RUN_OUT) --force --threads $(THREADS) $(RUN_ARGS)
+	@echo "results: $(RUN_OUT) (history.csv, summary.json, log.txt, figures/)"
+
+test: build
+	ctest --preset $(PRESET)
+
+bench: build
+	@tools/bootstrap --with-bench
+	bench/compare-lammps
+	$(DSSDEM) bench --threads 1
+	$(DSSDEM) bench --threads $(THREADS)
+
+validate: build
+	tools/validate
+
+clean:
+	rm -rf build

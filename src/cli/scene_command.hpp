@@ -1,0 +1,24 @@
+// `dssdem scene SCENE.toml --out DIR`: runs a generic engine scene and writes walls.csv and
+// particles_<step>.csv (DESIGN.md, output contract).
+#pragma once
+
+#include <string>
+
+#include "dem/simulation.hpp"
+#include "io/scene_config.hpp"
+
+namespace cli {
+
+struct SceneOptions {
+  std::string scene_file;
+  std::string out_dir;
+  bool force = false;
+};
+
+// Builds the engine state a scene describes, checking its time step against the critical one
+// (throws io::InputError when dt exceeds it).
+dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* log = nullptr);
+
+int run_scene(const SceneOptions& options);
+
+}  // namespace cli

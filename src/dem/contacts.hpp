@@ -1,0 +1,74 @@
+// Read-only walks over the current contacts, for measurement and output (not the hot path).
+// The force reported for a contact is its elastic part: the normal spring k_n delta and the stored
+// shear spring force, as the last force pass left it (dashpot forces are not stored).
+#pragma once
+
+#include <cstdint>
+
+#include "dem/linear_contact_law.hpp"
+#include "dem/simulation.hpp"
+
+namespace dem {
+
+struct BallContactView {
+  std::uint32_t i, j;   // current indices; i owns the pair
+  Vec3 point_m;         // midway through the overlap
+  Vec3 normal;          // unit, i -> j
+  double overlap_m;
+  Vec3 force_on_i_N;    // elastic force j exerts on i
+  double normal_stiffness_N_per_m;
+};
+
+// Calls fn(const BallContactView&) for every touching ball pair.
+template <class Fn>
+void for_each_ball_contact(const Simulation& sim, Fn&& fn) {
+  const Particles& p = sim.particles();
+  const NeighborList& nl = sim.neighbors();
+  if (nl.offset.size() != p.size() + 1) return;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const Vec3 d = p.position_m[j] - p.position_m[i];
+      const double rsum = p.radius_m[i] + p.radius_m[j];
+      const double dist2 = norm2(d);
+      if (dist2 >= rsum * rsum) continue;
+      const double dist = std::sqrt(dist2);
+      const Vec3 n = d * (1.0 / dist);
+      const double overlap = rsum - dist;
+      const PairConstants& pc = sim.materials().pair(p.material[i], p.material[j]);
+      fn(BallContactView{i, j, p.position_m[i] + n * (p.radius_m[i] - 0.5 * overlap), n, overlap,
+                         nl.shear_N[k] - n * (pc.kn * overlap), pc.kn});
+    }
+  }
+}
+
+struct WallContactView {
+  std::uint32_t ball;
+  std::size_t wall;
+  Vec3 point_m;
+  Vec3 normal;          // unit, ball -> wall
+  double overlap_m;
+  Vec3 force_on_ball_N;  // elastic part
+};
+
+template <class Fn>
+void for_each_wall_contact(const Simulation& sim, Fn&& fn) {
+  const Particles& p = sim.particles();
+  const NeighborList& nl = sim.neighbors();
+  for (std::size_t w = 0; w < sim.walls().size() && w < nl.walls.size(); ++w) {
+    const Wall& wall = sim.walls()[w];
+    const WallCandidates& cand = nl.walls[w];
+    for (std::size_t k = 0; k < cand.ball.size(); ++k) {
+      const std::uint32_t i = cand.ball[k];
+      const WallContact c = wall.contact(p.position_m[i], p.radius_m[i]);
+      if (c.gap_m >= 0.0) continue;
+      const double overlap = -c.gap_m;
+      const PairConstants pc = sim.materials().wall_pair(
+          p.material[i], wall.normal_stiffness_N_per_m, wall.shear_stiffness_N_per_m, wall.friction);
+      fn(WallContactView{i, w, p.position_m[i] + c.normal * (p.radius_m[i] - 0.5 * overlap),
+                         c.normal, overlap, cand.shear_N[k] - c.normal * (pc.kn * overlap)});
+    }
+  }
+}
+
+}  // namespace dem

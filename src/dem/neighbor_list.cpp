@@ -1,0 +1,190 @@
+#include "dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dem {
+
+namespace {
+
+struct Grid {
+  Vec3 lo;
+  double cell_m = 0.0;
+  int nx = 1, ny = 1, nz = 1;
+
+  int clamp(int v, int n) const { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
+  int ix(double x) const { return clamp(static_cast<int>((x - lo.x) / cell_m), nx); }
+  int iy(double y) const { return clamp(static_cast<int>((y - lo.y) / cell_m), ny); }
+  int iz(double z) const { return clamp(static_cast<int>((z - lo.z) / cell_m), nz); }
+  std::uint32_t index(int x, int y, int z) const {
+    return static_cast<std::uint32_t>((static_cast<std::int64_t>(z) * ny + y) * nx + x);
+  }
+};
+
+// A grid over the balls' bounding box with cells at least one interaction range wide; the cell is
+// widened when the box is so large (a ball far away) that the grid would dwarf the ball count.
+Grid make_grid(const Particles& p, double skin_m, Vec3& centre, double& radius) {
+  Grid g;
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::max()};
+  Vec3 hi = -lo;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position_m[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) {
+      throw std::runtime_error("a ball position is not finite (the simulation is unstable)");
+    }
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    r_max = std::max(r_max, p.radius_m[i]);
+  }
+  g.lo = lo;
+  centre = (lo + hi) * 0.5;
+  radius = 0.5 * norm(hi - lo) + r_max + skin_m;
+  g.cell_m = std::max(2.0 * r_max + skin_m, 1e-12);
+  const double max_cells = std::max<double>(8.0 * static_cast<double>(p.size()), 1000.0);
+  for (;;) {
+    const double ex = (hi.x - lo.x) / g.cell_m + 1.0, ey = (hi.y - lo.y) / g.cell_m + 1.0,
+                 ez = (hi.z - lo.z) / g.cell_m + 1.0;
+    if (ex * ey * ez <= max_cells) {
+      g.nx = static_cast<int>(ex);
+      g.ny = static_cast<int>(ey);
+      g.nz = static_cast<int>(ez);
+      return g;
+    }
+    g.cell_m *= 2.0;
+  }
+}
+
+}  // namespace
+
+void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> old_tag = p.tag;
+  std::vector<std::uint32_t> old_offset = std::move(offset);
+  std::vector<std::uint32_t> old_partner = std::move(partner);
+  std::vector<Vec3> old_shear = std::move(shear_N);
+  std::vector<WallCandidates> old_walls = std::move(walls);
+
+  offset.assign(n + 1, 0);
+  partner.clear();
+  shear_N.clear();
+  walls.assign(wall_list.size(), {});
+
+  if (n > 0) {
+    // Counting sort of the balls by cell: cell order is the memory order from here on.
+    const Grid g = make_grid(p, skin_m_, bounds_centre_m, bounds_radius_m);
+    const std::size_t n_cells = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+    cell_of_.resize(n);
+    cell_start_.assign(n_cells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = p.position_m[i];
+      cell_of_[i] = g.index(g.ix(x.x), g.iy(x.y), g.iz(x.z));
+      ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    order_.resize(n);
+    {
+      std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    p.permute(order_);
+
+    // Half list: partner j > i within r_i + r_j + skin.
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Vec3 xi = p.position_m[i];
+      const double ri = p.radius_m[i];
+      const int cx = g.ix(xi.x), cy = g.iy(xi.y), cz = g.iz(xi.z);
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, g.nz - 1); ++z) {
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, g.ny - 1); ++y) {
+          const std::uint32_t row = g.index(0, y, z);
+          const std::uint32_t begin = cell_start_[row + std::max(cx - 1, 0)];
+          const std::uint32_t end = cell_start_[row + std::min(cx + 1, g.nx - 1) + 1];
+          for (std::uint32_t j = std::max(begin, i + 1); j < end; ++j) {
+            const double reach = ri + p.radius_m[j] + skin_m_;
+            if (norm2(p.position_m[j] - xi) < reach * reach) partner.push_back(j);
+          }
+        }
+      }
+      offset[i + 1] = static_cast<std::uint32_t>(partner.size());
+    }
+    shear_N.assign(partner.size(), Vec3{});
+
+    reverse_offset.assign(n + 1, 0);
+    for (std::uint32_t j : partner) ++reverse_offset[j + 1];
+    for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
+    reverse_pair.resize(partner.size());
+    {
+      std::vector<std::uint32_t> fill(reverse_offset.begin(), reverse_offset.end() - 1);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) reverse_pair[fill[partner[k]]++] = k;
+      }
+    }
+
+    for (std::size_t w = 0; w < wall_list.size(); ++w) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        if (wall_list[w].contact(p.position_m[i], p.radius_m[i]).gap_m < skin_m_) {
+          walls[w].ball.push_back(i);
+        }
+      }
+      walls[w].shear_N.assign(walls[w].ball.size(), Vec3{});
+    }
+    remap_history(p, old_tag, old_offset, old_partner, old_shear, old_walls);
+  }
+
+  position_at_build_m = p.position_m;
+  built_ = true;
+  max_displacement_m_ = wall_displacement_m_ = radius_growth_m_ = 0.0;
+  ++rebuilds_;
+}
+
+void NeighborList::remap_history(const Particles& p, const std::vector<std::uint32_t>& old_tag,
+                                 const std::vector<std::uint32_t>& old_offset,
+                                 const std::vector<std::uint32_t>& old_partner,
+                                 const std::vector<Vec3>& old_shear,
+                                 const std::vector<WallCandidates>& old_walls) {
+  const std::size_t n = p.size();
+  if (old_tag.size() != n) return;  // balls were added or removed: history starts afresh
+  std::vector<std::uint32_t> old_index_of_tag(n);
+  for (std::uint32_t k = 0; k < n; ++k) old_index_of_tag[old_tag[k]] = k;
+
+  if (!old_offset.empty()) {
+    // Finds the stored shear of (owner tag a, partner tag b) in the old list; false if absent.
+    auto find = [&](std::uint32_t a, std::uint32_t b, Vec3& out) {
+      const std::uint32_t o = old_index_of_tag[a];
+      for (std::uint32_t k = old_offset[o]; k < old_offset[o + 1]; ++k) {
+        if (old_tag[old_partner[k]] == b) {
+          out = old_shear[k];
+          return true;
+        }
+      }
+      return false;
+    };
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+        const std::uint32_t ti = p.tag[i], tj = p.tag[partner[k]];
+        Vec3 s;
+        if (find(ti, tj, s)) {
+          shear_N[k] = s;
+        } else if (find(tj, ti, s)) {
+          shear_N[k] = -s;  // the pair changed owner: the force on the new owner is opposite
+        }
+      }
+    }
+  }
+
+  std::vector<Vec3> by_tag;
+  for (std::size_t w = 0; w < old_walls.size() && w < walls.size(); ++w) {
+    by_tag.assign(n, Vec3{});
+    for (std::size_t k = 0; k < old_walls[w].ball.size(); ++k) {
+      by_tag[old_tag[old_walls[w].ball[k]]] = old_walls[w].shear_N[k];
+    }
+    for (std::size_t k = 0; k < walls[w].ball.size(); ++k) {
+      walls[w].shear_N[k] = by_tag[p.tag[walls[w].ball[k]]];
+    }
+  }
+}
+
+}  // namespace dem

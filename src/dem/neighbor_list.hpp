@@ -1,0 +1,73 @@
+// NeighborList: a half Verlet list with a skin, built from a cell grid, with the contact history
+// (the shear spring force) stored beside each pair and re-matched by stable tag on every rebuild.
+// Each rebuild also re-sorts the particles in cell order, so that neighbours sit close in memory.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace dem {
+
+// The balls that may touch one wall, with each one's shear history.
+struct WallCandidates {
+  std::vector<std::uint32_t> ball;
+  std::vector<Vec3> shear_N;
+};
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin_m = 0.0) : skin_m_(skin_m) {}
+
+  // Re-sorts `particles` spatially, rebuilds the pair and wall lists and carries the history over.
+  void rebuild(Particles& particles, const std::vector<Wall>& walls);
+
+  // True when some pair or ball-wall distance may have shrunk by more than the skin since the
+  // last build (displacement trigger), or when no build was made yet.
+  bool needs_rebuild() const {
+    return !built_ || 2.0 * (max_displacement_m_ + radius_growth_m_) + wall_displacement_m_ >= skin_m_;
+  }
+  // Fed by the integrator and the wall update after each step.
+  void note_max_displacement(double d_m) { max_displacement_m_ = d_m; }
+  void note_wall_displacement(double d_m) { wall_displacement_m_ += d_m; }
+  void note_radius_growth(double dr_m) { radius_growth_m_ += dr_m; }
+  void invalidate() { built_ = false; }
+
+  double skin_m() const { return skin_m_; }
+  std::size_t rebuild_count() const { return rebuilds_; }
+
+  // Pair list in CSR form over owner index i: partners of i are partner[offset[i] .. offset[i+1]).
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> partner;
+  std::vector<Vec3> shear_N;  // shear spring force on the owner, per pair
+  // The same pairs seen from the partner: pairs where j is the partner are
+  // reverse_pair[reverse_offset[j] .. reverse_offset[j+1]), in increasing owner order.
+  std::vector<std::uint32_t> reverse_offset;
+  std::vector<std::uint32_t> reverse_pair;
+  std::vector<WallCandidates> walls;
+  std::vector<Vec3> position_at_build_m;  // per ball, in the current order
+  // A sphere holding every ball until the next build (bounding box at the build, plus the skin).
+  Vec3 bounds_centre_m;
+  double bounds_radius_m = 0.0;
+
+ private:
+  void remap_history(const Particles& particles, const std::vector<std::uint32_t>& old_tag,
+                     const std::vector<std::uint32_t>& old_offset,
+                     const std::vector<std::uint32_t>& old_partner,
+                     const std::vector<Vec3>& old_shear,
+                     const std::vector<WallCandidates>& old_walls);
+
+  double skin_m_;
+  bool built_ = false;
+  double max_displacement_m_ = 0.0;
+  double wall_displacement_m_ = 0.0;
+  double radius_growth_m_ = 0.0;
+  std::size_t rebuilds_ = 0;
+  std::vector<std::uint32_t> cell_of_;   // scratch, per ball
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace dem

@@ -1,0 +1,24 @@
+// Ball CSV files: header `id,x_m,y_m,z_m,radius_m[,vx_m_s,vy_m_s,vz_m_s]` (any column order,
+// extra columns refused), one ball per line.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/vec3.hpp"
+
+namespace io {
+
+struct BallRecord {
+  std::int64_t id;
+  dem::Vec3 position_m;
+  double radius_m;
+  dem::Vec3 velocity_m_s;
+};
+
+// Throws InputError naming the file, line and column for any defect (missing column, duplicate
+// id, non-numeric or non-finite value, non-positive radius).
+std::vector<BallRecord> read_ball_csv(const std::string& path);
+
+}  // namespace io

@@ -1,0 +1,38 @@
+#include "io/output_dir.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "io/input_error.hpp"
+
+namespace io {
+
+void prepare_output_dir(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) {
+      throw InputError(fmt::format("{}: exists and is not a folder, expected a results folder", dir));
+    }
+    if (!fs::is_empty(dir, ec) && !force) {
+      throw InputError(fmt::format(
+          "{}: the results folder exists and is not empty; choose another --out or pass --force "
+          "to write over it", dir));
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
+}
+
+std::FILE* open_for_writing(const std::string& path, const char* mode) {
+  std::FILE* f = std::fopen(path.c_str(), mode);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  return f;
+}
+
+}  // namespace io

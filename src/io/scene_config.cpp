@@ -1,0 +1,118 @@
+#include "io/scene_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/toml_reader.hpp"
+
+namespace io {
+
+dem::Damping read_damping(TableReader& t) {
+  const std::string kind = t.string("damping", "viscous", {"viscous", "local", "none"});
+  const double ratio = t.number("damping_ratio", 0.7, Bounds::unit());
+  const std::optional<double> shear = t.optional_number("shear_damping_ratio", Bounds::unit());
+  dem::Damping d;
+  if (kind == "viscous") {
+    d.normal_ratio = ratio;
+    d.shear_ratio = shear.value_or(ratio);
+  } else if (kind == "local") {
+    if (shear) {
+      throw InputError(t.where("shear_damping_ratio") +
+                       ": found a value, expected none with damping = \"local\" (alpha applies "
+                       "to every degree of freedom)");
+    }
+    d.local_alpha = ratio;
+  }
+  return d;
+}
+
+namespace {
+dem::Vec3 unit_vector(TableReader& t, const std::string& key, const dem::Vec3& fallback) {
+  const dem::Vec3 v = t.vec3(key, fallback);
+  if (dem::norm(v) < 1e-12) {
+    throw InputError(t.where(key) + ": found a zero vector, expected a non-zero direction");
+  }
+  return dem::normalized(v);
+}
+
+// Stiffness convention: "ball" (PFC: springs in series, a contact of two equal bodies gets K/2)
+// or "contact" (the value is what a contact between two bodies of that value gets: stored as 2K).
+double convention_factor(const std::string& convention) { return convention == "contact" ? 2.0 : 1.0; }
+
+dem::Wall read_wall(TableReader t, double factor) {
+  dem::Wall w;
+  const std::string type = t.string("type", "", {"plane", "cylinder"});
+  if (type.empty()) throw InputError(t.where("type") + ": found nothing, expected \"plane\" or \"cylinder\"");
+  w.name = t.string("name", type);
+  w.normal_stiffness_N_per_m = factor * t.number("stiffness_N_per_m", 5.0e5, Bounds::positive());
+  w.shear_stiffness_N_per_m =
+      factor * t.number("shear_stiffness_N_per_m", w.normal_stiffness_N_per_m / factor,
+                        Bounds::non_negative());
+  w.friction = t.number("friction", 0.0, Bounds::non_negative());
+  const dem::Vec3 velocity = t.vec3("velocity_m_s", {});
+  if (type == "plane") {
+    dem::PlaneWall p;
+    p.point_m = t.vec3("point_m", {});
+    p.normal = unit_vector(t, "normal", {0.0, 0.0, 1.0});
+    p.velocity_m_s = velocity;
+    w.shape = p;
+  } else {
+    dem::CylinderWall c;
+    c.center_m = t.vec3("center_m", {});
+    c.axis = unit_vector(t, "axis", {0.0, 0.0, 1.0});
+    c.radius_m = t.required_number("radius_m", Bounds::positive());
+    c.velocity_m_s = velocity;
+    c.spin_axis = unit_vector(t, "spin_axis", {0.0, 1.0, 0.0});
+    c.spin_point_m = t.vec3("spin_point_m", c.center_m);
+    c.spin_rate_rad_s = t.number("spin_rate_rad_s", 0.0);
+    if (auto h = t.optional_number("half_length_m", Bounds::positive())) c.half_length_m = *h;
+    w.shape = c;
+  }
+  t.finish();
+  return w;
+}
+}  // namespace
+
+SceneConfig read_scene(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  TableReader top(root, path, "");
+  SceneConfig cfg;
+  cfg.file = path;
+
+  TableReader scene = top.table("scene");
+  cfg.dt_s = scene.optional_number("dt_s", Bounds::positive());
+  cfg.steps = scene.integer("steps", 0, 0, std::int64_t{1} << 50);
+  if (!scene.has("steps")) throw InputError(scene.where() + "steps: found nothing, expected an integer >= 0 (the key is required)");
+  cfg.output_every = scene.integer("output_every", 0, 0, std::int64_t{1} << 50);
+  cfg.gravity_m_s2 = scene.vec3("gravity_m_s2", {});
+  cfg.skin_m = scene.optional_number("skin_m", Bounds::positive());
+  scene.finish();
+
+  TableReader mat = top.table("material");
+  const std::string convention = mat.string("stiffness_convention", "ball", {"ball", "contact"});
+  const double factor = convention_factor(convention);
+  cfg.material.density_kg_m3 = mat.number("density_kg_m3", 2670.0, Bounds::positive());
+  cfg.material.normal_stiffness_N_per_m =
+      factor * mat.number("stiffness_N_per_m", 5.0e5, Bounds::positive());
+  cfg.material.shear_stiffness_N_per_m =
+      factor * mat.number("shear_stiffness_N_per_m", cfg.material.normal_stiffness_N_per_m / factor,
+                          Bounds::non_negative());
+  cfg.material.friction = mat.number("friction", 0.5, Bounds::non_negative());
+  cfg.damping = read_damping(mat);
+  mat.finish();
+
+  TableReader particles = top.table("particles");
+  const std::string file = particles.required_string("file");
+  particles.finish();
+  const std::filesystem::path p(file);
+  cfg.particles_file =
+      p.is_absolute() ? file : (std::filesystem::path(path).parent_path() / p).string();
+
+  for (TableReader& w : top.array_of_tables("walls")) cfg.walls.push_back(read_wall(w, factor));
+  top.finish();
+  return cfg;
+}
+
+}  // namespace io

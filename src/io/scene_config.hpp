@@ -1,0 +1,36 @@
+// SceneConfig: a generic engine scene (`dssdem scene`), read from TOML as DESIGN.md specifies.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/material.hpp"
+#include "dem/walls.hpp"
+#include "io/ball_csv.hpp"
+
+namespace io {
+
+struct SceneConfig {
+  std::string file;                 // the scene file, for messages
+  std::optional<double> dt_s;       // absent: a quarter of the critical time step
+  std::int64_t steps = 0;
+  std::int64_t output_every = 0;    // 0: only the final state
+  dem::Vec3 gravity_m_s2;
+  std::optional<double> skin_m;
+  dem::Material material;
+  dem::Damping damping;
+  std::string particles_file;       // resolved against the scene's folder
+  std::vector<dem::Wall> walls;
+};
+
+// Reads and checks a scene file (throws InputError); the ball file is checked by read_ball_csv.
+SceneConfig read_scene(const std::string& path);
+
+// Reads the [material] damping keys shared with DSS cases: damping = "viscous" | "local" |
+// "none", damping_ratio, shear_damping_ratio.
+class TableReader;
+dem::Damping read_damping(TableReader& t);
+
+}  // namespace io

@@ -1,0 +1,230 @@
+#include "io/toml_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace io {
+
+std::string Bounds::describe() const {
+  const bool has_min = min > -1e308, has_max = max < 1e308;
+  if (has_min && has_max) {
+    return fmt::format("a number in {}{}, {}{}", min_open ? "(" : "[", min, max, max_open ? ")" : "]");
+  }
+  if (has_min) return fmt::format("a number {} {}", min_open ? ">" : ">=", min);
+  if (has_max) return fmt::format("a number {} {}", max_open ? "<" : "<=", max);
+  return "a finite number";
+}
+
+bool Bounds::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_open ? v <= min : v < min) return false;
+  if (max_open ? v >= max : v > max) return false;
+  return true;
+}
+
+TableReader::TableReader(const toml::table& table, std::string file, std::string section)
+    : table_(table), file_(std::move(file)), section_(std::move(section)) {}
+
+std::string TableReader::where(const std::string& key) const {
+  const toml::node* node = key.empty() ? &table_ : table_.get(key);
+  std::string out = file_;
+  if (node && node->source().begin.line > 0) out += fmt::format(":{}", node->source().begin.line);
+  out += ": ";
+  if (!section_.empty()) out += "[" + section_ + "]";
+  if (!key.empty()) out += (section_.empty() ? "" : " ") + key;
+  return out;
+}
+
+void TableReader::fail(const std::string& key, const std::string& found,
+                       const std::string& expected) const {
+  throw InputError(fmt::format("{}: found {}, expected {}", where(key), found, expected));
+}
+
+std::string describe_node(const toml::node& node) {
+  std::ostringstream s;
+  if (node.is_string()) {
+    s << '"' << node.as_string()->get() << '"';
+  } else if (node.is_table()) {
+    s << "a table";
+  } else if (node.is_array()) {
+    s << "an array " << *node.as_array();
+  } else {
+    node.visit([&](auto&& v) { s << v; });
+  }
+  return s.str();
+}
+
+const toml::node* TableReader::lookup(const std::string& key) {
+  known_.insert(key);
+  return table_.get(key);
+}
+
+std::optional<double> TableReader::optional_number(const std::string& key, Bounds b) {
+  const toml::node* node = lookup(key);
+  if (!node) return std::nullopt;
+  double v;
+  if (const auto* f = node->as_floating_point()) {
+    v = f->get();
+  } else if (const auto* i = node->as_integer()) {
+    v = static_cast<double>(i->get());
+  } else {
+    fail(key, describe_node(*node), b.describe());
+  }
+  if (!std::isfinite(v)) fail(key, describe_node(*node), b.describe() + " (finite)");
+  if (!b.contains(v)) fail(key, describe_node(*node), b.describe());
+  return v;
+}
+
+double TableReader::number(const std::string& key, double fallback, Bounds b) {
+  return optional_number(key, b).value_or(fallback);
+}
+
+double TableReader::required_number(const std::string& key, Bounds b) {
+  auto v = optional_number(key, b);
+  if (!v) fail(key, "nothing (the key is required)", b.describe());
+  return *v;
+}
+
+std::int64_t TableReader::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                                  std::int64_t max) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  const std::string expected = fmt::format("an integer in [{}, {}]", min, max);
+  const auto* i = node->as_integer();
+  if (!i) fail(key, describe_node(*node), expected);
+  if (i->get() < min || i->get() > max) fail(key, describe_node(*node), expected);
+  return i->get();
+}
+
+std::string TableReader::string(const std::string& key, const std::string& fallback,
+                                const std::vector<std::string>& allowed) {
+  const toml::node* node = lookup(key);
+  std::string expected = "a string";
+  if (!allowed.empty()) {
+    expected = "one of";
+    for (std::size_t k = 0; k < allowed.size(); ++k) {
+      expected += (k ? ", \"" : " \"") + allowed[k] + "\"";
+    }
+  }
+  if (!node) return fallback;
+  const auto* s = node->as_string();
+  if (!s) fail(key, describe_node(*node), expected);
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
+    fail(key, describe_node(*node), expected);
+  }
+  return s->get();
+}
+
+std::string TableReader::required_string(const std::string& key) {
+  if (!table_.contains(key)) fail(key, "nothing (the key is required)", "a string");
+  return string(key, "");
+}
+
+bool TableReader::boolean(const std::string& key, bool fallback) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  const auto* b = node->as_boolean();
+  if (!b) fail(key, describe_node(*node), "true or false");
+  return b->get();
+}
+
+dem::Vec3 TableReader::vec3(const std::string& key, const dem::Vec3& fallback) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  const auto* a = node->as_array();
+  const char* expected = "an array of three finite numbers, e.g. [0.0, 0.0, 1.0]";
+  if (!a || a->size() != 3) fail(key, describe_node(*node), expected);
+  double v[3];
+  for (std::size_t k = 0; k < 3; ++k) {
+    const toml::node& e = *a->get(k);
+    if (const auto* f = e.as_floating_point()) {
+      v[k] = f->get();
+    } else if (const auto* i = e.as_integer()) {
+      v[k] = static_cast<double>(i->get());
+    } else {
+      fail(key, describe_node(*node), expected);
+    }
+    if (!std::isfinite(v[k])) fail(key, describe_node(*node), expected);
+  }
+  return {v[0], v[1], v[2]};
+}
+
+TableReader TableReader::table(const std::string& key) {
+  static const toml::table empty;
+  const toml::node* node = lookup(key);
+  const std::string section = section_.empty() ? key : section_ + "." + key;
+  if (!node) return TableReader(empty, file_, section);
+  const auto* t = node->as_table();
+  if (!t) fail(key, describe_node(*node), "a table [" + section + "]");
+  return TableReader(*t, file_, section);
+}
+
+std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
+  std::vector<TableReader> out;
+  const toml::node* node = lookup(key);
+  if (!node) return out;
+  const auto* a = node->as_array();
+  const std::string section = section_.empty() ? key : section_ + "." + key;
+  if (!a) fail(key, describe_node(*node), "an array of tables [[" + section + "]]");
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const auto* t = a->get(k)->as_table();
+    if (!t) fail(key, describe_node(*a->get(k)), "an array of tables [[" + section + "]]");
+    out.emplace_back(*t, file_, fmt::format("{}[{}]", section, k));
+  }
+  return out;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void TableReader::finish() const {
+  for (const auto& [k, node] : table_) {
+    const std::string key(k.str());
+    if (known_.count(key)) continue;
+    std::string best;
+    std::size_t best_d = 1000;
+    for (const std::string& candidate : known_) {
+      const std::size_t d = edit_distance(key, candidate);
+      if (d < best_d) best_d = d, best = candidate;
+    }
+    std::string hint = "a known key";
+    if (!best.empty() && best_d <= std::max<std::size_t>(3, key.size() / 3)) {
+      hint = fmt::format("a known key (did you mean \"{}\"?)", best);
+    }
+    std::string loc = file_;
+    if (node.source().begin.line > 0) loc += fmt::format(":{}", node.source().begin.line);
+    throw InputError(fmt::format("{}: {}unknown key \"{}\", expected {}", loc,
+                                 section_.empty() ? "" : "[" + section_ + "] ", key, hint));
+  }
+}
+
+toml::table parse_toml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return toml::parse(buffer.str(), path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path,
+                                 e.source().begin.line, e.source().begin.column, e.description()));
+  }
+}
+
+}  // namespace io

@@ -1,0 +1,76 @@
+// TableReader: typed, checked access to one TOML table. Every getter states the key's default and
+// bounds in one place; every failure throws io::InputError with file, line, key, what was found
+// and what was expected; finish() refuses keys nobody asked for, suggesting the nearest known one.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "dem/vec3.hpp"
+#include "io/input_error.hpp"
+
+namespace io {
+
+// Closed or open interval for a number; infinite ends by default.
+struct Bounds {
+  double min = -1e308, max = 1e308;
+  bool min_open = false, max_open = false;
+  static Bounds positive() { return {0.0, 1e308, true, false}; }
+  static Bounds non_negative() { return {0.0, 1e308, false, false}; }
+  static Bounds unit() { return {0.0, 1.0, false, false}; }
+  std::string describe() const;
+  bool contains(double v) const;
+};
+
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string file, std::string section);
+
+  double number(const std::string& key, double fallback, Bounds b = {});
+  double required_number(const std::string& key, Bounds b = {});
+  std::optional<double> optional_number(const std::string& key, Bounds b = {});
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                       std::int64_t max);
+  std::string string(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed = {});
+  std::string required_string(const std::string& key);
+  bool boolean(const std::string& key, bool fallback);
+  dem::Vec3 vec3(const std::string& key, const dem::Vec3& fallback);
+  bool has(const std::string& key) const { return table_.contains(key); }
+
+  // A sub-table (absent: an empty one) and an array of tables.
+  TableReader table(const std::string& key);
+  std::vector<TableReader> array_of_tables(const std::string& key);
+
+  // Throws for any key present in the table that no getter asked for.
+  void finish() const;
+
+  // "file:line: [section] key" for a message about `key` (or the table itself when empty).
+  std::string where(const std::string& key = {}) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::node* lookup(const std::string& key);
+  [[noreturn]] void fail(const std::string& key, const std::string& found,
+                         const std::string& expected) const;
+
+  const toml::table& table_;
+  std::string file_, section_;
+  std::set<std::string> known_;
+};
+
+// Parses a TOML file; syntax errors become InputError with the line and column.
+toml::table parse_toml_file(const std::string& path);
+
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+// Text of a value as TOML would show it, for messages.
+std::string describe_node(const toml::node& node);
+
+}  // namespace io
