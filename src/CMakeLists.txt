@@ -25,7 +25,6 @@ target_link_libraries(dssdem_io PUBLIC dssdem_dem PkgConfig::TOMLPP fmt::fmt nlo
 add_library(dssdem_cli
   cli/progress.cpp
   cli/scene_command.cpp
-  cli/verbs.cpp
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
 

@@ -1,1 +1,28 @@
-# filled below
+# Three tiers (STYLE.md): unit/ (small pieces), verification/ (physics against analytic
+# solutions), regression/ (small runs against committed reference numbers). Threaded tests are
+# registered at 1 and 2 threads.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# dssdem_test(NAME SOURCES... [THREADED]): a GoogleTest executable registered with ctest; with
+# THREADED it is registered twice, under OMP_NUM_THREADS=1 and 2.
+function(dssdem_test name)
+  cmake_parse_arguments(T "THREADED" "" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE dssdem_cli GTest::gtest_main dssdem_warnings)
+  target_compile_definitions(${name} PRIVATE
+    DSSDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DSSDEM_BINARY="$<TARGET_FILE:dssdem>")
+  add_dependencies(${name} dssdem)
+  if(T_THREADED)
+    foreach(n 1 2)
+      gtest_discover_tests(${name} TEST_SUFFIX ".threads${n}" PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=${n}"
+        DISCOVERY_TIMEOUT 60)
+    endforeach()
+  else()
+    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(verification)
+add_subdirectory(regression)

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/progress.hpp"
+#include "cli/verbs.hpp"
 #include "dem/time_step.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
@@ -115,6 +116,16 @@ int run_scene(const SceneOptions& o) {
              cfg.steps, elapsed, cfg.steps * static_cast<double>(sim.particles().size()) / elapsed,
              sim.neighbors().rebuild_count());
   return 0;
+}
+
+Verb add_scene_verb(CLI::App& app, CommonOptions& common) {
+  auto options = std::make_shared<SceneOptions>();
+  CLI::App* cmd = app.add_subcommand("scene", "Run a generic engine scene (balls from CSV, walls)");
+  cmd->add_option("SCENE", options->scene_file, "Scene file (TOML)")->required();
+  cmd->add_option("--out", options->out_dir, "Results folder")->required();
+  cmd->add_flag("--force", options->force, "Write over an existing results folder");
+  add_threads_option(cmd, common);
+  return {cmd, [options] { return run_scene(*options); }};
 }
 
 }  // namespace cli

@@ -1,13 +1,31 @@
-// The verbs beyond `scene`: their options and dispatch, kept apart from main().
+// Verb: one `dssdem` subcommand, its CLI11 options bound to its own option struct, and the action
+// that runs it. Each verb lives in its own file and provides one add_<verb>_verb() function;
+// main() lists them.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
+#include <memory>
+
 namespace cli {
 
-struct Verbs {};
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<int()> run;  // returns the exit code
+};
 
-void register_verbs(CLI::App& app, Verbs& verbs, int& threads);
-int dispatch_verbs(CLI::App& app, const Verbs& verbs);
+// Options every verb shares.
+struct CommonOptions {
+  int threads = 0;  // 0: all cores
+};
+
+// Adds the --threads option to a verb.
+inline void add_threads_option(CLI::App* cmd, CommonOptions& common) {
+  cmd->add_option("--threads", common.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+}
+
+Verb add_scene_verb(CLI::App& app, CommonOptions& common);
 
 }  // namespace cli
