@@ -24,8 +24,10 @@ dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* l
   }
   dem::MaterialTable mt({cfg.material}, cfg.damping);
   const dem::CriticalTimeStep crit = dem::critical_time_step(p, mt, cfg.walls);
+  const dem::CriticalTimeStep dense =
+      dem::assembly_time_step(p, mt, cfg.walls, dem::kDesignCoordination);
   dem::SimulationSettings s;
-  s.dt_s = cfg.dt_s.value_or(0.25 * crit.dt_s);
+  s.dt_s = cfg.dt_s.value_or(0.5 * dense.dt_s);
   s.gravity_m_s2 = cfg.gravity_m_s2;
   s.skin_m = cfg.skin_m.value_or(0.0);
   if (s.dt_s > crit.dt_s) {
@@ -34,8 +36,13 @@ dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* l
         "(set by the {} mode); use a smaller dt_s", cfg.file, s.dt_s, crit.dt_s, crit.mode));
   }
   if (log) {
-    *log += fmt::format("time step {:.4g} s = {:.3f} x critical {:.4g} s ({})\n", s.dt_s,
-                        s.dt_s / crit.dt_s, crit.dt_s, crit.mode);
+    *log += fmt::format("time step {:.4g} s = {:.3f} x critical {:.4g} s ({}); {:.3f} x the "
+                        "dense-assembly bound {:.4g} s ({})\n", s.dt_s, s.dt_s / crit.dt_s,
+                        crit.dt_s, crit.mode, s.dt_s / dense.dt_s, dense.dt_s, dense.mode);
+    if (s.dt_s > dense.dt_s) {
+      *log += "warning: dt_s is above the dense-assembly bound: a packed assembly may heat up "
+              "instead of settling (see docs/PHYSICS.md, time step)\n";
+    }
   }
   return dem::Simulation(std::move(p), std::move(mt), cfg.walls, s);
 }

@@ -24,6 +24,18 @@ struct CriticalTimeStep {
 CriticalTimeStep critical_time_step(const Particles& particles, const MaterialTable& materials,
                                     const std::vector<Wall>& walls);
 
+// The same modes in an assembly where a ball has `coordination` contacts: by Gershgorin's theorem
+// the highest frequency grows by up to sqrt(Z) over a single contact's, and since the dashpots
+// scale with the springs, so does each mode's damping ratio. With viscous damping this bound is
+// far below the single-contact one (a shear dashpot of ratio 0.7 with K = 5e5 N/m and 2 mm balls:
+// 0.31e-6 s against 1.71e-6 s), and runs between the two were seen to heat up instead of settling.
+CriticalTimeStep assembly_time_step(const Particles& particles, const MaterialTable& materials,
+                                    const std::vector<Wall>& walls, double coordination);
+
+// The coordination assumed by assembly_time_step when none is given: the mean contact number of
+// an isostatic frictionless packing of spheres.
+inline constexpr double kDesignCoordination = 6.0;
+
 // PFC's multi-contact estimate min_i sqrt(m_i / k_i) with k_i the sum of the ball-property
 // stiffnesses of ball i's current contacts (an estimate, reported in logs).
 double pfc_time_step_estimate(const Particles& particles, const MaterialTable& materials,

@@ -153,6 +153,30 @@ dem::Vec3 TableReader::vec3(const std::string& key, const dem::Vec3& fallback) {
   return {v[0], v[1], v[2]};
 }
 
+std::vector<double> TableReader::numbers(const std::string& key,
+                                        const std::vector<double>& fallback, Bounds b) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  const auto* a = node->as_array();
+  const std::string expected = "an array of numbers, each " + b.describe();
+  if (!a) fail(key, describe_node(*node), expected);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    double v = 0.0;
+    if (const auto* f = e.as_floating_point()) {
+      v = f->get();
+    } else if (const auto* i = e.as_integer()) {
+      v = static_cast<double>(i->get());
+    } else {
+      fail(key, describe_node(*node), expected);
+    }
+    if (!b.contains(v)) fail(key, describe_node(*node), expected);
+    out.push_back(v);
+  }
+  return out;
+}
+
 TableReader TableReader::table(const std::string& key) {
   static const toml::table empty;
   const toml::node* node = lookup(key);

@@ -41,6 +41,8 @@ class TableReader {
   std::string required_string(const std::string& key);
   bool boolean(const std::string& key, bool fallback);
   dem::Vec3 vec3(const std::string& key, const dem::Vec3& fallback);
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback,
+                              Bounds b = {});
   bool has(const std::string& key) const { return table_.contains(key); }
 
   // A sub-table (absent: an empty one) and an array of tables.

@@ -1,0 +1,167 @@
+#include "cli/run_command.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "cli/progress.hpp"
+#include "cli/verbs.hpp"
+#include "dss/feasibility.hpp"
+#include "dss/dss_run.hpp"
+#include "io/case_config.hpp"
+#include "io/input_error.hpp"
+#include "io/run_outputs.hpp"
+
+namespace cli {
+
+dss::CaseSpec load_case(const RunOptions& o) {
+  dss::CaseSpec spec = io::read_case(o.case_file);
+  if (o.scale) {
+    if (!(*o.scale > 0.0) || !std::isfinite(*o.scale)) {
+      throw io::InputError(fmt::format("--scale: found {}, expected a number > 0", *o.scale));
+    }
+    dss::apply_scale(spec, *o.scale);
+  }
+  if (o.gamma_max_pct) {
+    if (!(*o.gamma_max_pct > 0.0 && *o.gamma_max_pct <= 100.0)) {
+      throw io::InputError(fmt::format("--gamma-max: found {}, expected a strain in (0, 100] %", *o.gamma_max_pct));
+    }
+    spec.shear.gamma_max = *o.gamma_max_pct / 100.0;
+  }
+  if (o.scale || o.gamma_max_pct) io::check_case_physics(spec, o.case_file + " (with command-line overrides)");
+  return spec;
+}
+
+namespace {
+
+const char* stage_label(dss::Stage s) { return dss::stage_name(s); }
+
+// Writes what the run produces into the results folder and shows progress.
+class FolderObserver : public dss::RunObserver {
+ public:
+  FolderObserver(const std::string& dir, bool quiet)
+      : history_(dir + "/history.csv"), log_(dir + "/log.txt"), quiet_(quiet),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void on_sample(const dss::Sample& s) override { history_.write(s); }
+
+  void on_message(const std::string& text) override {
+    log_.line(text);
+    progress_.finish();
+    fmt::print(stderr, "{}\n", text);
+  }
+
+  void on_progress(const dss::RunProgress& p) override {
+    if (quiet_ || !progress_.due()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (p.stage != stage_) {
+      stage_ = p.stage;
+      stage_start_ = now;
+      stage_start_step_ = p.step;
+    }
+    const double stage_elapsed = std::chrono::duration<double>(now - stage_start_).count();
+    const double rate = stage_elapsed > 0 ? (p.step - stage_start_step_) / stage_elapsed : 0.0;
+    const double eta = p.fraction > 0.01 ? stage_elapsed * (1.0 - p.fraction) / p.fraction : NAN;
+    progress_.update(fmt::format("{:<11} {:5.1f} %  {}  {:.0f} steps/s  stage ETA {}",
+                                 stage_label(p.stage), 100.0 * p.fraction, p.detail, rate,
+                                 format_duration(eta)));
+  }
+
+  void finish() { progress_.finish(); }
+
+ private:
+  io::HistoryWriter history_;
+  io::LogWriter log_;
+  bool quiet_;
+  Progress progress_;
+  std::chrono::steady_clock::time_point start_, stage_start_;
+  dss::Stage stage_ = dss::Stage::generate;
+  std::int64_t stage_start_step_ = 0;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+int run_case(const RunOptions& o) {
+  const dss::CaseSpec spec = load_case(o);
+  const std::string dir = o.out_dir.empty() ? "results/" + spec.id : o.out_dir;
+  io::prepare_output_dir(dir, o.force);
+  io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
+
+  const auto start = std::chrono::steady_clock::now();
+  FolderObserver observer(dir, o.quiet);
+  observer.on_message(fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
+                                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls,
+                                  spec.scale, omp_get_max_threads(), dir));
+  dss::DssRun run(spec, observer);
+  io::RunStats stats;
+  stats.threads = omp_get_max_threads();
+  stats.version = DSSDEM_VERSION_STRING;
+  int code = 0;
+  try {
+    run.run_all();
+  } catch (const dss::SimulationFailure& e) {
+    stats.status = std::string("failed: ") + e.what();
+    code = 3;
+  }
+  observer.finish();
+  stats.wall_seconds = seconds_since(start);
+  io::write_file_atomically(dir + "/summary.json", summary_json(run, stats).dump(2) + "\n");
+  if (code != 0) {
+    observer.on_message("the simulation failed: " + stats.status.substr(8) +
+                        "; the history so far is in history.csv");
+    return code;
+  }
+  observer.on_message(fmt::format("done in {}: results in {}", format_duration(stats.wall_seconds), dir));
+  return 0;
+}
+
+int check_case(const RunOptions& o) {
+  const dss::CaseSpec spec = load_case(o);
+  const double r = 0.5 * spec.specimen.ball_diameter_m;
+  const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
+  const dem::CriticalTimeStep crit_gen = dss::critical_time_step(spec, r / dss::radius_multiplier(spec));
+  fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
+  fmt::print("  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
+             "multiplier {:.4f}\n", spec.specimen.n_balls, dss::fill_fraction(spec.specimen),
+             dss::kMaxFillFraction, dss::radius_multiplier(spec));
+  fmt::print("  dt: generation {:.3g} s = {:.3f} x critical, consolidation {:.3g} s = {:.3f} x, "
+             "shear {:.3g} s = {:.3f} x (critical {:.3g} s, {})\n",
+             spec.generation.dt_s, spec.generation.dt_s / crit_gen.dt_s, spec.consolidation.dt_s,
+             spec.consolidation.dt_s / crit.dt_s, spec.shear.dt_s, spec.shear.dt_s / crit.dt_s,
+             crit.dt_s, crit.mode);
+  return 0;
+}
+
+namespace {
+void add_case_options(CLI::App* cmd, RunOptions& o) {
+  cmd->add_option("CASE", o.case_file, "Case file (TOML)")->required();
+  cmd->add_option("--scale", o.scale, "Multiply the specimen's diameter and height by S (balls by S^3)");
+  cmd->add_option("--gamma-max", o.gamma_max_pct, "Final shear strain, % (overrides the case)");
+}
+}  // namespace
+
+Verb add_run_verb(CLI::App& app, CommonOptions& common) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a DSS case: generate, consolidate, shear");
+  add_case_options(cmd, *o);
+  cmd->add_option("--out", o->out_dir, "Results folder (default results/<case id>)");
+  cmd->add_flag("--force", o->force, "Write over an existing results folder");
+  cmd->add_flag("--quiet", o->quiet, "No live progress line");
+  add_threads_option(cmd, common);
+  return {cmd, [o] { return run_case(*o); }};
+}
+
+Verb add_check_verb(CLI::App& app, CommonOptions&) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("check", "Validate a DSS case without running it (writes nothing)");
+  add_case_options(cmd, *o);
+  return {cmd, [o] { return check_case(*o); }};
+}
+
+}  // namespace cli

@@ -1,0 +1,44 @@
+// The DSS apparatus on the engine: bottom cap, top cap (planes normal to z) and the rigid lateral
+// cylinder, with what the lab reads off them (cap stresses, height, lateral pressure).
+// Frame (DESIGN.md): z up, x the shear direction, y the lateral wall's rotation axis, origin at the
+// specimen centre; compression positive.
+#pragma once
+
+#include <vector>
+
+#include "dem/simulation.hpp"
+#include "dss/case_spec.hpp"
+
+namespace dss {
+
+inline constexpr std::size_t kBottomCap = 0, kTopCap = 1, kLateral = 2;
+
+// The three walls of a specimen of the case's size, at rest, frictionless.
+std::vector<dem::Wall> make_apparatus(const CaseSpec& spec);
+
+struct BoundaryReadings {
+  double height_m = 0.0;           // z_top - z_bottom
+  double sigma_top_Pa = 0.0;       // vertical stress on the top cap
+  double sigma_bottom_Pa = 0.0;
+  double sigma_zz_Pa = 0.0;        // mean of the two caps
+  double tau_xz_Pa = 0.0;          // cap shear force over the cap area, mean of both caps
+  double lateral_pressure_Pa = 0.0;  // mean normal pressure on the lateral wall
+  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y
+};
+
+BoundaryReadings read_boundary(const dem::Simulation& sim, double cap_area_m2, double radius_m);
+
+// Sets the friction of the caps and of the lateral wall.
+void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral_friction);
+
+// PFC's servo (DESIGN.md): v = G (sigma - target), G = alpha A / (k_wall N_c dt), capped at
+// max_speed; positive v moves the cap away from the specimen. With no contact the cap closes
+// at max_speed. With viscous damping a moving cap also changes its force at once through the
+// contact dashpots, by c N_c v; PFC's gain ignores this (it assumes local damping) and then the
+// cap chatters at +-max_speed around the target without moving. The gain here counts both:
+// G = alpha A / (k_wall N_c dt + c N_c), which is PFC's when c = 0.
+double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa, double area_m2,
+                   double dt_s, double alpha, double max_speed_m_s,
+                   double dashpot_per_contact_N_s_per_m);
+
+}  // namespace dss

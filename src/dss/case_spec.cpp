@@ -1,0 +1,17 @@
+#include "dss/case_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dss {
+
+void apply_scale(CaseSpec& spec, double s) {
+  spec.specimen.diameter_m *= s;
+  spec.specimen.height_m *= s;
+  spec.measurement.sphere_radius_m *= s;
+  spec.specimen.n_balls =
+      std::max<std::int64_t>(1, std::llround(static_cast<double>(spec.specimen.n_balls) * s * s * s));
+  spec.scale *= s;
+}
+
+}  // namespace dss

@@ -1,0 +1,364 @@
+#include "dss/dss_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "dem/contacts.hpp"
+#include "dem/diagnostics.hpp"
+#include "dem/time_step.hpp"
+#include "dss/apparatus.hpp"
+#include "dss/feasibility.hpp"
+#include "dss/measurement_sphere.hpp"
+#include "dss/specimen.hpp"
+
+namespace dss {
+
+namespace {
+constexpr double kPa = 1.0e3;
+constexpr int kProgressEvery = 256;  // steps between progress callbacks
+
+double mean_speed(const dem::Particles& p) {
+  double s = 0.0;
+  for (const dem::Vec3& v : p.velocity_m_s) s += dem::norm(v);
+  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+}
+
+dem::PlaneWall& plane(dem::Simulation& sim, std::size_t w) {
+  return std::get<dem::PlaneWall>(sim.walls()[w].shape);
+}
+dem::CylinderWall& cylinder(dem::Simulation& sim) {
+  return std::get<dem::CylinderWall>(sim.walls()[kLateral].shape);
+}
+}  // namespace
+
+DssRun::DssRun(CaseSpec spec, RunObserver& observer) : spec_(std::move(spec)), observer_(observer) {
+  radius_m_ = 0.5 * spec_.specimen.diameter_m;
+  cap_area_m2_ = std::numbers::pi * radius_m_ * radius_m_;
+  initial_height_m_ = height_ref_m_ = spec_.specimen.height_m;
+}
+
+DssRun::~DssRun() = default;
+
+void DssRun::set_stage_materials(double ball_friction) {
+  sim_->set_materials(ball_materials(spec_, ball_friction));
+}
+
+void DssRun::progress(Stage stage, double fraction, const std::string& detail) {
+  observer_.on_progress({stage, std::clamp(fraction, 0.0, 1.0), detail, sim_->step_count()});
+}
+
+Sample DssRun::take_sample(Stage stage) {
+  const dem::Simulation& sim = *sim_;
+  const BoundaryReadings b = read_boundary(sim, cap_area_m2_, radius_m_);
+  const SphereMeasurement ms = measure_sphere(sim, {}, spec_.measurement.sphere_radius_m);
+  Sample s;
+  s.stage = stage;
+  s.step = sim.step_count();
+  s.time_s = sim.time_s();
+  s.gamma = stage == Stage::shear ? std::tan(b.tilt_rad) : 0.0;
+  s.tau_xz_Pa = b.tau_xz_Pa;
+  s.sigma_zz_Pa = b.sigma_zz_Pa;
+  s.stress_ratio = b.sigma_zz_Pa > 0.0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0;
+  s.eps_v = (height_ref_m_ - b.height_m) / height_ref_m_;
+  s.void_ratio = ms.void_ratio();
+  s.sigma_xx_ms_Pa = ms.stress_Pa[0][0];
+  s.sigma_yy_ms_Pa = ms.stress_Pa[1][1];
+  s.sigma_zz_ms_Pa = ms.stress_Pa[2][2];
+  s.tau_xz_ms_Pa = ms.stress_Pa[0][2];
+  s.k_ms = s.sigma_zz_ms_Pa > 0.0 ? s.sigma_xx_ms_Pa / s.sigma_zz_ms_Pa : 0.0;
+  s.k_wall = b.sigma_zz_Pa > 0.0 ? b.lateral_pressure_Pa / b.sigma_zz_Pa : 0.0;
+  s.coordination = dem::contact_counts(sim).coordination();
+  s.unbalanced_ratio = dem::unbalanced_force_ratio(sim);
+  s.sigma_top_Pa = b.sigma_top_Pa;
+  s.sigma_bottom_Pa = b.sigma_bottom_Pa;
+  s.lateral_pressure_Pa = b.lateral_pressure_Pa;
+  s.height_m = b.height_m;
+  // A tilted cylinder cut by horizontal caps holds pi R^2 h / cos(theta).
+  const double volume = cap_area_m2_ * b.height_m / std::cos(b.tilt_rad);
+  s.void_ratio_global = volume / solid_volume_m3_ - 1.0;
+  s.kinetic_energy_J = dem::energies(sim).kinetic_J;
+  return s;
+}
+
+void DssRun::record(const Sample& s) {
+  samples_.push_back(s);
+  observer_.on_sample(s);
+}
+
+void DssRun::check_health(Stage stage) const {
+  const dem::Particles& p = sim_->particles();
+  const auto& walls = sim_->walls();
+  const double z_bot = std::get<dem::PlaneWall>(walls[kBottomCap].shape).point_m.z;
+  const double z_top = std::get<dem::PlaneWall>(walls[kTopCap].shape).point_m.z;
+  const auto& cyl = std::get<dem::CylinderWall>(walls[kLateral].shape);
+  const char* fix = stage == Stage::shear ? "a smaller [shear] dt_s or a lower rate_per_s"
+                                          : "a smaller dt_s or a lower platen/servo speed";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const dem::Vec3& x = p.position_m[i];
+    if (!std::isfinite(x.x + x.y + x.z + p.velocity_m_s[i].x + p.velocity_m_s[i].y + p.velocity_m_s[i].z)) {
+      throw SimulationFailure(fmt::format(
+          "{} stage, step {}: ball {} has a non-finite position or velocity (numerical "
+          "instability); try {}", stage_name(stage), sim_->step_count(), p.id[i], fix));
+    }
+    const double r = p.radius_m[i];
+    const dem::Vec3 rel = x - cyl.center_m;
+    const double rho = dem::norm(rel - cyl.axis * dem::dot(rel, cyl.axis));
+    if (x.z < z_bot - r || x.z > z_top + r || rho > cyl.radius_m + r) {
+      throw SimulationFailure(fmt::format(
+          "{} stage, step {}: ball {} left the apparatus at ({:.4g}, {:.4g}, {:.4g}) mm (walls "
+          "were passed through); try {}", stage_name(stage), sim_->step_count(), p.id[i],
+          x.x * 1e3, x.y * 1e3, x.z * 1e3, fix));
+    }
+  }
+  double worst = 0.0;
+  dem::for_each_ball_contact(*sim_, [&](const dem::BallContactView& c) {
+    worst = std::max(worst, c.overlap_m / std::min(p.radius_m[c.i], p.radius_m[c.j]));
+  });
+  if (worst > 0.5) {
+    throw SimulationFailure(fmt::format(
+        "{} stage, step {}: a contact overlaps by {:.0f} % of a ball radius (contacts too soft "
+        "for the load, or unstable); try {} or a stiffer contact", stage_name(stage),
+        sim_->step_count(), 100.0 * worst, fix));
+  }
+}
+
+void DssRun::generate() {
+  dem::Particles balls = place_balls(spec_);
+  const double r_final = 0.5 * spec_.specimen.ball_diameter_m;
+  const double r0 = balls.radius_m.empty() ? r_final : balls.radius_m[0];
+  solid_volume_m3_ = static_cast<double>(balls.size()) * 4.0 / 3.0 * std::numbers::pi * r_final *
+                     r_final * r_final;
+  dem::SimulationSettings settings;
+  settings.dt_s = spec_.generation.dt_s;
+  settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
+  sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(spec_, spec_.generation.friction),
+                                           make_apparatus(spec_), settings);
+  const dem::CriticalTimeStep crit = dem::critical_time_step(sim_->particles(), sim_->materials(), sim_->walls());
+  observer_.on_message(fmt::format(
+      "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
+      "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
+      sim_->particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
+      settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s, crit.mode));
+
+  const GenerationSpec& g = spec_.generation;
+  const std::int64_t total = g.growth_steps + g.settle_max_steps;
+  record(take_sample(Stage::generate));
+  double r_now = r0;
+  for (std::int64_t s = 1; s <= g.growth_steps; ++s) {
+    // Linear growth of the radius from r0 to r_final.
+    const double r_next = r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
+    sim_->scale_radii(r_next / r_now);
+    r_now = r_next;
+    sim_->step();
+    if (s % g.sample_every_steps == 0) {
+      check_health(Stage::generate);
+      record(take_sample(Stage::generate));
+    }
+    if (s % kProgressEvery == 0) {
+      progress(Stage::generate, static_cast<double>(s) / total, fmt::format("radius {:.4f} mm", r_now * 1e3));
+    }
+  }
+  std::int64_t settled = 0;
+  double speed = mean_speed(sim_->particles());
+  for (; settled < g.settle_max_steps && speed > g.settle_speed_m_s; ++settled) {
+    sim_->step();
+    if ((settled + 1) % 100 == 0) speed = mean_speed(sim_->particles());
+    if ((settled + 1) % g.sample_every_steps == 0) {
+      check_health(Stage::generate);
+      record(take_sample(Stage::generate));
+    }
+    if ((settled + 1) % kProgressEvery == 0) {
+      progress(Stage::generate, static_cast<double>(g.growth_steps + settled) / total,
+               fmt::format("settling, mean speed {:.3g} mm/s", speed * 1e3));
+    }
+  }
+  check_health(Stage::generate);
+  record(take_sample(Stage::generate));
+  observer_.on_message(fmt::format(
+      "generate: grown in {} steps, settled in {} steps to a mean speed {:.3g} mm/s{}",
+      g.growth_steps, settled, speed * 1e3,
+      speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)" : ""));
+}
+
+void DssRun::consolidate() {
+  const ConsolidationSpec& c = spec_.consolidation;
+  set_stage_materials(spec_.contact.friction);
+  set_wall_friction(*sim_, c.wall_friction, c.wall_friction);
+  sim_->set_time_step(c.dt_s);
+  const double target = c.sigma_zz_Pa;
+  const double dt = c.dt_s;
+  std::int64_t steps = 0;
+  {
+    // Normal dashpot of one ball-cap contact, c = 2 beta_n sqrt(m k) (the cap counts as rigid).
+    const dem::PairConstants pc = sim_->materials().wall_pair(
+        0, spec_.walls.normal_stiffness_N_per_m, spec_.walls.shear_stiffness_N_per_m, 0.0);
+    wall_dashpot_ = pc.dashpot_n * std::sqrt(sim_->particles().mass_kg[0]);
+  }
+
+  // Phase 1: both caps close at the platen speed until the mean cap stress reaches the target.
+  plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, -c.platen_speed_m_s};
+  plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, c.platen_speed_m_s};
+  for (;;) {
+    sim_->step();
+    ++steps;
+    const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
+    if (b.sigma_zz_Pa >= target) break;
+    if (steps % c.sample_every_steps == 0) {
+      check_health(Stage::consolidate);
+      record(take_sample(Stage::consolidate));
+    }
+    if (steps % kProgressEvery == 0) {
+      progress(Stage::consolidate, 0.5 * b.sigma_zz_Pa / target,
+               fmt::format("closing, sigma_zz {:.1f} kPa, height {:.3f} mm", b.sigma_zz_Pa / kPa, b.height_m * 1e3));
+    }
+    if (b.height_m < 2.0 * spec_.specimen.ball_diameter_m) {
+      throw SimulationFailure(fmt::format(
+          "consolidate stage, step {}: the caps closed to {:.3g} mm without reaching {} kPa; the "
+          "contacts are too soft for the target stress", sim_->step_count(), b.height_m * 1e3, target / kPa));
+    }
+  }
+  record(take_sample(Stage::consolidate));
+  observer_.on_message(fmt::format("consolidate: target {} kPa reached by the platens after {} steps",
+                                   target / kPa, steps));
+
+  // Phase 2: servo each cap on its own stress until equilibrium.
+  std::int64_t servo_steps = 0;
+  bool equilibrium = false;
+  double unbalanced = 1.0;
+  while (servo_steps < c.equilibrium_max_steps) {
+    const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
+    const auto& walls = sim_->walls();
+    const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
+                                     c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
+    const double v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_,
+                                     dt, c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
+    plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, v_top};
+    plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, -v_bot};
+    sim_->step();
+    ++servo_steps;
+    if (servo_steps % 200 == 0) {
+      const BoundaryReadings now = read_boundary(*sim_, cap_area_m2_, radius_m_);
+      unbalanced = dem::unbalanced_force_ratio(*sim_);
+      const bool stress_ok = std::abs(now.sigma_top_Pa - target) < c.sigma_tolerance_Pa &&
+                             std::abs(now.sigma_bottom_Pa - target) < c.sigma_tolerance_Pa;
+      if (stress_ok && unbalanced < c.unbalanced_ratio_tolerance) {
+        equilibrium = true;
+        break;
+      }
+    }
+    if (servo_steps % c.sample_every_steps == 0) {
+      check_health(Stage::consolidate);
+      record(take_sample(Stage::consolidate));
+    }
+    if (servo_steps % kProgressEvery == 0) {
+      progress(Stage::consolidate, 0.5 + 0.5 * static_cast<double>(servo_steps) / c.equilibrium_max_steps,
+               fmt::format("servo, sigma_zz {:.2f} kPa, unbalanced {:.2g}", b.sigma_zz_Pa / kPa, unbalanced));
+    }
+  }
+  plane(*sim_, kTopCap).velocity_m_s = {};
+  plane(*sim_, kBottomCap).velocity_m_s = {};
+  check_health(Stage::consolidate);
+  const Sample end = take_sample(Stage::consolidate);
+  record(end);
+
+  consolidation_.e_c = end.void_ratio;
+  consolidation_.e_c_global = end.void_ratio_global;
+  consolidation_.sigma_zz_c_Pa = end.sigma_zz_ms_Pa;
+  consolidation_.sigma_zz_caps_Pa = end.sigma_zz_Pa;
+  consolidation_.k0 = end.k_ms;
+  consolidation_.k0_wall = end.k_wall;
+  consolidation_.height_m = end.height_m;
+  consolidation_.unbalanced_ratio = end.unbalanced_ratio;
+  consolidation_.equilibrium_reached = equilibrium;
+  observer_.on_message(fmt::format(
+      "consolidate: {} after {} servo steps: caps {:.2f} kPa (top {:.2f}, bottom {:.2f}), sphere "
+      "sigma_zz {:.2f} kPa, e_c {:.4f} (global {:.4f}), k0 {:.3f} (wall {:.3f}), height {:.4f} mm, "
+      "unbalanced ratio {:.2g}",
+      equilibrium ? "equilibrium" : "NO equilibrium within equilibrium_max_steps", servo_steps,
+      end.sigma_zz_Pa / kPa, end.sigma_top_Pa / kPa, end.sigma_bottom_Pa / kPa,
+      end.sigma_zz_ms_Pa / kPa, end.void_ratio, end.void_ratio_global, end.k_ms, end.k_wall,
+      end.height_m * 1e3, end.unbalanced_ratio));
+  if (std::find(spec_.output.snapshot_gamma.begin(), spec_.output.snapshot_gamma.end(), 0.0) !=
+      spec_.output.snapshot_gamma.end()) {
+    observer_.on_snapshot(*sim_, 0.0);
+  }
+}
+
+void DssRun::shear() {
+  const ShearSpec& sh = spec_.shear;
+  const ConsolidationSpec& c = spec_.consolidation;
+  set_stage_materials(spec_.contact.friction);
+  set_wall_friction(*sim_, sh.cap_friction, sh.lateral_friction);
+  sim_->set_time_step(sh.dt_s);
+  const double dt = sh.dt_s;
+  const double target = c.sigma_zz_Pa;
+  height_ref_m_ = read_boundary(*sim_, cap_area_m2_, radius_m_).height_m;
+
+  dem::CylinderWall& lateral = cylinder(*sim_);
+  lateral.spin_axis = {0.0, 1.0, 0.0};
+  lateral.spin_point_m = {};
+  lateral.spin_rate_rad_s = sh.rate_per_s;
+  const double theta_max = std::atan(sh.gamma_max);
+
+  std::vector<double> snapshots;
+  for (double g : spec_.output.snapshot_gamma) if (g > 0.0) snapshots.push_back(g);
+  std::sort(snapshots.begin(), snapshots.end());
+  std::size_t next_snapshot = 0;
+  double next_sample = sh.sample_every_gamma;
+  record(take_sample(Stage::shear));
+
+  std::int64_t steps = 0;
+  for (;;) {
+    const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
+    if (b.tilt_rad >= theta_max) break;
+    // Servo: each cap on its own stress, at most the consolidation servo speed.
+    const auto& walls = sim_->walls();
+    const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
+                                     c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
+    const double v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_,
+                                     dt, c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
+    // Caps follow the tilted wall in x: x_cap = tan(theta) z_cap, reached exactly after this step.
+    const double tan_next = std::tan(b.tilt_rad + sh.rate_per_s * dt);
+    dem::PlaneWall& top = plane(*sim_, kTopCap);
+    dem::PlaneWall& bottom = plane(*sim_, kBottomCap);
+    const double z_top_next = top.point_m.z + v_top * dt;
+    const double z_bot_next = bottom.point_m.z - v_bot * dt;
+    top.velocity_m_s = {(tan_next * z_top_next - top.point_m.x) / dt, 0.0, v_top};
+    bottom.velocity_m_s = {(tan_next * z_bot_next - bottom.point_m.x) / dt, 0.0, -v_bot};
+    sim_->step();
+    ++steps;
+
+    const double gamma = std::tan(b.tilt_rad + sh.rate_per_s * dt);
+    if (gamma >= next_sample || gamma >= sh.gamma_max) {
+      next_sample += sh.sample_every_gamma;
+      check_health(Stage::shear);
+      const Sample s = take_sample(Stage::shear);
+      const double error = std::abs(s.sigma_zz_Pa - target);
+      servo_max_error_Pa_ = std::max(servo_max_error_Pa_, error);
+      if (error > sh.sigma_tolerance_Pa) ++servo_outside_;
+      record(s);
+    }
+    while (next_snapshot < snapshots.size() && gamma >= snapshots[next_snapshot]) {
+      observer_.on_snapshot(*sim_, snapshots[next_snapshot]);
+      ++next_snapshot;
+    }
+    if (steps % kProgressEvery == 0) {
+      progress(Stage::shear, gamma / sh.gamma_max,
+               fmt::format("gamma {:.2f} %, tau/sigma {:.3f}", 100.0 * gamma,
+                           b.sigma_zz_Pa > 0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0));
+    }
+  }
+  lateral.spin_rate_rad_s = 0.0;
+  plane(*sim_, kTopCap).velocity_m_s = {};
+  plane(*sim_, kBottomCap).velocity_m_s = {};
+  observer_.on_message(fmt::format(
+      "shear: reached gamma {:.3f} % in {} steps; servo: largest |sigma_zz - target| at a sample "
+      "{:.3f} kPa, {} samples outside the {:.2f} kPa tolerance",
+      100.0 * std::tan(read_boundary(*sim_, cap_area_m2_, radius_m_).tilt_rad), steps,
+      servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
+}
+
+}  // namespace dss

@@ -1,0 +1,98 @@
+// DssRun: the direct simple shear test of the paper, stage by stage, on the engine:
+// generate (radius expansion) -> consolidate (platens, then servo to equilibrium) -> shear
+// (drained: lateral wall tilts about y, caps follow in x, servo holds sigma_zz).
+// It reports through a RunObserver; it writes no files itself.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/simulation.hpp"
+#include "dss/case_spec.hpp"
+#include "dss/sample.hpp"
+
+namespace dss {
+
+struct RunProgress {
+  Stage stage;
+  double fraction;     // of the stage, 0..1
+  std::string detail;  // what was reached, e.g. "sigma_zz 63.2 kPa" or "gamma 3.10 %"
+  std::int64_t step;   // engine steps so far
+};
+
+// Receives what a run produces. Not on the hot path (called per sample, or every few hundred
+// steps for progress).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_sample(const Sample&) {}
+  virtual void on_progress(const RunProgress&) {}
+  virtual void on_snapshot(const dem::Simulation&, double /*gamma*/) {}
+  virtual void on_message(const std::string&) {}
+};
+
+// The end of consolidation, as the paper's Table 2 reports it.
+struct ConsolidationResult {
+  double e_c = 0.0;            // measurement sphere
+  double e_c_global = 0.0;     // whole specimen volume
+  double sigma_zz_c_Pa = 0.0;  // measurement sphere
+  double sigma_zz_caps_Pa = 0.0;
+  double k0 = 0.0;             // sphere sigma_xx / sigma_zz
+  double k0_wall = 0.0;        // lateral wall pressure / cap sigma_zz
+  double height_m = 0.0;
+  double unbalanced_ratio = 0.0;
+  bool equilibrium_reached = false;
+};
+
+// Why a run stopped early (instability, escaped balls, ...): the cause and a likely fix.
+class SimulationFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class DssRun {
+ public:
+  DssRun(CaseSpec spec, RunObserver& observer);
+  ~DssRun();
+
+  void generate();
+  void consolidate();
+  void shear();
+  void run_all() {
+    generate();
+    consolidate();
+    shear();
+  }
+
+  const CaseSpec& spec() const { return spec_; }
+  const ConsolidationResult& consolidation_result() const { return consolidation_; }
+  const std::vector<Sample>& samples() const { return samples_; }
+  const dem::Simulation& simulation() const { return *sim_; }
+  double servo_max_error_Pa() const { return servo_max_error_Pa_; }
+  std::int64_t servo_samples_outside_tolerance() const { return servo_outside_; }
+
+ private:
+  Sample take_sample(Stage stage);
+  void record(const Sample& s);
+  void check_health(Stage stage) const;
+  void progress(Stage stage, double fraction, const std::string& detail);
+  void set_stage_materials(double ball_friction);
+
+  CaseSpec spec_;
+  RunObserver& observer_;
+  std::unique_ptr<dem::Simulation> sim_;
+  ConsolidationResult consolidation_;
+  std::vector<Sample> samples_;
+  double cap_area_m2_ = 0.0;
+  double radius_m_ = 0.0;
+  double initial_height_m_ = 0.0;
+  double height_ref_m_ = 0.0;  // eps_v reference: h0 before shear, h_c during shear
+  double solid_volume_m3_ = 0.0;
+  double wall_dashpot_ = 0.0;  // normal dashpot of one ball-cap contact, N s/m
+  double servo_max_error_Pa_ = 0.0;
+  std::int64_t servo_outside_ = 0;
+  int progress_counter_ = 0;
+};
+
+}  // namespace dss

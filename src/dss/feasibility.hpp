@@ -1,0 +1,32 @@
+// What a case can physically ask for: how full the specimen is, how many balls fit, the critical
+// time step of its contacts. Used to refuse impossible cases before any work starts.
+#pragma once
+
+#include <cstdint>
+
+#include "dem/time_step.hpp"
+#include "dss/case_spec.hpp"
+
+namespace dss {
+
+// Radius expansion into a rigid box cannot pass random close packing of equal spheres (0.64),
+// and the walls loosen the layers next to them; 0.60 is the refusal limit for the fill fraction
+// N v_ball / V_specimen at the final radius.
+inline constexpr double kMaxFillFraction = 0.60;
+// Random sequential placement jams near 0.38; placing at 0.25 keeps it quick.
+inline constexpr double kPlacementFillFraction = 0.25;
+
+double specimen_volume_m3(const SpecimenSpec& s);
+double fill_fraction(const SpecimenSpec& s);
+std::int64_t max_balls(const SpecimenSpec& s);
+
+// The placement radius divisor: the case's, or the one giving kPlacementFillFraction.
+double radius_multiplier(const CaseSpec& spec);
+
+dem::MaterialTable ball_materials(const CaseSpec& spec, double friction);
+
+// Critical time step for balls of the given radius against each other and the case's walls, in
+// an assembly (dem::assembly_time_step with the design coordination): a DSS specimen is dense.
+dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m);
+
+}  // namespace dss

@@ -1,0 +1,44 @@
+// Sample: one row of a DSS run's record (history.csv), in SI units and fractions; the writer
+// converts to the contract's units (kPa, %).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace dss {
+
+enum class Stage { generate, consolidate, shear };
+const char* stage_name(Stage s);
+
+struct Sample {
+  Stage stage = Stage::generate;
+  std::int64_t step = 0;
+  double time_s = 0.0;
+  double gamma = 0.0;              // boundary shear strain tan(theta)
+  double tau_xz_Pa = 0.0;          // from the caps
+  double sigma_zz_Pa = 0.0;        // from the caps (mean of both)
+  double stress_ratio = 0.0;       // tau_xz / sigma_zz (caps)
+  double eps_v = 0.0;              // (h_ref - h) / h_ref, contraction positive
+  double void_ratio = 0.0;         // measurement sphere
+  double k_ms = 0.0;               // sigma_xx / sigma_zz in the sphere
+  double k_wall = 0.0;             // lateral wall pressure / cap sigma_zz
+  double coordination = 0.0;
+  double unbalanced_ratio = 0.0;
+  // Beyond the contract's first columns:
+  double tau_xz_ms_Pa = 0.0;
+  double sigma_xx_ms_Pa = 0.0;
+  double sigma_yy_ms_Pa = 0.0;
+  double sigma_zz_ms_Pa = 0.0;
+  double sigma_top_Pa = 0.0;
+  double sigma_bottom_Pa = 0.0;
+  double lateral_pressure_Pa = 0.0;
+  double height_m = 0.0;
+  double void_ratio_global = 0.0;
+  double kinetic_energy_J = 0.0;
+};
+
+// The CSV header and one row, units as in DESIGN.md's output contract.
+std::string history_header();
+std::string history_row(const Sample& s);
+
+}  // namespace dss

@@ -1,0 +1,27 @@
+// Summary: the numbers a DSS run is judged by (DESIGN.md's summary.json keys), derived from the
+// run's samples and its end of consolidation.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dss/dss_run.hpp"
+
+namespace dss {
+
+struct CurvePoint {
+  double peak_stress_ratio = 0.0;
+  double gamma_at_peak = 0.0;
+  std::optional<double> stress_ratio_at_5pct, eps_v_at_5pct, k_at_5pct;
+};
+
+// Peak of the sampled stress ratio in the shear stage and values at gamma = 5 % (linear
+// interpolation between the two samples around it; empty when the run stopped short of 5 %).
+CurvePoint curve_point(const std::vector<Sample>& samples);
+
+// Linear interpolation of a shear-stage quantity at strain gamma (fraction).
+std::optional<double> at_gamma(const std::vector<Sample>& samples, double gamma,
+                               double Sample::*field);
+
+}  // namespace dss

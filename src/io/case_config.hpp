@@ -1,0 +1,22 @@
+// DSS case files (`dssdem run` / `check`): TOML <-> dss::CaseSpec. Keys carry their unit in
+// their name; every key but `id` has a default; each is documented in docs/CASE-FILES.md.
+#pragma once
+
+#include <string>
+
+#include "dss/case_spec.hpp"
+
+namespace io {
+
+// Reads and checks a case (throws InputError naming file, line, key, found and expected),
+// including the physical checks: the balls fit, the measurement sphere fits, each stage's fixed
+// time step is below the critical one.
+dss::CaseSpec read_case(const std::string& path);
+
+// Re-checks the physical constraints after overrides such as --scale or --gamma-max.
+void check_case_physics(const dss::CaseSpec& spec, const std::string& path);
+
+// The fully resolved case as TOML (every key, with its value in the file's units).
+std::string case_to_toml(const dss::CaseSpec& spec);
+
+}  // namespace io

@@ -1,0 +1,90 @@
+#include "io/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "dss/summary.hpp"
+
+namespace io {
+
+namespace {
+void check_written(std::FILE* f, const std::string& path) {
+  if (std::fflush(f) != 0 || std::ferror(f)) {
+    throw std::runtime_error(fmt::format("{}: write failed (disk full or folder not writable)", path));
+  }
+}
+}  // namespace
+
+HistoryWriter::HistoryWriter(const std::string& path) : path_(path), file_(open_for_writing(path)) {
+  std::fputs(dss::history_header().c_str(), file_.get());
+  check_written(file_.get(), path_);
+}
+
+void HistoryWriter::write(const dss::Sample& s) {
+  std::fputs(dss::history_row(s).c_str(), file_.get());
+  check_written(file_.get(), path_);
+}
+
+LogWriter::LogWriter(const std::string& path) : path_(path), file_(open_for_writing(path)) {}
+
+void LogWriter::line(const std::string& text) {
+  std::fputs(text.c_str(), file_.get());
+  std::fputc('\n', file_.get());
+  check_written(file_.get(), path_);
+}
+
+nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
+  const dss::ConsolidationResult& c = run.consolidation_result();
+  const dss::CurvePoint p = dss::curve_point(run.samples());
+  const auto opt = [](const std::optional<double>& v, double scale) {
+    return v ? nlohmann::json(*v * scale) : nlohmann::json(nullptr);
+  };
+  const std::int64_t steps = run.simulation().step_count();
+  const double balls = static_cast<double>(run.simulation().particles().size());
+  nlohmann::json j;
+  j["case_id"] = run.spec().id;
+  j["n_balls"] = run.simulation().particles().size();
+  j["e_c"] = c.e_c;
+  j["e_c_global"] = c.e_c_global;
+  j["sigma_zz_c_kPa"] = c.sigma_zz_c_Pa * 1e-3;
+  j["k0"] = c.k0;
+  j["k0_wall"] = c.k0_wall;
+  j["peak_stress_ratio"] = p.peak_stress_ratio;
+  j["gamma_at_peak_pct"] = 100.0 * p.gamma_at_peak;
+  j["stress_ratio_at_5pct"] = opt(p.stress_ratio_at_5pct, 1.0);
+  j["eps_v_at_5pct"] = opt(p.eps_v_at_5pct, 100.0);
+  j["k_at_5pct"] = opt(p.k_at_5pct, 1.0);
+  j["steps_total"] = steps;
+  j["wall_seconds"] = stats.wall_seconds;
+  j["particle_steps_per_second"] = stats.wall_seconds > 0 ? balls * steps / stats.wall_seconds : 0.0;
+  j["threads"] = stats.threads;
+  j["version"] = stats.version;
+  // Beyond the contract:
+  j["status"] = stats.status;
+  j["scale"] = run.spec().scale;
+  j["sigma_zz_c_caps_kPa"] = c.sigma_zz_caps_Pa * 1e-3;
+  j["height_c_mm"] = c.height_m * 1e3;
+  j["consolidation_equilibrium_reached"] = c.equilibrium_reached;
+  j["consolidation_unbalanced_ratio"] = c.unbalanced_ratio;
+  j["shear_servo_max_error_kPa"] = run.servo_max_error_Pa() * 1e-3;
+  j["shear_servo_samples_outside_tolerance"] = run.servo_samples_outside_tolerance();
+  j["gamma_max_pct"] = 100.0 * run.spec().shear.gamma_max;
+  return j;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::unique_ptr<std::FILE, FileCloser> f(open_for_writing(tmp));
+    std::fputs(text.c_str(), f.get());
+    check_written(f.get(), tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+}
+
+}  // namespace io
