@@ -4,13 +4,17 @@
 #include <omp.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/dss_run.hpp"
 #include "io/case_config.hpp"
+#include "io/force_chains.hpp"
+#include "io/vtk_writer.hpp"
 #include "io/input_error.hpp"
 #include "io/run_outputs.hpp"
 
@@ -23,6 +27,15 @@ dss::CaseSpec load_case(const RunOptions& o) {
       throw io::InputError(fmt::format("--scale: found {}, expected a number > 0", *o.scale));
     }
     dss::apply_scale(spec, *o.scale);
+    // The sphere scales with the specimen but the balls do not: below scale 0.5 the paper's
+    // sphere would reach the caps, so it is reduced to the largest that fits (and said so).
+    const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
+                         0.5 * spec.specimen.ball_diameter_m;
+    if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
+      fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
+                 *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
+      spec.measurement.sphere_radius_m = limit;
+    }
   }
   if (o.gamma_max_pct) {
     if (!(*o.gamma_max_pct > 0.0 && *o.gamma_max_pct <= 100.0)) {
@@ -41,11 +54,27 @@ const char* stage_label(dss::Stage s) { return dss::stage_name(s); }
 // Writes what the run produces into the results folder and shows progress.
 class FolderObserver : public dss::RunObserver {
  public:
-  FolderObserver(const std::string& dir, bool quiet)
-      : history_(dir + "/history.csv"), log_(dir + "/log.txt"), quiet_(quiet),
-        start_(std::chrono::steady_clock::now()) {}
+  FolderObserver(const std::string& dir, bool quiet, bool vtk)
+      : dir_(dir), history_(dir + "/history.csv"), log_(dir + "/log.txt"), quiet_(quiet),
+        vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"), start_(std::chrono::steady_clock::now()) {}
 
   void on_sample(const dss::Sample& s) override { history_.write(s); }
+
+  // Force chains (for `report`) and, if asked, VTK snapshots (for ParaView) at a chosen strain.
+  void on_snapshot(const dem::Simulation& sim, double gamma) override {
+    const std::string label = fmt::format("gamma_{:.2f}pct", 100.0 * gamma);
+    std::filesystem::create_directories(dir_ + "/forcechains");
+    io::write_force_chains(sim, dir_ + "/forcechains/contacts_" + label + ".csv");
+    if (vtk_) {
+      std::filesystem::create_directories(dir_ + "/vtk");
+      io::write_vtk_snapshot(sim, dir_ + "/vtk", label,
+                             {{"gamma_pct", 100.0 * gamma}, {"time_s", sim.time_s()}});
+      series_.add_snapshot(sim.time_s(), label);
+      series_.write();
+    }
+    on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/contacts_{}.csv{}", 100.0 * gamma,
+                           label, vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
+  }
 
   void on_message(const std::string& text) override {
     log_.line(text);
@@ -72,9 +101,12 @@ class FolderObserver : public dss::RunObserver {
   void finish() { progress_.finish(); }
 
  private:
+  std::string dir_;
   io::HistoryWriter history_;
   io::LogWriter log_;
   bool quiet_;
+  bool vtk_;
+  io::PvdSeries series_;
   Progress progress_;
   std::chrono::steady_clock::time_point start_, stage_start_;
   dss::Stage stage_ = dss::Stage::generate;
@@ -94,7 +126,7 @@ int run_case(const RunOptions& o) {
   io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
 
   const auto start = std::chrono::steady_clock::now();
-  FolderObserver observer(dir, o.quiet);
+  FolderObserver observer(dir, o.quiet, spec.output.vtk);
   observer.on_message(fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
                                   DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls,
                                   spec.scale, omp_get_max_threads(), dir));

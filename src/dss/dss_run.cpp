@@ -136,7 +136,7 @@ void DssRun::generate() {
   settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
   sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(spec_, spec_.generation.friction),
                                            make_apparatus(spec_), settings);
-  const dem::CriticalTimeStep crit = dem::critical_time_step(sim_->particles(), sim_->materials(), sim_->walls());
+  const dem::CriticalTimeStep crit = critical_time_step(spec_, r0);
   observer_.on_message(fmt::format(
       "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
       "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",

@@ -1,0 +1,5 @@
+# Tests of the DSS layer (src/dss) and its case files.
+dssdem_test(dss_measurement_sphere_test measurement_sphere_test.cpp)
+dssdem_test(dss_servo_test servo_test.cpp)
+dssdem_test(dss_case_config_test case_config_test.cpp)
+dssdem_test(dss_specimen_test specimen_test.cpp)

@@ -1,0 +1,100 @@
+// DSS case files: defaults, the resolved case round trip, and each class of refusal with a
+// message naming the file, the key and what was expected.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/case_config.hpp"
+#include "io/input_error.hpp"
+
+namespace {
+
+std::string write_case(const std::string& name, const std::string& text) {
+  const std::string dir = testing::TempDir() + "/dss_case_config";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The message of the InputError read_case throws for `text` ("" when it does not throw).
+std::string error_of(const std::string& text) {
+  try {
+    io::read_case(write_case("bad.toml", text));
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kMinimal = "id = \"T1\"\n[contact]\nshear_damping_ratio = 0.0\n";
+
+TEST(CaseConfig, DefaultsAreThePapers) {
+  const dss::CaseSpec c = io::read_case(write_case("min.toml", kMinimal));
+  EXPECT_EQ(c.id, "T1");
+  EXPECT_DOUBLE_EQ(c.specimen.diameter_m, 0.070);
+  EXPECT_DOUBLE_EQ(c.specimen.height_m, 0.020);
+  EXPECT_EQ(c.specimen.n_balls, 10000);
+  EXPECT_DOUBLE_EQ(c.contact.normal_stiffness_N_per_m, 5e5);
+  EXPECT_DOUBLE_EQ(c.contact.damping.normal_ratio, 0.7);
+  EXPECT_DOUBLE_EQ(c.consolidation.sigma_zz_Pa, 100e3);
+  EXPECT_DOUBLE_EQ(c.shear.rate_per_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.shear.gamma_max, 0.10);
+  EXPECT_DOUBLE_EQ(c.measurement.sphere_radius_m, 0.008);
+}
+
+TEST(CaseConfig, ResolvedCaseReadsBackTheSame) {
+  const dss::CaseSpec a = io::read_case(write_case("min.toml", kMinimal));
+  const std::string text = io::case_to_toml(a);
+  const dss::CaseSpec b = io::read_case(write_case("resolved.toml", text));
+  EXPECT_EQ(io::case_to_toml(b), text);
+}
+
+TEST(CaseConfig, PaperCasesAreValid) {
+  for (const auto& e : std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/paper")) {
+    const dss::CaseSpec c = io::read_case(e.path().string());
+    EXPECT_EQ(c.id + ".toml", e.path().filename().string()) << "a paper case is named by its ID";
+  }
+}
+
+TEST(CaseConfig, Refusals) {
+  struct Bad {
+    std::string text, must_contain;
+  };
+  const Bad cases[] = {
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstifness_N_per_m = 5e5\n", "did you mean \"stiffness_N_per_m\""},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = -0.1\n", "[contact] friction"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = \"high\"\n", "expected a number"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstiffness_N_per_m = nan\n", "stiffness_N_per_m"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\ndamping_ratio = 1.5\n", "[contact] damping_ratio"},
+      {"[contact]\nshear_damping_ratio = 0.0\n", "id"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nn_balls = 20000\n", "n_balls"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nball_diameter_mm = 25.0\n", "ball_diameter_mm"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[measurement]\nsphere_radius_mm = 12.0\n", "sphere_radius_mm"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[shear]\ndt_s = 1e-5\n", "[shear] dt_s"},
+      {"id = \"x\"\n", "critical time step"},  // the shear dashpot at 0.7 is unstable at 1e-6 s
+      {"id = \"x\"\n[contact\n", "TOML syntax error"},
+  };
+  for (const Bad& b : cases) {
+    const std::string msg = error_of(b.text);
+    EXPECT_NE(msg.find(b.must_contain), std::string::npos) << "for:\n" << b.text << "got: " << msg;
+    EXPECT_NE(msg.find("bad.toml"), std::string::npos) << "the message names the file: " << msg;
+  }
+  // Line numbers where TOML gives them.
+  EXPECT_NE(error_of("id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = -1\n").find("bad.toml:4"),
+            std::string::npos);
+}
+
+TEST(CaseConfig, CheckVerbExitCodes) {
+  const std::string bin = DSSDEM_BINARY;
+  const std::string good = write_case("good.toml", kMinimal);
+  const std::string bad = write_case("bad_dt.toml", "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[consolidation]\ndt_s = 1e-5\n");
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + good + " > /dev/null 2>&1").c_str())), 0);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + bad + " > /dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + good + " --scale -1 > /dev/null 2>&1").c_str())), 2);
+}
+
+}  // namespace

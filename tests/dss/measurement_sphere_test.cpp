@@ -1,0 +1,65 @@
+// The measurement sphere against exact geometry and a statically loaded lattice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dem/simulation.hpp"
+#include "dss/measurement_sphere.hpp"
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+TEST(SphereIntersection, LimitsAndEqualSpheres) {
+  EXPECT_DOUBLE_EQ(dss::sphere_intersection_volume(1.0, 0.5, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(dss::sphere_intersection_volume(1.0, 0.5, 0.2), 4.0 / 3.0 * pi * 0.125);
+  // Two equal spheres of radius r at distance d: V = pi (4r + d)(2r - d)^2 / 12.
+  for (double d : {0.1, 0.7, 1.3, 1.9}) {
+    const double r = 1.0;
+    EXPECT_NEAR(dss::sphere_intersection_volume(r, r, d), pi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12.0,
+                1e-12);
+  }
+  // Symmetric in the two radii.
+  EXPECT_NEAR(dss::sphere_intersection_volume(2.0, 0.7, 2.1), dss::sphere_intersection_volume(0.7, 2.0, 2.1), 1e-12);
+}
+
+TEST(SphereIntersection, MonteCarloUnequal) {
+  // Independent check of the lens formula: count lattice points of a fine grid in both spheres.
+  const double a = 1.0, b = 0.6, d = 1.2, h = 0.01;
+  double count = 0;
+  for (double x = -1.0; x <= 2.0; x += h)
+    for (double y = -1.0; y <= 1.0; y += h)
+      for (double z = -1.0; z <= 1.0; z += h)
+        if (x * x + y * y + z * z < a * a && (x - d) * (x - d) + y * y + z * z < b * b) count += 1;
+  const double grid = count * h * h * h;
+  EXPECT_NEAR(dss::sphere_intersection_volume(a, b, d) / grid, 1.0, 0.01) << "lens vs grid count, 1 %";
+}
+
+// A simple cubic lattice with spacing s = 2r horizontally (touching, but made contact-free by
+// a tiny gap) and overlapping vertically by delta: every vertical contact carries k delta, so the
+// exact vertical stress is k delta / s^2 and the horizontal one is zero.
+TEST(MeasurementSphere, LatticeStressAndPorosity) {
+  const double r = 1.0e-3, delta = 1.0e-6, gap = 1.0e-9, K = 5.0e5;
+  const double sx = 2 * r + gap, sz = 2 * r - delta;
+  dem::Particles p;
+  std::int64_t id = 0;
+  const int n = 14;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int k = -n; k <= n; ++k) p.add(id++, {i * sx, j * sx, (k + 0.5) * sz}, r, 2670.0, 0);
+  dem::Material m;
+  m.normal_stiffness_N_per_m = K;
+  dem::Simulation sim(std::move(p), dem::MaterialTable({m}, {}), {}, {});
+  sim.compute_forces();  // fills the neighbour list; no shear history for a static lattice
+  const double R = 10.0 * r;
+  const dss::SphereMeasurement ms = dss::measure_sphere(sim, {0.3 * r, 0.2 * r, 0.0}, R);
+  const double expected = (K / 2.0) * delta / (sx * sx);
+  EXPECT_NEAR(ms.stress_Pa[2][2] / expected, 1.0, 0.02) << "sigma_zz within 2 %";
+  EXPECT_NEAR(ms.stress_Pa[0][0] / expected, 0.0, 1e-9);
+  EXPECT_NEAR(ms.stress_Pa[0][2] / expected, 0.0, 1e-9);
+  // Simple cubic packing: porosity 1 - pi/6 (overlaps are 1e-6 of a radius).
+  EXPECT_NEAR(ms.porosity, 1.0 - pi / 6.0, 0.01) << "porosity within 0.01";
+}
+
+}  // namespace

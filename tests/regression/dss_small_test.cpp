@@ -1,0 +1,100 @@
+// The reference case K5e5-F0.2-100-D-M at --scale 0.5 (1,250 balls) sheared to 1 %, against
+// committed reference numbers. The dynamics are chaotic: any change of rounding (compiler,
+// optimisation of the force loop) moves the numbers as much as a change of seed does, so the
+// tolerances are set from the spread of seeds 1, 2 and 3, measured: e_c 0.669 / 0.673 / 0.660,
+// e_c_global 0.773 / 0.766 / 0.766, k0 0.672 / 0.660 / 0.757 (a 4 mm sphere holds ~40 balls),
+// k0_wall 0.666 / 0.649 / 0.665, peak stress ratio to 1 % 0.149 / 0.174 / 0.168; each tolerance is
+// about twice that spread. They catch a change of physics, not of rounding. The servo's tolerance
+// is the case's own.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kBin = DSSDEM_BINARY;
+const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/cases/paper/K5e5-F0.2-100-D-M.toml";
+
+int run(const std::string& args) {
+  const int status = std::system((kBin + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/summary.json")); }
+
+TEST(RegressionDss, HalfScaleReferenceCase) {
+  const std::string dir = testing::TempDir() + "/regression_half";
+  ASSERT_EQ(run("run " + kCase + " --scale 0.5 --gamma-max 1 --threads 2 --force --quiet --out " + dir), 0);
+  const nlohmann::json s = summary(dir);
+  EXPECT_EQ(s["status"], "complete");
+  EXPECT_EQ(s["n_balls"], 1250);
+  EXPECT_TRUE(s["consolidation_equilibrium_reached"].get<bool>());
+  // The servo holds both caps within the case's 0.5 kPa at the end of consolidation.
+  EXPECT_NEAR(s["sigma_zz_c_caps_kPa"].get<double>(), 100.0, 0.5);
+  EXPECT_NEAR(s["e_c"].get<double>(), 0.669, 0.025) << "measurement-sphere void ratio";
+  EXPECT_NEAR(s["e_c_global"].get<double>(), 0.773, 0.015);
+  EXPECT_NEAR(s["k0"].get<double>(), 0.672, 0.2);
+  EXPECT_NEAR(s["k0_wall"].get<double>(), 0.666, 0.035);
+  EXPECT_NEAR(s["peak_stress_ratio"].get<double>(), 0.149, 0.05) << "largest tau/sigma up to 1 %";
+  EXPECT_TRUE(s["stress_ratio_at_5pct"].is_null()) << "the run stops at 1 %";
+
+  // The history keeps to the output contract.
+  std::ifstream h(dir + "/history.csv");
+  std::string header;
+  std::getline(h, header);
+  const std::string contract =
+      "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,k_ms,"
+      "k_wall,coordination,unbalanced_ratio";
+  EXPECT_EQ(header.substr(0, contract.size()), contract);
+  std::string line, last_stage;
+  double last_gamma = -1.0;
+  int shear_rows = 0;
+  while (std::getline(h, line)) {
+    const std::string stage = line.substr(0, line.find(','));
+    ASSERT_TRUE(stage == "generate" || stage == "consolidate" || stage == "shear") << line;
+    if (stage == "shear") {
+      std::stringstream cells(line);
+      std::string cell;
+      std::vector<double> v;
+      std::getline(cells, cell, ',');
+      while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
+      for (double x : v) ASSERT_TRUE(std::isfinite(x)) << line;
+      const double gamma = v[2];
+      if (last_gamma >= 0.0) EXPECT_LE(gamma - last_gamma, 0.05 + 1e-6) << "a row at least every 0.05 % of strain";
+      last_gamma = gamma;
+      ++shear_rows;
+    }
+  }
+  EXPECT_GE(shear_rows, 20);
+  EXPECT_NEAR(last_gamma, 1.0, 0.01);
+}
+
+TEST(RegressionDss, SameResultsAtOneAndTwoThreads) {
+  // The engine sums forces in an order independent of the thread count, so the whole test,
+  // servo included, gives the same history to the last digit.
+  const std::string a = testing::TempDir() + "/regression_t1", b = testing::TempDir() + "/regression_t2";
+  const std::string args = "run " + kCase + " --scale 0.35 --gamma-max 0.2 --force --quiet ";
+  ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
+  ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
+  const std::string ha = slurp(a + "/history.csv"), hb = slurp(b + "/history.csv");
+  EXPECT_GT(ha.size(), 1000u);
+  EXPECT_EQ(ha, hb);
+  EXPECT_EQ(summary(a)["threads"], 1);
+  EXPECT_EQ(summary(b)["threads"], 2);
+}
+
+}  // namespace
