@@ -161,11 +161,24 @@ void DssRun::generate() {
       progress(Stage::generate, static_cast<double>(s) / total, fmt::format("radius {:.4f} mm", r_now * 1e3));
     }
   }
+  // Growth pushes the balls apart at about the growth speed of the radius, and in a loose specimen
+  // (no gravity) such a gas only cools through rare collisions. Settling therefore calms the
+  // specimen as PFC's CALM does: every kCalmEvery steps the velocities and spins are zeroed, until
+  // the mean speed reached in kCalmEvery steps is below the case's threshold.
+  constexpr std::int64_t kCalmEvery = 100;
   std::int64_t settled = 0;
   double speed = mean_speed(sim_->particles());
-  for (; settled < g.settle_max_steps && speed > g.settle_speed_m_s; ++settled) {
+  for (; settled < g.settle_max_steps; ++settled) {
+    if (settled % kCalmEvery == 0) {
+      if (settled > 0) {
+        speed = mean_speed(sim_->particles());
+        if (speed < g.settle_speed_m_s) break;
+      }
+      dem::Particles& p = sim_->particles();
+      std::fill(p.velocity_m_s.begin(), p.velocity_m_s.end(), dem::Vec3{});
+      std::fill(p.spin_rad_s.begin(), p.spin_rad_s.end(), dem::Vec3{});
+    }
     sim_->step();
-    if ((settled + 1) % 100 == 0) speed = mean_speed(sim_->particles());
     if ((settled + 1) % g.sample_every_steps == 0) {
       check_health(Stage::generate);
       record(take_sample(Stage::generate));
