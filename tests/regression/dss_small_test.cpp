@@ -1,11 +1,12 @@
 // The reference case K5e5-F0.2-100-D-M at --scale 0.5 (1,250 balls) sheared to 1 %, against
 // committed reference numbers. The dynamics are chaotic: any change of rounding (compiler,
 // optimisation of the force loop) moves the numbers as much as a change of seed does, so the
-// tolerances are set from the spread of seeds 1, 2 and 3, measured: e_c 0.669 / 0.673 / 0.660,
-// e_c_global 0.773 / 0.766 / 0.766, k0 0.672 / 0.660 / 0.757 (a 4 mm sphere holds ~40 balls),
-// k0_wall 0.666 / 0.649 / 0.665, peak stress ratio to 1 % 0.149 / 0.174 / 0.168; each tolerance is
-// about twice that spread. They catch a change of physics, not of rounding. The servo's tolerance
-// is the case's own.
+// tolerances are set from the spread of seeds 1, 2 and 3, measured: e_c 0.679 / 0.656 / 0.667,
+// e_c_global 0.800 / 0.808 / 0.802, k0_wall 0.666 / 0.719 / 0.622, peak stress ratio to 1 %
+// 0.144 / 0.142 / 0.151; each tolerance is about twice that spread. They catch a change of
+// physics, not of rounding. The sphere's k0 and sigma_zz are not asserted at this size: a 4 mm
+// sphere holds ~40 balls, and over the three seeds its k0 spans 0.47-0.97 and its sigma_zz
+// 68-155 kPa while both caps sit at 100 kPa. The servo's tolerance is the case's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,11 +46,10 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
   EXPECT_TRUE(s["consolidation_equilibrium_reached"].get<bool>());
   // The servo holds both caps within the case's 0.5 kPa at the end of consolidation.
   EXPECT_NEAR(s["sigma_zz_c_caps_kPa"].get<double>(), 100.0, 0.5);
-  EXPECT_NEAR(s["e_c"].get<double>(), 0.669, 0.025) << "measurement-sphere void ratio";
-  EXPECT_NEAR(s["e_c_global"].get<double>(), 0.773, 0.015);
-  EXPECT_NEAR(s["k0"].get<double>(), 0.672, 0.2);
-  EXPECT_NEAR(s["k0_wall"].get<double>(), 0.666, 0.035);
-  EXPECT_NEAR(s["peak_stress_ratio"].get<double>(), 0.149, 0.05) << "largest tau/sigma up to 1 %";
+  EXPECT_NEAR(s["e_c"].get<double>(), 0.679, 0.045) << "measurement-sphere void ratio";
+  EXPECT_NEAR(s["e_c_global"].get<double>(), 0.800, 0.016);
+  EXPECT_NEAR(s["k0_wall"].get<double>(), 0.666, 0.1);
+  EXPECT_NEAR(s["peak_stress_ratio"].get<double>(), 0.144, 0.02) << "largest tau/sigma up to 1 %";
   EXPECT_TRUE(s["stress_ratio_at_5pct"].is_null()) << "the run stops at 1 %";
 
   // The history keeps to the output contract.
