@@ -20,9 +20,13 @@ build: bootstrap
 
 run: build
 	$(DSSDEM) run $(RUN_CASE) --out $(RUN_OUT) --force --threads $(THREADS) $(RUN_ARGS)
-	@echo "results: $(RUN_OUT) (history.csv, summary.json, log.txt, figures/)"
+	@echo "results: $(RUN_OUT) (history.csv, summary.json, log.txt, figures/ with report.html)"
 
-test: build
+# The report checks need chromium and python3-vtk9: installed before the build configures, so
+# that configure finds them and registers those tests.
+test:
+	@tools/bootstrap --with-report
+	@$(MAKE) --no-print-directory build
 	ctest --preset $(PRESET)
 
 bench: build

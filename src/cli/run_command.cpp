@@ -15,6 +15,7 @@
 #include "io/case_config.hpp"
 #include "io/force_chains.hpp"
 #include "io/vtk_writer.hpp"
+#include "report/report.hpp"
 #include "io/input_error.hpp"
 #include "io/run_outputs.hpp"
 
@@ -64,7 +65,7 @@ class FolderObserver : public dss::RunObserver {
   void on_snapshot(const dem::Simulation& sim, double gamma) override {
     const std::string label = fmt::format("gamma_{:.2f}pct", 100.0 * gamma);
     std::filesystem::create_directories(dir_ + "/forcechains");
-    io::write_force_chains(sim, dir_ + "/forcechains/contacts_" + label + ".csv");
+    io::write_force_chains(sim, dir_ + "/forcechains/" + io::force_chain_file_name(100.0 * gamma));
     if (vtk_) {
       std::filesystem::create_directories(dir_ + "/vtk");
       io::write_vtk_snapshot(sim, dir_ + "/vtk", label,
@@ -72,8 +73,9 @@ class FolderObserver : public dss::RunObserver {
       series_.add_snapshot(sim.time_s(), label);
       series_.write();
     }
-    on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/contacts_{}.csv{}", 100.0 * gamma,
-                           label, vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
+    on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/{}{}", 100.0 * gamma,
+                           io::force_chain_file_name(100.0 * gamma),
+                           vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
   }
 
   void on_message(const std::string& text) override {
@@ -149,7 +151,17 @@ int run_case(const RunOptions& o) {
                         "; the history so far is in history.csv");
     return code;
   }
-  observer.on_message(fmt::format("done in {}: results in {}", format_duration(stats.wall_seconds), dir));
+  // The figures of the run (report.html included) in DIR/figures; a missing plotting tool costs
+  // the figures, not the results.
+  try {
+    report::ReportOptions ro;
+    ro.run_dirs = {dir};
+    report::make_report(ro);
+  } catch (const std::exception& e) {
+    observer.on_message(std::string("warning: the figures could not be drawn: ") + e.what());
+  }
+  observer.on_message(fmt::format("done in {}: results in {} (figures in {}/figures)",
+                                  format_duration(stats.wall_seconds), dir, dir));
   return 0;
 }
 

@@ -1,0 +1,52 @@
+// RunData: what `dssdem report` reads from one results folder of `dssdem run` (DESIGN.md output
+// contract): the shear-stage rows of history.csv, summary.json, case.toml and the force-chain
+// snapshots in forcechains/.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/force_chains.hpp"
+
+namespace report {
+
+// One shear-stage row of history.csv; NaN where the file holds nan or inf.
+struct ShearSample {
+  double gamma_pct, tau_xz_kPa, sigma_zz_kPa, stress_ratio, eps_v_pct, k_ms, k_wall;
+};
+
+struct ForceChainSnapshot {
+  double gamma_pct;
+  std::string file;
+  std::vector<io::ForceChainContact> contacts;
+};
+
+struct RunData {
+  std::string dir;
+  std::string case_id;       // from summary.json, else case.toml's id, else the folder's name
+  std::string label;         // legend text; unique within a report
+  std::vector<ShearSample> shear;
+  std::size_t history_rows = 0;  // all stages
+  std::optional<nlohmann::json> summary;
+  std::string case_toml;     // the resolved case file's text, empty when absent
+  std::optional<double> stiffness_N_per_m, friction;  // [contact] of case.toml
+  std::vector<ForceChainSnapshot> force_chains;        // by increasing strain
+  std::vector<std::string> notes;  // what was missing or odd, shown on the page
+
+  // A number from summary.json, nullopt when absent or not a number.
+  std::optional<double> summary_number(const std::string& key) const;
+};
+
+// Reads a results folder. A missing folder or history.csv, or a history.csv without the
+// contract's columns, throws io::InputError; a missing summary.json, case.toml or forcechains/
+// only adds a note.
+RunData read_run(const std::string& dir);
+
+// Gives each run a distinct legend label (the case ID, with the folder name added where two runs
+// share one).
+void assign_labels(std::vector<RunData>& runs);
+
+}  // namespace report

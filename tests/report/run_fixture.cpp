@@ -1,0 +1,112 @@
+#include "run_fixture.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "io/force_chains.hpp"
+
+namespace test_fixture {
+
+namespace {
+
+std::ofstream open(const std::filesystem::path& p) {
+  std::ofstream f(p);
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  return f;
+}
+
+// Smooth made-up curves with the shapes the paper describes: hardening stress ratio, contraction,
+// k rising from 0.7 toward 0.9.
+double ratio_at(double g) { return 0.5 * (1.0 - std::exp(-g / 0.8)); }
+double eps_v_at(double g) { return 0.9 * (1.0 - std::exp(-g / 2.5)); }
+double k_wall_at(double g) { return 0.7 + 0.2 * (1.0 - std::exp(-g / 3.0)); }
+
+void write_chains(const std::filesystem::path& file, double gamma_pct) {
+  std::ofstream f = open(file);
+  f << io::kForceChainHeader << "\n";
+  const double major = synthetic_chain_direction_deg(gamma_pct) * std::numbers::pi / 180.0;
+  const double s = 2.0e-3;  // lattice spacing, m
+  // The y = 0 plane links of a lattice: along x, along z and both diagonals of x-z, plus one
+  // off-plane layer (y = +-4 mm) that the slab must leave out.
+  const int offsets[4][2] = {{1, 0}, {0, 1}, {1, 1}, {-1, 1}};
+  unsigned seed = 12345u;
+  for (int layer : {-2, 0, 2}) {
+    for (int i = -10; i <= 10; ++i) {
+      for (int k = -5; k <= 5; ++k) {
+        for (const auto& o : offsets) {
+          const int i2 = i + o[0], k2 = k + o[1];
+          if (i2 < -10 || i2 > 10 || k2 > 5) continue;
+          const double x1 = i * s, z1 = k * s, x2 = i2 * s, z2 = k2 * s, y = layer * s;
+          const double theta = std::atan2(z2 - z1, x2 - x1);
+          seed = seed * 1664525u + 1013904223u;  // a fixed LCG: the same file every time
+          const double noise = 0.85 + 0.3 * (seed >> 8) / double(1u << 24);
+          const double c = std::cos(theta - major);
+          const double fn = 20.0 * (0.2 + 2.0 * std::pow(c * c, 4)) * noise;
+          fmt::print(f, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                     x1, y, z1, x2, y, z2, 0.5 * (x1 + x2), y, 0.5 * (z1 + z2), fn, 0.2 * fn);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double synthetic_chain_direction_deg(double gamma_pct) {
+  return 90.0 + 45.0 * (1.0 - std::exp(-gamma_pct / 3.0));
+}
+
+void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir);
+  fs::create_directories(root / "forcechains");
+  {
+    std::ofstream f = open(root / "history.csv");
+    f << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,"
+         "k_ms,k_wall,coordination,unbalanced_ratio,kinetic_energy_J\n";
+    long step = 0;
+    for (int i = 0; i < 3; ++i, step += 1000) {
+      fmt::print(f, "generate,{},{:.6g},0,nan,0,nan,0,0.9,nan,nan,{:.3g},0.5,1e-3\n", step, step * 1e-6, 2.0 + i);
+    }
+    for (int i = 1; i <= 5; ++i, step += 1000) {
+      const double s = spec.sigma_zz_kPa * i / 5.0;
+      fmt::print(f, "consolidate,{},{:.6g},0,0.1,{:.6g},0.001,{:.4g},0.62,0.7,0.72,5.2,1e-2,1e-4\n", step,
+                 step * 1e-6, s, 0.05 * i, 0.0);
+    }
+    for (int i = 0; i < spec.shear_rows; ++i, step += 100) {
+      const double g = 10.0 * i / (spec.shear_rows - 1);
+      const double ratio = ratio_at(g), k = k_wall_at(g);
+      fmt::print(f, "shear,{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.5g},5.4,2e-3,1e-5\n",
+                 step, step * 1e-6, g, ratio * spec.sigma_zz_kPa, spec.sigma_zz_kPa, ratio, eps_v_at(g),
+                 0.614 - 0.01 * eps_v_at(g), k - 0.03, k);
+    }
+  }
+  if (spec.write_summary) {
+    std::ofstream f = open(root / "summary.json");
+    fmt::print(f, R"({{
+  "case_id": "{}", "n_balls": 10000, "e_c": 0.6180, "e_c_global": 0.6320,
+  "sigma_zz_c_kPa": {:.1f}, "k0": 0.700, "k0_wall": 0.720,
+  "peak_stress_ratio": {:.4f}, "gamma_at_peak_pct": 10.0,
+  "stress_ratio_at_5pct": {:.4f}, "eps_v_at_5pct": {:.4f}, "k_at_5pct": {:.4f},
+  "steps_total": 123456, "wall_seconds": 12.5, "particle_steps_per_second": 9.9e7,
+  "threads": 2, "version": "synthetic-fixture"
+}}
+)", spec.case_id, spec.sigma_zz_kPa, ratio_at(10.0), ratio_at(5.0), eps_v_at(5.0), k_wall_at(5.0));
+  }
+  {
+    std::ofstream f = open(root / "case.toml");
+    fmt::print(f, "# synthetic fixture, not a real case\nid = \"{}\"\n[contact]\nstiffness_N_per_m = {:g}\n"
+               "friction = {:g}\n[consolidation]\nsigma_zz_kPa = {:g}\n",
+               spec.case_id, spec.stiffness_N_per_m, spec.friction, spec.sigma_zz_kPa);
+  }
+  for (double g : spec.chain_strains_pct) write_chains(root / "forcechains" / io::force_chain_file_name(g), g);
+}
+
+}  // namespace test_fixture

@@ -1,0 +1,28 @@
+// A synthetic results folder in the shape of DESIGN.md's output contract (history.csv,
+// summary.json, case.toml, forcechains/*.csv) for the report tests. Every number is made up from
+// smooth formulas and the summary says version "synthetic-fixture": it is no simulation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace test_fixture {
+
+struct SyntheticRun {
+  std::string case_id = "K5e5-F0.2-100-D-M";  // a paper ID, so the page shows Table 2 beside it
+  double sigma_zz_kPa = 100.0;
+  double stiffness_N_per_m = 5.0e5;
+  double friction = 0.2;
+  int shear_rows = 400;                  // gamma from 0 to 10 %
+  std::vector<double> chain_strains_pct = {0.0, 4.0};
+  bool write_summary = true;
+};
+
+// Writes the folder (created if needed).
+void write_synthetic_run(const std::string& dir, const SyntheticRun& spec = {});
+
+// The synthetic strong-chain direction at a strain, degrees from +x (90 at 0 %, tilting toward
+// 135 as gamma grows), which the rose must recover.
+double synthetic_chain_direction_deg(double gamma_pct);
+
+}  // namespace test_fixture

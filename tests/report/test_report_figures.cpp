@@ -1,0 +1,173 @@
+// The whole report on synthetic runs (needs gnuplot): every figure exists as a real PNG of the
+// set size and as SVG with the legend text, the page embeds every PNG and shows the paper's
+// values beside a matching case, the force-chain data hold exactly the slab, and the command line
+// refuses a folder that is no run with exit code 2 before writing anything.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/force_chains.hpp"
+#include "report/report.hpp"
+#include "run_fixture.hpp"
+#include "scratch.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+// Width and height from a PNG's IHDR chunk (big-endian, bytes 16-23).
+std::pair<unsigned, unsigned> png_size(const std::string& png) {
+  auto be32 = [&](std::size_t at) {
+    return (unsigned char)png[at] << 24 | (unsigned char)png[at + 1] << 16 |
+           (unsigned char)png[at + 2] << 8 | (unsigned char)png[at + 3];
+  };
+  return {be32(16), be32(20)};
+}
+
+struct Fixture {
+  fs::path root;
+  // One folder per test: ctest runs the cases of this file in parallel processes.
+  Fixture()
+      : root(test_fixture::scratch_path(std::string("report_") +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    fs::remove_all(root);
+    test_fixture::write_synthetic_run((root / "run100").string());
+    test_fixture::SyntheticRun b;
+    b.case_id = "K5e5-F0.2-200-D-M";
+    b.sigma_zz_kPa = 200.0;
+    test_fixture::write_synthetic_run((root / "run200").string(), b);
+    std::ofstream(root / "lab.csv") << "# test_id = SYNTHETIC-LAB\n# e_c = 0.6\n# sigma_zz_c_kPa = 100\n"
+                                       "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n0,0,100,0\n1,30,100,0.2\n"
+                                       "2,40,,0.3\n";
+  }
+};
+
+TEST(Report, TwoRunsAndLabDataGiveEveryFigureAndAPageThatEmbedsThem) {
+  Fixture fx;
+  report::ReportOptions o;
+  o.run_dirs = {(fx.root / "run100").string(), (fx.root / "run200").string()};
+  o.lab_files = {(fx.root / "lab.csv").string(),
+                 std::string(DSSDEM_SOURCE_DIR) + "/cases/lab/GLS-2mm-100-D-M.csv"};
+  o.out_dir = (fx.root / "out").string();
+  const report::ReportResult r = report::make_report(o);
+
+  // 4 curve figures; per run 2 force-chain snapshots and 1 rose; each as PNG and SVG.
+  ASSERT_EQ(r.figures.size(), 2u * (4 + 2 * 3));
+  for (const std::string& f : r.figures) {
+    const std::string bytes = slurp(f);
+    if (fs::path(f).extension() == ".png") {
+      EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << f;
+      EXPECT_GT(bytes.size(), 5000u) << f << ": too small to hold a drawn figure";
+    } else {
+      EXPECT_NE(bytes.find("<svg"), std::string::npos) << f;
+      EXPECT_NE(bytes.find("</svg>"), std::string::npos) << f;
+    }
+  }
+  EXPECT_EQ(png_size(slurp(fx.root / "out/shear_stress.png")), std::make_pair(800u, 600u));
+
+  // The legend names each run and the lab test with curve points (the header-only one has none
+  // to draw); the axis says what and in which unit.
+  const std::string svg = slurp(fx.root / "out/shear_stress.svg");
+  EXPECT_NE(svg.find("K5e5-F0.2-100-D-M"), std::string::npos);
+  EXPECT_NE(svg.find("K5e5-F0.2-200-D-M"), std::string::npos);
+  EXPECT_NE(svg.find("SYNTHETIC-LAB (lab)"), std::string::npos);
+  EXPECT_EQ(svg.find("GLS-2mm-100-D-M (lab)"), std::string::npos);
+  EXPECT_NE(svg.find("Shear strain"), std::string::npos);
+  EXPECT_NE(slurp(fx.root / "out/lateral_stress.svg").find("K5e5-F0.2-100-D-M (sphere)"), std::string::npos);
+
+  // The page: every PNG embedded once, the paper's Table 2 values beside the matching cases
+  // (e_c 0.614 for 100 kPa, 0.610 for 200 kPa) and Table 1's lab tests.
+  const std::string html = slurp(r.html_path);
+  EXPECT_EQ(count(html, "src=\"data:image/png;base64,"), r.figures.size() / 2);
+  EXPECT_EQ(count(html, "<img"), r.figures.size() / 2);
+  EXPECT_NE(html.find("<td class=\"paper\">0.614</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"paper\">0.610</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>0.618</td>"), std::string::npos);  // dssdem's e_c from summary.json
+  EXPECT_NE(html.find("GLS-2mm-200-D-M"), std::string::npos);
+  EXPECT_NE(html.find("none (header only)"), std::string::npos);
+  EXPECT_NE(html.find("SYNTHETIC-LAB"), std::string::npos);
+  EXPECT_NE(html.find("synthetic-fixture"), std::string::npos);  // run metadata
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos) << "the page must not fetch anything";
+
+  // The force-chain data drawn are exactly the contacts of the central plane y = 0 (the
+  // fixture's other layers lie 4 mm off it, outside the one-diameter slab).
+  const std::vector<io::ForceChainContact> all =
+      io::read_force_chains((fx.root / "run100/forcechains/contacts_gamma_4.00pct.csv").string());
+  std::size_t central = 0;
+  for (const io::ForceChainContact& c : all) central += std::abs(c.point_m.y) < 1e-9;
+  const std::string drawn = slurp(fx.root / "out/gnuplot/chains_0_1.dat");
+  EXPECT_EQ(count(drawn, "\n") - 2, central);  // less the two comment lines
+  EXPECT_GT(central, 0u);
+  EXPECT_LT(central, all.size());
+}
+
+TEST(Report, OneRunDefaultsToItsFiguresFolder) {
+  Fixture fx;
+  report::ReportOptions o;
+  o.run_dirs = {(fx.root / "run100").string()};
+  const report::ReportResult r = report::make_report(o);
+  EXPECT_EQ(fs::path(r.out_dir), fx.root / "run100/figures");
+  EXPECT_TRUE(fs::exists(fx.root / "run100/figures/report.html"));
+  EXPECT_TRUE(fs::exists(fx.root / "run100/figures/rose_K5e5-F0.2-100-D-M.svg"));
+  EXPECT_TRUE(fs::exists(fx.root / "run100/figures/forcechains_K5e5-F0.2-100-D-M_gamma_0.00pct.png"));
+  EXPECT_TRUE(fs::exists(fx.root / "run100/figures/gnuplot/figures.gp")) << "kept for restyling";
+}
+
+int run_cli(const std::string& args, const fs::path& err) {
+  const std::string cmd = std::string(DSSDEM_BINARY) + " " + args + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ReportCommand, BadInputExitsWithCode2AndWritesNothing) {
+  Fixture fx;
+  const fs::path err = fx.root / "stderr.txt";
+  fs::create_directories(fx.root / "empty");
+  EXPECT_EQ(run_cli("report " + (fx.root / "empty").string() + " --out " + (fx.root / "o1").string(), err), 2);
+  EXPECT_NE(slurp(err).find("history.csv"), std::string::npos) << slurp(err);
+  EXPECT_FALSE(fs::exists(fx.root / "o1"));
+
+  std::ofstream(fx.root / "bad_lab.csv") << "# test_id = X\n";
+  EXPECT_EQ(run_cli("report " + (fx.root / "run100").string() + " --lab " + (fx.root / "bad_lab.csv").string() +
+                        " --out " + (fx.root / "o2").string(), err), 2);
+  EXPECT_NE(slurp(err).find("bad_lab.csv"), std::string::npos) << slurp(err);
+  EXPECT_FALSE(fs::exists(fx.root / "o2"));
+
+  EXPECT_EQ(run_cli("report " + (fx.root / "run100").string() + " --slab-mm -1 --out " +
+                        (fx.root / "o3").string(), err), 2);
+  EXPECT_NE(slurp(err).find("--slab-mm"), std::string::npos) << slurp(err);
+}
+
+TEST(ReportCommand, GoodRunExitsWithCode0AndSaysWhereThePageIs) {
+  Fixture fx;
+  const fs::path err = fx.root / "stderr.txt";
+  // --lab takes one file, so the folder after it is still a DIR.
+  const std::string lab = std::string(DSSDEM_SOURCE_DIR) + "/cases/lab/GLS-2mm-150-D-M.csv";
+  EXPECT_EQ(run_cli("report --lab " + lab + " " + (fx.root / "run100").string() + " --slab-mm 3 --out " +
+                        (fx.root / "o").string(), err), 0) << slurp(err);
+  EXPECT_NE(slurp(err).find((fx.root / "o/report.html").string()), std::string::npos) << slurp(err);
+  // A 3 mm slab: the caption says so; the lab file given first was read as a lab file.
+  const std::string html = slurp(fx.root / "o/report.html");
+  EXPECT_NE(html.find("3.00 mm thick"), std::string::npos);
+  EXPECT_NE(html.find("none (header only)"), std::string::npos);
+}
+
+}  // namespace
