@@ -19,7 +19,8 @@ function(dssdem_test name)
         DISCOVERY_TIMEOUT 60)
     endforeach()
   else()
-    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+      DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 

@@ -84,7 +84,9 @@ SceneConfig read_scene(const std::string& path) {
   TableReader scene = top.table("scene");
   cfg.dt_s = scene.optional_number("dt_s", Bounds::positive());
   cfg.steps = scene.integer("steps", 0, 0, std::int64_t{1} << 50);
-  if (!scene.has("steps")) throw InputError(scene.where() + "steps: found nothing, expected an integer >= 0 (the key is required)");
+  if (!scene.has("steps")) {
+    throw InputError(scene.where("steps") + ": found nothing, expected an integer >= 0 (the key is required)");
+  }
   cfg.output_every = scene.integer("output_every", 0, 0, std::int64_t{1} << 50);
   cfg.gravity_m_s2 = scene.vec3("gravity_m_s2", {});
   cfg.skin_m = scene.optional_number("skin_m", Bounds::positive());

@@ -30,7 +30,9 @@ TableReader::TableReader(const toml::table& table, std::string file, std::string
     : table_(table), file_(std::move(file)), section_(std::move(section)) {}
 
 std::string TableReader::where(const std::string& key) const {
+  // A missing key has no line of its own: name its table's (the section header) instead.
   const toml::node* node = key.empty() ? &table_ : table_.get(key);
+  if (!node) node = &table_;
   std::string out = file_;
   if (node && node->source().begin.line > 0) out += fmt::format(":{}", node->source().begin.line);
   out += ": ";

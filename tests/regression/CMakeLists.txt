@@ -1,3 +1,2 @@
 # Small runs against committed reference numbers, each with its stated tolerance.
 dssdem_test(regression_dss_small dss_small_test.cpp)
-set_tests_properties(${regression_dss_small_TESTS} PROPERTIES TIMEOUT 900)

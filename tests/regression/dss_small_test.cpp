@@ -74,7 +74,9 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
       while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
       for (double x : v) ASSERT_TRUE(std::isfinite(x)) << line;
       const double gamma = v[2];
-      if (last_gamma >= 0.0) EXPECT_LE(gamma - last_gamma, 0.05 + 1e-6) << "a row at least every 0.05 % of strain";
+      if (last_gamma >= 0.0) {
+        EXPECT_LE(gamma - last_gamma, 0.05 + 1e-6) << "a row at least every 0.05 % of strain";
+      }
       last_gamma = gamma;
       ++shear_rows;
     }

@@ -1,0 +1,13 @@
+# Physics against analytic solutions (DESIGN.md), one file per topic. The tests of one ball to a few
+# hundred pin themselves to one thread: over 1e5 steps a parallel region per step costs more than
+# the work, badly so on a loaded machine, and the results do not depend on the thread count, which
+# thread_determinism checks (1 against 2 threads); history_rebuild runs at both.
+dssdem_test(verification_impact_restitution impact_restitution_test.cpp)
+dssdem_test(verification_energy_conservation energy_conservation_test.cpp)
+dssdem_test(verification_sliding_to_rolling sliding_to_rolling_test.cpp)
+dssdem_test(verification_static_column static_column_test.cpp)
+dssdem_test(verification_local_damping local_damping_test.cpp)
+dssdem_test(verification_history_rebuild history_rebuild_test.cpp THREADED)
+dssdem_test(verification_critical_time_step critical_time_step_test.cpp)
+dssdem_test(verification_time_step_refusal time_step_refusal_test.cpp)
+dssdem_test(verification_thread_determinism thread_determinism_test.cpp)

@@ -1,0 +1,134 @@
+// Contact history (the incremental shear spring force) lives beside the neighbour list and is
+// re-matched by stable tag whenever the list is rebuilt and the balls re-sorted (STYLE.md 5). If it
+// is carried over correctly, a rebuild changes nothing but the order of summation, so a run rebuilt
+// before every step and a run rebuilt only on the displacement trigger must give the same forces
+// to round-off. A lost or mis-signed history would make them differ by the size of the shear
+// forces themselves (of order mu F_n).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "dem/contacts.hpp"
+#include "dem/simulation.hpp"
+#include "dem/time_step.hpp"
+#include "verification_support.hpp"
+
+namespace {
+
+using dem::Vec3;
+
+// A frictional packing compressed and sheared between a floor and a moving lid: the balls start on
+// a lattice closer than their diameters (so every neighbour pair is loaded) with random velocities
+// and spins, and the lid moves down and along x with friction, so ball-ball and ball-wall shear
+// springs are loaded from the first steps and keep changing.
+dem::Simulation make_sheared_packing() {
+  constexpr double density = 2670.0, stiffness = 5.0e5, radius = 1.0e-3;
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  dem::Particles p;
+  const double spacing = 1.998 * radius;
+  constexpr int nx = 8, ny = 8, nz = 5;
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        p.add(static_cast<std::int64_t>(p.size()),
+              {(i + 0.5) * spacing, (j + 0.5) * spacing, radius + k * spacing},
+              radius * (1.0 + 0.002 * unit(rng)), density, 0,
+              {0.5 * unit(rng), 0.5 * unit(rng), 0.5 * unit(rng)});
+        p.spin_rad_s.back() = {500.0 * unit(rng), 500.0 * unit(rng), 500.0 * unit(rng)};
+      }
+    }
+  }
+  const double lid_z = radius + (nz - 1) * spacing + 0.998 * radius;
+  std::vector<dem::Wall> walls = {
+      verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.6),
+      verification::plane_wall("lid", {0.0, 0.0, lid_z}, {0.0, 0.0, -1.0}, stiffness, 0.6,
+                               {1.0, 0.0, -0.05})};
+  dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
+                        dem::Damping{0.2, 0.2, 0.0});
+  dem::SimulationSettings s;
+  s.dt_s = 0.2 * dem::critical_time_step(p, mt, walls).dt_s;
+  // A thin skin (5 % of a radius) makes the displacement trigger fire every few tens of steps, so
+  // a short run holds several rebuilds with loaded springs.
+  s.skin_m = 0.05 * radius;
+  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+}
+
+struct Snapshot {
+  std::vector<Vec3> force;                                        // by tag
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> shear;  // by (lower tag, higher tag)
+  double max_force = 0.0, max_shear = 0.0;
+  std::size_t rebuilds = 0;
+};
+
+// Runs `steps` steps, rebuilding before each one when asked, and records the resultant force of
+// every ball and the shear force of every contact on its lower-tag ball.
+Snapshot run(bool rebuild_every_step, int steps) {
+  dem::Simulation sim = make_sheared_packing();
+  for (int s = 0; s < steps; ++s) {
+    if (rebuild_every_step) sim.neighbors().invalidate();
+    sim.step();
+  }
+  Snapshot out;
+  const dem::Particles& p = sim.particles();
+  out.force.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.force[p.tag[i]] = p.force_N[i];
+    out.max_force = std::max(out.max_force, dem::norm(p.force_N[i]));
+  }
+  dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
+    const Vec3 shear = c.force_on_i_N + c.normal * (c.normal_stiffness_N_per_m * c.overlap_m);
+    const std::uint32_t a = p.tag[c.i], b = p.tag[c.j];
+    out.shear[{std::min(a, b), std::max(a, b)}] = a < b ? shear : -shear;
+    out.max_shear = std::max(out.max_shear, dem::norm(shear));
+  });
+  out.rebuilds = sim.neighbors().rebuild_count();
+  return out;
+}
+
+TEST(HistoryAcrossRebuilds, RebuildEveryStepMatchesDisplacementTrigger) {
+  constexpr int steps = 150;
+  const Snapshot every = run(true, steps);
+  const Snapshot trigger = run(false, steps);
+  std::printf(
+      "history: %zu rebuilds (every step) vs %zu (trigger), %zu contacts, max |F| %.4g N, "
+      "max |F_s| %.4g N\n",
+      every.rebuilds, trigger.rebuilds, every.shear.size(), every.max_force, every.max_shear);
+  ASSERT_EQ(every.rebuilds, static_cast<std::size_t>(steps));
+  // The trigger run must itself rebuild a few times, each time carrying loaded shear springs over.
+  EXPECT_GE(trigger.rebuilds, 3u);
+  ASSERT_GT(every.max_shear, 0.05 * every.max_force) << "the shear springs are hardly loaded";
+
+  // Tolerance from the task statement: 1e-12 relative, taken against the largest force of each
+  // kind (a ball's resultant can be near zero, which makes a per-ball ratio meaningless).
+  double worst_force = 0.0;
+  for (std::size_t t = 0; t < every.force.size(); ++t) {
+    worst_force = std::max(worst_force, dem::norm(every.force[t] - trigger.force[t]));
+  }
+  EXPECT_LE(worst_force, 1e-12 * every.max_force)
+      << "ball forces differ by " << worst_force << " N, max |F| " << every.max_force
+      << " N (tolerance 1e-12 relative)";
+
+  ASSERT_EQ(every.shear.size(), trigger.shear.size()) << "not the same contacts";
+  double worst_shear = 0.0;
+  for (const auto& [pair, shear] : every.shear) {
+    const auto other = trigger.shear.find(pair);
+    ASSERT_NE(other, trigger.shear.end()) << "contact " << pair.first << "-" << pair.second;
+    worst_shear = std::max(worst_shear, dem::norm(shear - other->second));
+  }
+  std::printf(
+      "history: worst force difference %.3g of max |F|, worst shear difference %.3g of max "
+      "|F_s|\n",
+      worst_force / every.max_force, worst_shear / every.max_shear);
+  EXPECT_LE(worst_shear, 1e-12 * every.max_shear)
+      << "shear histories differ by " << worst_shear << " N, max |F_s| " << every.max_shear
+      << " N (tolerance 1e-12 relative)";
+}
+
+}  // namespace

@@ -1,0 +1,154 @@
+// The engine sums every ball's forces and every wall's load in an order that does not depend on the
+// thread count (forces.cpp), so runs at 1 and 2 threads must agree bit for bit: positions,
+// velocities and spins of every ball, and the wall loads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dem/simulation.hpp"
+#include "dem/time_step.hpp"
+#include "io/scene_config.hpp"
+#include "verification_support.hpp"
+
+namespace {
+
+using dem::Vec3;
+
+// Balls falling into a frictional cylinder onto a floor, with more balls than one wall block of the
+// force pass (256 candidates) and more than one pair-loop chunk per thread, so that both threads
+// hold pairs and wall candidates.
+dem::Simulation make_falling_column() {
+  constexpr double density = 2670.0, stiffness = 1.0e4;
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> radius(0.8e-3, 1.0e-3), jitter(-0.05e-3, 0.05e-3),
+      speed(-0.05, 0.05);
+  dem::Particles p;
+  const double spacing = 2.1e-3, cylinder_radius = 22.0e-3;
+  for (int layer = 0; layer < 3; ++layer) {
+    for (int i = -11; i < 11; ++i) {
+      for (int j = -11; j < 11; ++j) {
+        const double x = (i + 0.5) * spacing, y = (j + 0.5) * spacing;
+        if (std::hypot(x, y) > cylinder_radius - 1.2e-3) continue;
+        p.add(static_cast<std::int64_t>(p.size()) + 1000,
+              {x + jitter(rng), y + jitter(rng), 1.0e-3 + layer * spacing}, radius(rng), density, 0,
+              {speed(rng), speed(rng), speed(rng)});
+      }
+    }
+  }
+  std::vector<dem::Wall> walls = {
+      verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4),
+      verification::z_cylinder_wall("lateral", {}, cylinder_radius, stiffness, 0.2)};
+  dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
+                        dem::Damping{0.3, 0.2, 0.0});
+  dem::SimulationSettings s;
+  s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
+  s.gravity_m_s2 = {0.0, 0.0, -9.81};
+  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+}
+
+// The state of every ball by tag (the order in memory is the neighbour list's business).
+struct State {
+  std::vector<Vec3> x, v, w, f;
+};
+
+State state_of(const dem::Simulation& sim) {
+  const dem::Particles& p = sim.particles();
+  State s;
+  s.x.resize(p.size()), s.v.resize(p.size()), s.w.resize(p.size()), s.f.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s.x[p.tag[i]] = p.position_m[i];
+    s.v[p.tag[i]] = p.velocity_m_s[i];
+    s.w[p.tag[i]] = p.spin_rad_s[i];
+    s.f[p.tag[i]] = p.force_N[i];
+  }
+  return s;
+}
+
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(&a, &b, sizeof(Vec3)) == 0;
+}
+
+// "" when equal bit for bit, else the first difference, for the failure message.
+std::string first_difference(const char* what, const std::vector<Vec3>& a,
+                             const std::vector<Vec3>& b) {
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    if (same_bits(a[t], b[t])) continue;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%s of tag %zu: (%.17g, %.17g, %.17g) vs (%.17g, %.17g, %.17g)", what, t, a[t].x,
+                  a[t].y, a[t].z, b[t].x, b[t].y, b[t].z);
+    return text;
+  }
+  return "";
+}
+
+// Two copies of the same run advanced side by side, one at 1 thread and one at 2, compared after
+// every step: the first step where they part is reported, with the ball and the values.
+TEST(ThreadDeterminism, OneAndTwoThreadsBitwiseEqualInProcess) {
+  constexpr std::int64_t steps = 1000;
+  dem::Simulation one = make_falling_column(), two = make_falling_column();
+  ASSERT_GT(one.particles().size(), 300u);
+  for (std::int64_t s = 1; s <= steps; ++s) {
+    {
+      verification::ThreadCount count(1);
+      one.step();
+    }
+    {
+      verification::ThreadCount count(2);
+      two.step();
+    }
+    const State a = state_of(one), b = state_of(two);
+    std::string diff = first_difference("force", a.f, b.f);
+    if (diff.empty()) diff = first_difference("position", a.x, b.x);
+    if (diff.empty()) diff = first_difference("velocity", a.v, b.v);
+    if (diff.empty()) diff = first_difference("spin", a.w, b.w);
+    for (std::size_t w = 0; diff.empty() && w < one.walls().size(); ++w) {
+      diff = first_difference("wall load", {one.walls()[w].load.force_N},
+                              {two.walls()[w].load.force_N});
+    }
+    // Exact equality: the design promises bitwise identical results at any thread count.
+    ASSERT_EQ(diff, "") << "1 and 2 threads part at step " << s << " (" << one.particles().size()
+                        << " balls, " << one.neighbors().rebuild_count() << " rebuilds so far)";
+  }
+  EXPECT_GT(one.neighbors().rebuild_count(), 2u) << "the run should rebuild and re-sort the list";
+  EXPECT_EQ(one.neighbors().rebuild_count(), two.neighbors().rebuild_count());
+}
+
+// The same through the program: `dssdem scene` at --threads 1 and 2 writes identical particle
+// files.
+TEST(ThreadDeterminism, SceneOutputIdenticalAtOneAndTwoThreads) {
+  const std::string scene =
+      std::string(DSSDEM_SOURCE_DIR) + "/examples/rotating-cylinder/scene.toml";
+  const io::SceneConfig cfg = io::read_scene(scene);
+  verification::ScratchDir dir("dssdem-threads");
+  for (int threads : {1, 2}) {
+    const std::string out = dir / (std::string("t") + std::to_string(threads));
+    const int rc = verification::run_command(
+        std::string(DSSDEM_BINARY) + " scene " + verification::quoted(scene) + " --out " +
+        verification::quoted(out) + " --threads " + std::to_string(threads) + " 2>/dev/null");
+    ASSERT_EQ(rc, 0) << "dssdem scene failed at " << threads << " threads";
+  }
+  std::size_t compared = 0;
+  for (std::int64_t step = 0; step <= cfg.steps; ++step) {
+    const bool written =
+        step == 0 || step == cfg.steps || (cfg.output_every > 0 && step % cfg.output_every == 0);
+    if (!written) continue;
+    const std::string name = "particles_" + std::to_string(step) + ".csv";
+    const std::string a = verification::read_text(dir / ("t1/" + name));
+    const std::string b = verification::read_text(dir / ("t2/" + name));
+    ASSERT_FALSE(a.empty()) << name << " missing at 1 thread";
+    EXPECT_EQ(a, b) << name << " differs between --threads 1 and --threads 2";
+    ++compared;
+  }
+  EXPECT_GE(compared, 2u);
+  EXPECT_EQ(verification::read_text(dir / "t1/walls.csv"),
+            verification::read_text(dir / "t2/walls.csv"))
+      << "walls.csv differs between --threads 1 and --threads 2";
+}
+
+}  // namespace
