@@ -78,6 +78,7 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
   s.cap_friction = t.number("cap_friction", 10.0, Bounds::non_negative());
   s.lateral_friction = t.number("lateral_friction", 0.0, Bounds::non_negative());
   s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
+  s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
   t.finish();
 }
@@ -213,9 +214,10 @@ std::string case_to_toml(const dss::CaseSpec& c) {
       co.equilibrium_max_steps, co.sample_every_steps);
   out += fmt::format(
       "[shear]\nmode = \"drained\"\nrate_per_s = {}\ndt_s = {}\ngamma_max_pct = {}\ncap_friction = {}\n"
-      "lateral_friction = {}\nsigma_tolerance_kPa = {}\nsample_every_gamma_pct = {}\n\n",
+      "lateral_friction = {}\nsigma_tolerance_kPa = {}\nservo_max_speed_mm_per_s = {}\n"
+      "sample_every_gamma_pct = {}\n\n",
       sh.rate_per_s, sh.dt_s, sh.gamma_max / pct, sh.cap_friction, sh.lateral_friction,
-      sh.sigma_tolerance_Pa / kPa, sh.sample_every_gamma / pct);
+      sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.sample_every_gamma / pct);
   out += fmt::format("[measurement]\nsphere_radius_mm = {}\n\n", c.measurement.sphere_radius_m / mm);
   out += fmt::format("[output]\nsnapshot_gamma_pct = [{}]\nvtk = {}\n", snapshots, c.output.vtk);
   return out;
