@@ -12,21 +12,58 @@ add_library(dssdem_dem
 )
 target_include_directories(dssdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dssdem_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE dssdem_warnings)
+# No errno from sqrt: the contact kernels' square roots can then be SIMD instructions.
+target_compile_options(dssdem_dem PRIVATE -fno-math-errno)
+
+add_library(dssdem_dss
+  dss/case_spec.cpp
+  dss/feasibility.cpp
+  dss/specimen.cpp
+  dss/measurement_sphere.cpp
+  dss/apparatus.cpp
+  dss/sample.cpp
+  dss/summary.cpp
+  dss/dss_run.cpp
+)
+target_link_libraries(dssdem_dss PUBLIC dssdem_dem fmt::fmt PRIVATE dssdem_warnings)
 
 add_library(dssdem_io
   io/toml_reader.cpp
   io/ball_csv.cpp
   io/scene_config.cpp
   io/output_dir.cpp
+  io/vtk_writer.cpp
+  io/force_chains.cpp
+  io/lab_data.cpp
+  io/case_config.cpp
+  io/run_outputs.cpp
 )
-target_link_libraries(dssdem_io PUBLIC dssdem_dem PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(dssdem_io PUBLIC dssdem_dss PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)
+
+# report/: the figures (through gnuplot) and the HTML page of `dssdem report`.
+add_library(dssdem_report
+  report/run_data.cpp
+  report/fabric.cpp
+  report/gnuplot.cpp
+  report/figures.cpp
+  report/html.cpp
+  report/report.cpp
+)
+target_link_libraries(dssdem_report PUBLIC dssdem_io PRIVATE dssdem_warnings)
+target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
 
 add_library(dssdem_cli
   cli/progress.cpp
   cli/scene_command.cpp
+  cli/bench_command.cpp
+  cli/report_command.cpp
+  cli/run_command.cpp
+  cli/sweep_command.cpp
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
+target_link_libraries(dssdem_cli PUBLIC dssdem_report)
+target_compile_definitions(dssdem_cli PRIVATE DSSDEM_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(dssdem cli/main.cpp)
 target_compile_definitions(dssdem PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")

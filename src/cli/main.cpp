@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
   cli::CommonOptions common;
   const std::vector<cli::Verb> verbs = {
       cli::add_scene_verb(app, common),
+      cli::add_bench_verb(app, common),
+      cli::add_report_verb(app, common),
+      cli::add_run_verb(app, common),
+      cli::add_check_verb(app, common),
+      cli::add_sweep_verb(app, common),
   };
 
   try {

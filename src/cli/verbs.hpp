@@ -27,5 +27,10 @@ inline void add_threads_option(CLI::App* cmd, CommonOptions& common) {
 }
 
 Verb add_scene_verb(CLI::App& app, CommonOptions& common);
+Verb add_bench_verb(CLI::App& app, CommonOptions& common);
+Verb add_report_verb(CLI::App& app, CommonOptions& common);
+Verb add_run_verb(CLI::App& app, CommonOptions& common);
+Verb add_check_verb(CLI::App& app, CommonOptions& common);
+Verb add_sweep_verb(CLI::App& app, CommonOptions& common);
 
 }  // namespace cli

@@ -1,14 +1,32 @@
-// The force pass: ball-ball contacts over the half neighbour list, then ball-wall contacts, both
-// through the one contact law.
+// The force pass: ball-ball contacts over the half neighbour list and ball-wall contacts, both
+// through the one contact law; each ball then sums what its contacts left for it and, in the
+// time step, moves.
 //
-// Determinism: a ball's forces are summed in an order that does not depend on the thread count,
-// so 1 and N threads give bitwise equal results. The owner i of a pair sums its own share in list
-// order; the partner's share is stored per pair and gathered afterwards over the reverse list,
-// again in list order. Wall loads are summed over fixed blocks of candidates, then block by block.
+// Shape of the pass: one sweep over fixed blocks of balls (one OpenMP parallel region, each
+// thread a contiguous run of blocks). For each block:
+//  1. its pairs (those its balls own), in fixed chunks: gathered into contiguous arrays, then the
+//     contact law on whole SIMD registers (new shear history, force, n x F, half overlap), then
+//     each pair's force and torques added to its two balls' sums;
+//  2. its wall candidates, likewise, into WallShare records;
+//  3. each of its balls takes its sum, adds its wall contacts (wall order) and moves (leapfrog).
+// A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
+// its own pairs in list order; and a ball may move as soon as every pair that reads it is done,
+// which is the case when the sweep has passed it. The exception is the first balls of a thread's
+// run that earlier threads' pairs still read: their pairs are stored (PairShare) instead, and
+// they are summed in the same order from those records after one barrier. Only the thread that
+// owns a ball writes its sum, so there are no locks, atomics or per-thread copies.
+//
+// Determinism: both ways of summing perform the same operations in the same order, fixed by the
+// lists alone, and a pair's arithmetic depends only on its inputs; so 1 and N threads give
+// bitwise equal results. The blocks and chunks are fixed (not per thread), so the same pairs
+// share a SIMD instruction at any thread count (the vector and scalar forms of the law may
+// round differently where the compiler fuses a multiply and an add in one but not the other).
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "dem/leapfrog.hpp"
 #include "dem/linear_contact_law.hpp"
 #include "dem/simulation.hpp"
 
@@ -16,142 +34,500 @@ namespace dem {
 
 namespace {
 
-constexpr std::int64_t kWallBlock = 256;  // wall candidates per partial sum (fixed, not per thread)
+constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (about 500 pairs)
 
-template <class Law>
-void pair_forces(Particles& p, const MaterialTable& mt, NeighborList& nl, double dt,
-                 PartnerShare* share) {
-  const Vec3* x = p.position_m.data();
-  const Vec3* v = p.velocity_m_s.data();
-  const Vec3* w = p.spin_rad_s.data();
-  const double* r = p.radius_m.data();
-  const double* inv_m = p.inv_mass_per_kg.data();
-  const std::uint16_t* mat = p.material.data();
-  const std::uint32_t* off = nl.offset.data();
-  const std::uint32_t* partner = nl.partner.data();
-  Vec3* shear = nl.shear_N.data();
-  Vec3* force = p.force_N.data();
-  Vec3* torque = p.torque_N_m.data();
-  const std::int64_t n = static_cast<std::int64_t>(p.size());
+inline double pick(bool c, double a, double b) { return c ? a : b; }
+inline Vec3 pick(bool c, const Vec3& a, const Vec3& b) {
+  return {pick(c, a.x, b.x), pick(c, a.y, b.y), pick(c, a.z, b.z)};
+}
 
-#pragma omp for schedule(static, 128)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::uint32_t i = static_cast<std::uint32_t>(ii);
-    const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = r[i];
-    Vec3 fi, ti;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+// t + m a with one rounding per component where the hardware fuses multiply and add, so that
+// the result does not depend on where the compiler chooses to fuse (it may differ between two
+// inlined copies of the same expression).
+inline void add_scaled(Vec3& t, const Vec3& m, double a) {
+#ifdef __FMA__
+  t = {std::fma(m.x, a, t.x), std::fma(m.y, a, t.y), std::fma(m.z, a, t.z)};
+#else
+  t += m * a;
+#endif
+}
+
+// The two halves of a pair's contribution to a ball's sum (force f, torque t); one helper each,
+// used by both ways of summing, so that they round alike.
+inline void take_as_owner(Vec3& f, Vec3& t, const Vec3& force, const Vec3& moment, double half,
+                          double r) {
+  f += force;
+  add_scaled(t, moment, r - half);
+}
+inline void take_as_partner(Vec3& f, Vec3& t, const Vec3& force, const Vec3& moment,
+                            double half, double r) {
+  f -= force;
+  add_scaled(t, moment, r - half);
+}
+
+// A chunk of pairs: their results, as the lane kernel leaves them for take_chunk(). Fixed size,
+// so that chunks start at fixed pairs (see Determinism above) and fit in the L1 cache.
+constexpr std::int64_t kChunk = 128;
+static_assert(kChunk % kLanes == 0);
+struct alignas(64) PairChunk {
+  double fx[kChunk], fy[kChunk], fz[kChunk];  // force on the owner, N
+  double mx[kChunk], my[kChunk], mz[kChunk];  // n x F, N
+  double ho[kChunk];                          // half overlap, m (0: open)
+  double ri[kChunk], rj[kChunk];              // radii, m
+};
+
+// Copies balls [begin, end) into the state records the pair kernel reads.
+void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t begin,
+                    std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    const Vec3& x = p.position_m[i];
+    const Vec3& v = p.velocity_m_s[i];
+    const Vec3& w = p.spin_rad_s[i];
+    state[i] = BallState{{x.x, x.y, x.z, p.radius_m[i], v.x, v.y, v.z, p.inv_mass_per_kg[i],
+                          w.x, w.y, w.z, 0.0}};
+  }
+}
+
+using Quad = double __attribute__((vector_size(32)));
+
+// Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
+// eight records' quads and transposes them (12 shuffles).
+inline void load_quads(const BallState* __restrict state, const std::uint32_t* idx, int field,
+                       Lanes out[4]) {
+  Lanes c[4];
+  for (int h = 0; h < 4; ++h) {
+    Quad lo, hi;
+    __builtin_memcpy(&lo, state[idx[2 * h]].value + field, sizeof(Quad));
+    __builtin_memcpy(&hi, state[idx[2 * h + 1]].value + field, sizeof(Quad));
+    c[h] = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+  const Lanes t0 = __builtin_shuffle(c[0], c[1], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
+  const Lanes t1 = __builtin_shuffle(c[0], c[1], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
+  const Lanes t2 = __builtin_shuffle(c[2], c[3], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
+  const Lanes t3 = __builtin_shuffle(c[2], c[3], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
+  out[0] = __builtin_shuffle(t0, t2, LaneMask{0, 1, 2, 3, 8, 9, 10, 11});
+  out[1] = __builtin_shuffle(t0, t2, LaneMask{4, 5, 6, 7, 12, 13, 14, 15});
+  out[2] = __builtin_shuffle(t1, t3, LaneMask{0, 1, 2, 3, 8, 9, 10, 11});
+  out[3] = __builtin_shuffle(t1, t3, LaneMask{4, 5, 6, 7, 12, 13, 14, 15});
+}
+
+// Eight consecutive Vec3 (24 doubles) as three lane packs x, y, z, and back.
+inline Vector3<Lanes> load_vec3s(const double* p) {
+  Lanes a, b, c;
+  __builtin_memcpy(&a, p, sizeof(Lanes));
+  __builtin_memcpy(&b, p + 8, sizeof(Lanes));
+  __builtin_memcpy(&c, p + 16, sizeof(Lanes));
+  const Lanes ax = __builtin_shuffle(a, b, LaneMask{0, 3, 6, 9, 12, 15, 0, 0});
+  const Lanes ay = __builtin_shuffle(a, b, LaneMask{1, 4, 7, 10, 13, 0, 0, 0});
+  const Lanes az = __builtin_shuffle(a, b, LaneMask{2, 5, 8, 11, 14, 0, 0, 0});
+  return {__builtin_shuffle(ax, c, LaneMask{0, 1, 2, 3, 4, 5, 10, 13}),
+          __builtin_shuffle(ay, c, LaneMask{0, 1, 2, 3, 4, 8, 11, 14}),
+          __builtin_shuffle(az, c, LaneMask{0, 1, 2, 3, 4, 9, 12, 15})};
+}
+inline void store_vec3s(double* p, const Vector3<Lanes>& v) {
+  // a = x0 y0 z0 x1 y1 z1 x2 y2, b = z2 x3 y3 z3 x4 y4 z4 x5, c = y5 z5 x6 y6 z6 x7 y7 z7
+  const Lanes xy_lo = __builtin_shuffle(v.x, v.y, LaneMask{0, 8, 0, 1, 9, 0, 2, 10});
+  const Lanes a = __builtin_shuffle(xy_lo, v.z, LaneMask{0, 1, 8, 3, 4, 9, 6, 7});
+  const Lanes xy_mid = __builtin_shuffle(v.x, v.y, LaneMask{0, 3, 11, 0, 4, 12, 0, 5});
+  const Lanes b = __builtin_shuffle(xy_mid, v.z, LaneMask{10, 1, 2, 11, 4, 5, 12, 7});
+  const Lanes xy_hi = __builtin_shuffle(v.x, v.y, LaneMask{13, 0, 6, 14, 0, 7, 15, 0});
+  const Lanes c = __builtin_shuffle(xy_hi, v.z, LaneMask{0, 13, 2, 3, 14, 5, 6, 15});
+  __builtin_memcpy(p, &a, sizeof(Lanes));
+  __builtin_memcpy(p + 8, &b, sizeof(Lanes));
+  __builtin_memcpy(p + 16, &c, sizeof(Lanes));
+}
+
+inline void store_lanes2(double* p, const Lanes2& v) {
+  __builtin_memcpy(p, &v.a, sizeof(Lanes));
+  __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
+}
+
+// Pairs handled per step of the kernel's loop: two packs of lanes.
+constexpr int kGroup = 2 * kLanes;
+static_assert(kChunk % kGroup == 0);
+
+// Ball-ball contacts of pairs [first, first + count) (count <= kChunk), kGroup pairs per step of
+// the loop, into the chunk; the shear histories are updated in place. The last step of a short
+// chunk repeats its last pair in the spare lanes and keeps only the real ones, so that every
+// pair goes through the same (SIMD) instructions. kUniform: one ball material, so the constants
+// are the same in every lane.
+template <bool kUniform>
+[[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
+                                  const std::uint32_t* __restrict owner,
+                                  const std::uint32_t* __restrict partner,
+                                  const std::uint16_t* __restrict material,
+                                  const MaterialTable& mt, double dt, Vec3* __restrict shear,
+                                  PairChunk* __restrict out, std::int64_t first,
+                                  std::int64_t count) {
+  LawConstants<Lanes2> uniform{};
+  if constexpr (kUniform) {
+    const PairConstants& c = mt.pair(0, 0);
+    const auto b = [](double v) { return Lanes2{broadcast(v), broadcast(v)}; };
+    uniform = {b(c.kn), b(c.ks), b(c.mu), b(c.dashpot_n), b(c.dashpot_s)};
+  }
+  for (std::int64_t q = 0; q < count; q += kGroup) {
+    const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));
+    std::uint32_t oi[kGroup], pj[kGroup];
+    for (int l = 0; l < kGroup; ++l) {
+      const std::int64_t k = first + q + std::min(l, valid - 1);
+      oi[l] = owner[k];
+      pj[l] = partner[k];
+    }
+    // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
+    Lanes ia[4], ib[4], ja[4], jb[4];
+    load_quads(state, oi, 0, ia);
+    load_quads(state, oi + kLanes, 0, ib);
+    load_quads(state, pj, 0, ja);
+    load_quads(state, pj + kLanes, 0, jb);
+    const Vector3<Lanes2> d{{ja[0] - ia[0], jb[0] - ib[0]},
+                            {ja[1] - ia[1], jb[1] - ib[1]},
+                            {ja[2] - ia[2], jb[2] - ib[2]}};
+    const Lanes2 ri{ia[3], ib[3]}, rj{ja[3], jb[3]};
+    load_quads(state, oi, 4, ia);
+    load_quads(state, oi + kLanes, 4, ib);
+    load_quads(state, pj, 4, ja);
+    load_quads(state, pj + kLanes, 4, jb);
+    const Vector3<Lanes2> dv{{ia[0] - ja[0], ib[0] - jb[0]},
+                             {ia[1] - ja[1], ib[1] - jb[1]},
+                             {ia[2] - ja[2], ib[2] - jb[2]}};
+    const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
+    load_quads(state, oi, 8, ia);
+    load_quads(state, oi + kLanes, 8, ib);
+    load_quads(state, pj, 8, ja);
+    load_quads(state, pj + kLanes, 8, jb);
+    const Vector3<Lanes2> wi{{ia[0], ib[0]}, {ia[1], ib[1]}, {ia[2], ib[2]}};
+    const Vector3<Lanes2> wj{{ja[0], jb[0]}, {ja[1], jb[1]}, {ja[2], jb[2]}};
+
+    const Lanes2 rsum = ri + rj;
+    const Lanes2 dist2 = dot(d, d);
+    const LaneMask2 touching = dist2 < rsum * rsum;  // otherwise the contact is open: history gone
+    const Lanes2 dist = root(dist2);
+    const Vector3<Lanes2> nrm = d * (1.0 / dist);
+    const Lanes2 overlap = rsum - dist;
+    const Lanes2 half_overlap = 0.5 * overlap;
+    // Velocity of i's contact point relative to j's.
+    const Vector3<Lanes2> v_rel =
+        dv + cross(wi * (ri - half_overlap) + wj * (rj - half_overlap), nrm);
+    const Lanes2 sqrt_m_eff = root(1.0 / inv_m_sum);
+    LawConstants<Lanes2> c = uniform;
+    if constexpr (!kUniform) {
+      for (int l = 0; l < kGroup; ++l) {
+        const PairConstants& pc = mt.pair(material[oi[l]], material[pj[l]]);
+        const int lane = l % kLanes;
+        const bool low = l < kLanes;
+        (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
+        (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
+        (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
+        (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
+        (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
+      }
+    }
+    double* shear_q = &shear[first + q].x;
+    double spare[3 * kGroup] = {};
+    if (valid < kGroup) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
+    double* shear_io = valid < kGroup ? spare : shear_q;
+    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
+    Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
+    const LawResult<Lanes2> f =
+        LinearContactLaw::evaluate_lanes(c, nrm, overlap, v_rel, sqrt_m_eff, dt, s);
+    const Lanes2 zero{};
+    const Vector3<Lanes2> zero3{zero, zero, zero};
+    s = select(touching, s, zero3);
+    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
+    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
+    if (valid < kGroup) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
+    const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
+    const Vector3<Lanes2> moment = select(touching, cross(nrm, f.on_first_N), zero3);
+    store_lanes2(out->fx + q, force.x);
+    store_lanes2(out->fy + q, force.y);
+    store_lanes2(out->fz + q, force.z);
+    store_lanes2(out->mx + q, moment.x);
+    store_lanes2(out->my + q, moment.y);
+    store_lanes2(out->mz + q, moment.z);
+    store_lanes2(out->ho + q, select(touching, half_overlap, zero));
+    store_lanes2(out->ri + q, ri);
+    store_lanes2(out->rj + q, rj);
+  }
+}
+
+// Adds the chunk's pairs [first, first + count) to the sums of their balls. A ball outside
+// [sum_begin, sum_end) is summed later from records instead (it is still read by another
+// thread's pairs, or it is another thread's), so such pairs are stored as PairShare.
+[[gnu::noinline]] void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
+                                  const std::uint32_t* __restrict partner, BallSum* __restrict sum,
+                                  PairShare* __restrict share, std::uint32_t sum_begin,
+                                  std::uint32_t sum_end, std::int64_t first, std::int64_t count) {
+  std::int64_t q = 0;
+  while (q < count) {
+    // One owner's run of pairs: its own sum stays in registers meanwhile.
+    const std::uint32_t i = owner[first + q];
+    const bool keep_i = i >= sum_begin;  // i < sum_end: this thread's owners only
+    Vec3 fi = sum[i].force_N, ti = sum[i].torque_N_m;
+    for (; q < count && owner[first + q] == i; ++q) {
+      const std::int64_t k = first + q;
       const std::uint32_t j = partner[k];
-      const Vec3 d = x[j] - xi;
-      const double rsum = ri + r[j];
-      const double dist2 = norm2(d);
-      if (dist2 >= rsum * rsum) {
-        shear[k] = Vec3{};  // the contact is open: its history is gone
-        share[k] = PartnerShare{};
-        continue;
+      const Vec3 force{pk->fx[q], pk->fy[q], pk->fz[q]};
+      const Vec3 moment{pk->mx[q], pk->my[q], pk->mz[q]};
+      const double half = pk->ho[q];
+      const bool keep_j = j >= sum_begin && j < sum_end;
+      if (keep_j) {
+        take_as_partner(sum[j].force_N, sum[j].torque_N_m, force, moment, half, pk->rj[q]);
       }
-      const double dist = std::sqrt(dist2);
-      const Vec3 nrm = d * (1.0 / dist);
-      const double overlap = rsum - dist;
-      const double arm_i = ri - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
-      // Velocity of i's contact point relative to j's.
-      const Vec3 v_rel = (vi - v[j]) + cross(wi * arm_i + w[j] * arm_j, nrm);
-      const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
-      const ContactForce c =
-          Law::evaluate(mt.pair(mat[i], mat[j]), nrm, overlap, v_rel, m_eff, dt, shear[k]);
-      const Vec3 nxf = cross(nrm, c.on_first_N);
-      fi += c.on_first_N;
-      ti += nxf * arm_i;
-      share[k] = PartnerShare{-c.on_first_N, nxf * arm_j};
+      take_as_owner(fi, ti, force, moment, half, pk->ri[q]);
+      if (!(keep_i && keep_j)) share[k] = PairShare{force, moment, half};
     }
-    force[i] = fi;
-    torque[i] = ti;
-  }
-  // Implicit barrier: every share is written before any partner gathers.
-  const std::uint32_t* roff = nl.reverse_offset.data();
-  const std::uint32_t* rpair = nl.reverse_pair.data();
-#pragma omp for schedule(static, 128)
-  for (std::int64_t jj = 0; jj < n; ++jj) {
-    const std::uint32_t j = static_cast<std::uint32_t>(jj);
-    Vec3 fj = force[j], tj = torque[j];
-    for (std::uint32_t k = roff[j]; k < roff[j + 1]; ++k) {
-      fj += share[rpair[k]].force_N;
-      tj += share[rpair[k]].torque_N_m;
-    }
-    force[j] = fj;
-    torque[j] = tj;
+    if (keep_i) sum[i] = BallSum{fi, ti};
   }
 }
 
-template <class Law, class Shape>
-void wall_forces(const Shape& shape, const Wall& wall, WallCandidates& cand, Particles& p,
-                 const MaterialTable& mt, double dt, WallLoad* block_load) {
-  // The pair constants depend on the ball's material only: one per material, made once.
-  thread_local std::vector<PairConstants> per_material;
-  per_material.resize(mt.size());
-  for (std::uint16_t m = 0; m < mt.size(); ++m) {
-    per_material[m] = mt.wall_pair(m, wall.normal_stiffness_N_per_m, wall.shear_stiffness_N_per_m,
-                                   wall.friction);
+struct WallInputs {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* w;
+  const double* r;
+  const double* mass;
+  const std::uint16_t* mat;
+  const PairConstants* per_material;  // this wall against each ball material
+  double dt;
+};
+
+// Ball-wall contacts of candidates [begin, end) of one wall; returns their summed load.
+template <class Shape>
+[[gnu::noinline]] WallLoad wall_block(const Shape& wall_shape, const WallInputs& in, const std::uint32_t* __restrict ball,
+                    Vec3* __restrict shear, WallShare* __restrict out, std::int64_t begin,
+                    std::int64_t end) {
+  const Shape shape = wall_shape;  // a local copy: the stores below cannot alias it
+  const Vec3* __restrict x = in.x;
+  const Vec3* __restrict v = in.v;
+  const Vec3* __restrict w = in.w;
+  const double* __restrict r = in.r;
+  const double* __restrict mass = in.mass;
+  const std::uint16_t* __restrict mat = in.mat;
+  const PairConstants* __restrict per_material = in.per_material;
+  const double dt = in.dt;
+
+  for (std::int64_t k = begin; k < end; ++k) {
+    const std::uint32_t i = ball[k];
+    const double ri = r[i];
+    const WallContact c = shape.contact(x[i], ri);
+    const bool touching = c.gap_m < 0.0;
+    const double overlap = -c.gap_m;
+    const double arm = ri - 0.5 * overlap;
+    const Vec3 v_rel = v[i] + cross(w[i], c.normal * arm) - c.wall_velocity_m_s;
+    const PairConstants& pc = per_material[mat[i]];
+    Vec3 s{shear[k].x, shear[k].y, shear[k].z};
+    const ContactForce f =
+        LinearContactLaw::evaluate(pc, c.normal, overlap, v_rel, mass[i], dt, s);
+    const Vec3 zero;
+    shear[k] = pick(touching, s, zero);
+    out[k].force_N = pick(touching, f.on_first_N, zero);
+    out[k].torque_N_m = pick(touching, cross(c.normal, f.on_first_N) * arm, zero);
+    out[k].normal_force_N = pick(touching, -dot(f.on_first_N, c.normal), 0.0);
+    out[k].touching = touching ? 1u : 0u;
   }
-  const std::int64_t count = static_cast<std::int64_t>(cand.ball.size());
-  const std::int64_t blocks = (count + kWallBlock - 1) / kWallBlock;
-#pragma omp for schedule(static)
-  for (std::int64_t b = 0; b < blocks; ++b) {
-    WallLoad load;
-    for (std::int64_t k = b * kWallBlock; k < std::min(count, (b + 1) * kWallBlock); ++k) {
-      const std::uint32_t i = cand.ball[k];
-      const double ri = p.radius_m[i];
-      const WallContact c = shape.contact(p.position_m[i], ri);
-      if (c.gap_m >= 0.0) {
-        cand.shear_N[k] = Vec3{};
-        continue;
-      }
-      const double overlap = -c.gap_m;
-      const double arm = ri - 0.5 * overlap;
-      const Vec3 v_rel = p.velocity_m_s[i] + cross(p.spin_rad_s[i], c.normal * arm) -
-                         c.wall_velocity_m_s;
-      const PairConstants& pc = per_material[p.material[i]];
-      const ContactForce f =
-          Law::evaluate(pc, c.normal, overlap, v_rel, p.mass_kg[i], dt, cand.shear_N[k]);
-      p.force_N[i] += f.on_first_N;
-      p.torque_N_m[i] += cross(c.normal, f.on_first_N) * arm;
-      load.force_N -= f.on_first_N;
-      load.normal_force_sum_N += -dot(f.on_first_N, c.normal);
-      load.stiffness_sum_N_per_m += pc.kn;
-      ++load.contacts;
-    }
-    block_load[b] = load;
+  WallLoad load;
+  for (std::int64_t k = begin; k < end; ++k) {
+    if (!out[k].touching) continue;
+    load.force_N -= out[k].force_N;
+    load.normal_force_sum_N += out[k].normal_force_N;
+    load.stiffness_sum_N_per_m += in.per_material[in.mat[ball[k]]].kn;
+    ++load.contacts;
   }
+  return load;
 }
 
-}  // namespace
 
-void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                            NeighborList& nl, double dt, ForceScratch& scratch) {
-  using Law = LinearContactLaw;
-  scratch.partner_share.resize(nl.partner.size());
-  std::vector<std::size_t> first_block(walls.size() + 1, 0);
+// Balls [begin, end) whose sums are complete: each adds its wall contacts (wall order), stores
+// its force and torque, clears its sum for the next pass and, with `move`, takes its leapfrog
+// step. Returns the largest squared displacement since the last build.
+[[gnu::noinline]] double finish_balls(Particles& p, const NeighborList& nl,
+                                      BallSum* __restrict sum,
+                                      const WallShare* __restrict wall_share,
+                                      const LeapfrogSettings* move, std::uint32_t begin,
+                                      std::uint32_t end) {
+  const std::uint32_t* __restrict slot_offset = nl.wall_slot_offset.data();
+  const std::uint32_t* __restrict slot = nl.wall_slot.data();
+  Vec3* __restrict force = p.force_N.data();
+  Vec3* __restrict torque = p.torque_N_m.data();
+  double max_d2 = 0.0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    Vec3 f = sum[i].force_N, t = sum[i].torque_N_m;
+    sum[i] = BallSum{};
+    for (std::uint32_t q = slot_offset[i], q_end = slot_offset[i + 1]; q < q_end; ++q) {
+      const WallShare& s = wall_share[slot[q]];
+      f += s.force_N;
+      t += s.torque_N_m;
+    }
+    force[i] = f;
+    torque[i] = t;
+    if (move) max_d2 = std::max(max_d2, leapfrog_ball(p, i, *move, nl.position_at_build_m[i]));
+  }
+  return max_d2;
+}
+
+// Balls [begin, end) summed from the stored pair records, after the barrier: partner pairs in
+// reverse-list order, then own pairs in list order (the order a sum receives them in the sweep),
+// then as finish_balls().
+double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum,
+                            const PairShare* share, const WallShare* wall_share,
+                            const LeapfrogSettings* move, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const double ri = p.radius_m[i];
+    Vec3 f, t;
+    for (std::uint32_t q = nl.reverse_offset[i]; q < nl.reverse_offset[i + 1]; ++q) {
+      const PairShare& s = share[nl.reverse_pair[q]];
+      take_as_partner(f, t, s.force_N, s.moment_N, s.half_overlap_m, ri);
+    }
+    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const PairShare& s = share[k];
+      take_as_owner(f, t, s.force_N, s.moment_N, s.half_overlap_m, ri);
+    }
+    sum[i] = BallSum{f, t};
+  }
+  return finish_balls(p, nl, sum, wall_share, move, begin, end);
+}
+
+// Block layout of the current neighbour list: block_reach[b] is one past the largest partner of
+// any owner before block b (balls below it may still be read by earlier blocks), and
+// wall_block_first[w * (blocks + 1) + b] the first candidate of wall w whose ball is in block b
+// or later (candidate lists are in ball order).
+void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scratch) {
+  const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
+  scratch.block_reach.assign(blocks + 1, 0);
+  std::uint32_t reach = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    scratch.block_reach[b] = reach;
+    const std::size_t first = b * kBallBlock, last = std::min(n, first + kBallBlock);
+    for (std::uint32_t k = nl.offset[first]; k < nl.offset[last]; ++k) {
+      reach = std::max(reach, nl.partner[k] + 1);
+    }
+  }
+  scratch.block_reach[blocks] = reach;
+  const std::size_t walls = nl.walls.size();
+  scratch.wall_block_first.assign(walls * (blocks + 1), 0);
+  for (std::size_t w = 0; w < walls; ++w) {
+    const std::vector<std::uint32_t>& ball = nl.walls[w].ball;
+    std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
+    std::size_t k = 0;
+    for (std::size_t b = 0; b <= blocks; ++b) {
+      while (k < ball.size() && ball[k] < b * kBallBlock) ++k;
+      first[b] = static_cast<std::uint32_t>(k);
+    }
+    first[blocks] = static_cast<std::uint32_t>(ball.size());
+  }
+  scratch.layout_build = nl.rebuild_count();
+  scratch.layout_partner = nl.partner.data();
+}
+
+// The whole pass; `move` null: forces only. Returns the largest squared displacement since the
+// last build (0 without move).
+double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                  NeighborList& nl, double dt, ForceScratch& scratch,
+                  const LeapfrogSettings* move) {
+  const std::size_t n = p.size();
+  if (n == 0 || nl.offset.size() != n + 1) {
+    for (Wall& w : walls) w.load = WallLoad{};
+    return 0.0;
+  }
+  const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
+  if (scratch.layout_build != nl.rebuild_count() || scratch.layout_partner != nl.partner.data() ||
+      scratch.block_reach.size() != blocks + 1 ||
+      scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
+    make_block_layout(nl, n, scratch);
+  }
+  scratch.pair_share.resize(nl.partner.size());
+  scratch.wall_share.resize(nl.wall_slot.size());
+  scratch.wall_block_load.assign(walls.size() * blocks, WallLoad{});
+  // Ball-wall constants depend on the wall and the ball's material only: made once per pass.
+  scratch.wall_constants.resize(walls.size() * mt.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
-    const std::int64_t count = static_cast<std::int64_t>(nl.walls[w].ball.size());
-    first_block[w + 1] = first_block[w] + (count + kWallBlock - 1) / kWallBlock;
-  }
-  scratch.wall_block_load.assign(first_block.back(), WallLoad{});
-
-#pragma omp parallel
-  {
-    pair_forces<Law>(p, mt, nl, dt, scratch.partner_share.data());
-    // Walls one after another, each split over its candidate blocks; a ball meets a wall once.
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      WallLoad* blocks = scratch.wall_block_load.data() + first_block[w];
-      std::visit([&](const auto& shape) {
-        wall_forces<Law>(shape, walls[w], nl.walls[w], p, mt, dt, blocks);
-      }, walls[w].shape);
+    for (std::uint16_t m = 0; m < mt.size(); ++m) {
+      scratch.wall_constants[w * mt.size() + m] =
+          mt.wall_pair(m, walls[w].normal_stiffness_N_per_m, walls[w].shear_stiffness_N_per_m,
+                       walls[w].friction);
     }
   }
+
+  const bool uniform = mt.size() == 1;
+  Vec3* shear = nl.shear_N.data();
+  PairShare* share = scratch.pair_share.data();
+  if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});  // cleared as used
+  BallSum* sum = scratch.ball_sum.data();
+  const std::uint32_t* owner = nl.owner.data();
+  const std::uint32_t* partner = nl.partner.data();
+  const std::uint16_t* material = p.material.data();
+  WallShare* wall_share = scratch.wall_share.data();
+  const std::uint32_t* offset = nl.offset.data();
+  // One pack per thread.
+  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  scratch.pair_pack.resize(max_threads * (sizeof(PairChunk) / sizeof(double)) + 8);
+
+  scratch.ball_state.resize(n);
+  BallState* state = scratch.ball_state.data();
+
+  double max_d2 = 0.0;
+#pragma omp parallel reduction(max : max_d2)
+  {
+    // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock));
+    }
+    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t b_begin = blocks * me / threads, b_end = blocks * (me + 1) / threads;
+    double* base = scratch.pair_pack.data() + me * (sizeof(PairChunk) / sizeof(double));
+    base += (8 - reinterpret_cast<std::uintptr_t>(base) / sizeof(double) % 8) % 8;
+    PairChunk* chunk = reinterpret_cast<PairChunk*>(base);
+    const std::uint32_t first_ball = static_cast<std::uint32_t>(std::min(n, b_begin * kBallBlock));
+    const std::uint32_t end_ball = static_cast<std::uint32_t>(std::min(n, b_end * kBallBlock));
+    // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
+    const std::uint32_t wait_end =
+        me == 0 ? first_ball
+                : std::clamp(scratch.block_reach[b_begin], first_ball, end_ball);
+    for (std::size_t b = b_begin; b < b_end; ++b) {
+      const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
+      const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
+      for (std::int64_t k0 = offset[b0], k1 = offset[b1]; k0 < k1; k0 += kChunk) {
+        const std::int64_t count = std::min(kChunk, k1 - k0);
+        if (uniform) {
+          pair_lanes<true>(state, owner, partner, material, mt, dt, shear, chunk, k0, count);
+        } else {
+          pair_lanes<false>(state, owner, partner, material, mt, dt, shear, chunk, k0, count);
+        }
+        take_chunk(chunk, owner, partner, sum, share, wait_end, end_ball, k0, count);
+      }
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
+        if (first[b] == first[b + 1]) continue;
+        WallCandidates& cand = nl.walls[w];
+        const WallInputs win{p.position_m.data(), p.velocity_m_s.data(), p.spin_rad_s.data(),
+                             p.radius_m.data(), p.mass_kg.data(), p.material.data(),
+                             scratch.wall_constants.data() + w * mt.size(), dt};
+        WallShare* out = wall_share + nl.wall_first_slot[w];
+        scratch.wall_block_load[w * blocks + b] = std::visit(
+            [&](const auto& shape) {
+              return wall_block(shape, win, cand.ball.data(), cand.shear_N.data(), out, first[b],
+                                first[b + 1]);
+            },
+            walls[w].shape);
+      }
+      if (b1 > wait_end) {
+        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, wall_share, move,
+                                               std::max(b0, wait_end), b1));
+      }
+    }
+#pragma omp barrier
+    if (wait_end > first_ball) {
+      max_d2 = std::max(max_d2, finish_waiting_balls(p, nl, sum, share, wall_share, move,
+                                                     first_ball, wait_end));
+    }
+  }
+
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
-    for (std::size_t b = first_block[w]; b < first_block[w + 1]; ++b) {
-      const WallLoad& l = scratch.wall_block_load[b];
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const WallLoad& l = scratch.wall_block_load[w * blocks + b];
       total.force_N += l.force_N;
       total.normal_force_sum_N += l.normal_force_sum_N;
       total.stiffness_sum_N_per_m += l.stiffness_sum_N_per_m;
@@ -159,6 +535,21 @@ void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<W
     }
     walls[w].load = total;
   }
+  return max_d2;
+}
+
+}  // namespace
+
+void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                            NeighborList& nl, double dt, ForceScratch& scratch) {
+  force_pass(p, mt, walls, nl, dt, scratch, nullptr);
+}
+
+double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                                    NeighborList& nl, const Vec3& gravity_m_s2, double dt,
+                                    ForceScratch& scratch) {
+  const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
+  return std::sqrt(force_pass(p, mt, walls, nl, dt, scratch, &move));
 }
 
 }  // namespace dem

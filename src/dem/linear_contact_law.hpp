@@ -1,9 +1,11 @@
 // The linear contact law (PFC3D 3.1 conventions, DESIGN.md), as a value-type evaluator shared by
-// ball-ball and ball-wall contacts: one formula, two callers.
+// ball-ball and ball-wall contacts: one formula, two callers. It is written once, as a template
+// over the number type: double for one contact, Lanes (lanes.hpp) for one contact per SIMD lane.
 #pragma once
 
 #include <cmath>
 
+#include "dem/lanes.hpp"
 #include "dem/material.hpp"
 #include "dem/vec3.hpp"
 
@@ -13,6 +15,18 @@ namespace dem {
 struct ContactForce {
   Vec3 on_first_N;          // force on the first body (the ball i)
   double normal_spring_N;   // k_n * overlap, >= 0 (the part the Coulomb limit uses)
+};
+
+// PairConstants of one contact (double) or of one contact per lane (Lanes).
+template <class R>
+struct LawConstants {
+  R kn, ks, mu, dashpot_n, dashpot_s;
+};
+
+template <class R>
+struct LawResult {
+  Vector3<R> on_first_N;
+  R normal_spring_N;
 };
 
 struct LinearContactLaw {
@@ -30,30 +44,53 @@ struct LinearContactLaw {
   static inline ContactForce evaluate(const PairConstants& c, const Vec3& n, double overlap_m,
                                       const Vec3& v_rel, double m_eff, double dt_s,
                                       Vec3& shear_N) {
-    const double vn = dot(v_rel, n);
-    const Vec3 vt = v_rel - n * vn;
-    const double fn_spring = c.kn * overlap_m;
-    const double sqrt_m = std::sqrt(m_eff);
-    const double fn = fn_spring + c.dashpot_n * sqrt_m * vn;
+    return evaluate_with_sqrt_mass(c, n, overlap_m, v_rel, std::sqrt(m_eff), dt_s, shear_N);
+  }
+
+  // As evaluate(), given sqrt(m*) instead of m*.
+  static inline ContactForce evaluate_with_sqrt_mass(const PairConstants& c, const Vec3& n,
+                                                     double overlap_m, const Vec3& v_rel,
+                                                     double sqrt_m_eff, double dt_s,
+                                                     Vec3& shear_N) {
+    const LawConstants<double> k{c.kn, c.ks, c.mu, c.dashpot_n, c.dashpot_s};
+    Vector3<double> s{shear_N.x, shear_N.y, shear_N.z};
+    const LawResult<double> r =
+        evaluate_lanes(k, Vector3<double>{n.x, n.y, n.z}, overlap_m,
+                       Vector3<double>{v_rel.x, v_rel.y, v_rel.z}, sqrt_m_eff, dt_s, s);
+    shear_N = {s.x, s.y, s.z};
+    return {{r.on_first_N.x, r.on_first_N.y, r.on_first_N.z}, r.normal_spring_N};
+  }
+
+  // The law itself, for R = double or Lanes. Written without branches (every choice is a
+  // select), so that it can run several contacts per SIMD instruction; each select keeps
+  // exactly the value the branchy form would compute: projecting a zero force leaves it zero,
+  // and a scale of 1 leaves a force unchanged bit for bit.
+  template <class R>
+  [[gnu::always_inline]] static inline LawResult<R> evaluate_lanes(const LawConstants<R>& c, const Vector3<R>& n,
+                                            R overlap_m, const Vector3<R>& v_rel, R sqrt_m_eff,
+                                            double dt_s, Vector3<R>& shear_N) {
+    const R zero{}, one = zero + 1.0;
+    const R vn = dot(v_rel, n);
+    const Vector3<R> vt = v_rel - n * vn;
+    const R fn_spring = c.kn * overlap_m;
+    const R fn = fn_spring + c.dashpot_n * sqrt_m_eff * vn;
 
     // Rotate the stored force into the current plane: remove its normal part, keep its length.
-    const double old2 = norm2(shear_N);
-    if (old2 > 0.0) {
-      shear_N -= n * dot(shear_N, n);
-      const double new2 = norm2(shear_N);
-      if (new2 > 0.0) shear_N *= std::sqrt(old2 / new2);
-    }
-    shear_N -= vt * (c.ks * dt_s);
+    Vector3<R> s = shear_N;
+    const R old2 = dot(s, s);
+    s = s - n * dot(s, n);
+    const R new2 = dot(s, s);
+    const R keep_length = select((old2 > 0.0) & (new2 > 0.0), root(old2 / new2), one);
+    s = s * keep_length;
+    s = s - vt * (c.ks * dt_s);
 
-    const double limit = c.mu * fn_spring;
-    const double fs2 = norm2(shear_N);
-    Vec3 fs;
-    if (fs2 > limit * limit) {
-      shear_N *= limit / std::sqrt(fs2);
-      fs = shear_N;
-    } else {
-      fs = shear_N - vt * (c.dashpot_s * sqrt_m);
-    }
+    const R limit = c.mu * fn_spring;
+    const R fs2 = dot(s, s);
+    const auto sliding = fs2 > limit * limit;
+    s = s * select(sliding, limit / root(fs2), one);
+    const R shear_dashpot = select(sliding, zero, c.dashpot_s * sqrt_m_eff);
+    shear_N = s;
+    const Vector3<R> fs = s - vt * shear_dashpot;
     return {fs - n * fn, fn_spring};
   }
 };

@@ -111,6 +111,10 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
       offset[i + 1] = static_cast<std::uint32_t>(partner.size());
     }
     shear_N.assign(partner.size(), Vec3{});
+    owner.resize(partner.size());
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::fill(owner.begin() + offset[i], owner.begin() + offset[i + 1], i);
+    }
 
     reverse_offset.assign(n + 1, 0);
     for (std::uint32_t j : partner) ++reverse_offset[j + 1];
@@ -131,13 +135,36 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
       }
       walls[w].shear_N.assign(walls[w].ball.size(), Vec3{});
     }
+    build_wall_slots(n);
     remap_history(p, old_tag, old_offset, old_partner, old_shear, old_walls);
   }
 
+  if (n == 0) {
+    owner.clear();
+    build_wall_slots(0);
+  }
   position_at_build_m = p.position_m;
   built_ = true;
   max_displacement_m_ = wall_displacement_m_ = radius_growth_m_ = 0.0;
   ++rebuilds_;
+}
+
+void NeighborList::build_wall_slots(std::size_t n) {
+  wall_first_slot.assign(walls.size() + 1, 0);
+  wall_slot_offset.assign(n + 1, 0);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_first_slot[w + 1] = wall_first_slot[w] + static_cast<std::uint32_t>(walls[w].ball.size());
+    for (std::uint32_t i : walls[w].ball) ++wall_slot_offset[i + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) wall_slot_offset[i + 1] += wall_slot_offset[i];
+  wall_slot.resize(wall_first_slot.back());
+  std::vector<std::uint32_t> fill(wall_slot_offset.begin(), wall_slot_offset.end() - 1);
+  // Walls in order, so that a ball meets its walls in wall order.
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    for (std::size_t k = 0; k < walls[w].ball.size(); ++k) {
+      wall_slot[fill[walls[w].ball[k]]++] = wall_first_slot[w] + static_cast<std::uint32_t>(k);
+    }
+  }
 }
 
 void NeighborList::remap_history(const Particles& p, const std::vector<std::uint32_t>& old_tag,
@@ -185,6 +212,17 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
       walls[w].shear_N[k] = by_tag[p.tag[walls[w].ball[k]]];
     }
   }
+}
+
+std::size_t NeighborList::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t total = bytes(offset) + bytes(partner) + bytes(owner) + bytes(shear_N) +
+                      bytes(reverse_offset) + bytes(reverse_pair) + bytes(wall_slot_offset) +
+                      bytes(wall_slot) + bytes(wall_first_slot) + bytes(position_at_build_m) +
+                      bytes(cell_of_) + bytes(cell_start_) + bytes(order_) +
+                      walls.capacity() * sizeof(WallCandidates);
+  for (const WallCandidates& w : walls) total += bytes(w.ball) + bytes(w.shear_N);
+  return total;
 }
 
 }  // namespace dem

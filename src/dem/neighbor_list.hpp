@@ -37,22 +37,33 @@ class NeighborList {
 
   double skin_m() const { return skin_m_; }
   std::size_t rebuild_count() const { return rebuilds_; }
+  // Bytes held by the lists, the history and the build scratch (their capacities).
+  std::size_t memory_bytes() const;
 
   // Pair list in CSR form over owner index i: partners of i are partner[offset[i] .. offset[i+1]).
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> partner;
+  std::vector<std::uint32_t> owner;  // per pair, the i whose range holds it (the force pass runs
+                                     // over pairs, not owners, so that SIMD lanes stay busy)
   std::vector<Vec3> shear_N;  // shear spring force on the owner, per pair
   // The same pairs seen from the partner: pairs where j is the partner are
   // reverse_pair[reverse_offset[j] .. reverse_offset[j+1]), in increasing owner order.
   std::vector<std::uint32_t> reverse_offset;
   std::vector<std::uint32_t> reverse_pair;
   std::vector<WallCandidates> walls;
+  // The wall candidates seen from the ball: ball i is candidate number wall_slot[s] for s in
+  // [wall_slot_offset[i], wall_slot_offset[i+1]), numbering the candidates of wall 0 first, then
+  // wall 1, and so on (wall_first_slot[w] is where wall w starts; one entry more than walls).
+  std::vector<std::uint32_t> wall_slot_offset;
+  std::vector<std::uint32_t> wall_slot;
+  std::vector<std::uint32_t> wall_first_slot;
   std::vector<Vec3> position_at_build_m;  // per ball, in the current order
   // A sphere holding every ball until the next build (bounding box at the build, plus the skin).
   Vec3 bounds_centre_m;
   double bounds_radius_m = 0.0;
 
  private:
+  void build_wall_slots(std::size_t n);
   void remap_history(const Particles& particles, const std::vector<std::uint32_t>& old_tag,
                      const std::vector<std::uint32_t>& old_offset,
                      const std::vector<std::uint32_t>& old_partner,

@@ -62,4 +62,17 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply_order(material, order, tm);
 }
 
+namespace {
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t Particles::memory_bytes() const {
+  return bytes(id) + bytes(tag) + bytes(position_m) + bytes(velocity_m_s) + bytes(spin_rad_s) +
+         bytes(force_N) + bytes(torque_N_m) + bytes(radius_m) + bytes(mass_kg) +
+         bytes(inv_mass_per_kg) + bytes(inv_inertia_per_kg_m2) + bytes(material);
+}
+
 }  // namespace dem

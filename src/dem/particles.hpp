@@ -35,6 +35,9 @@ struct Particles {
 
   // Reorders every array so that new index k holds old index order[k].
   void permute(const std::vector<std::uint32_t>& order);
+
+  // Bytes held by the arrays (their capacities).
+  std::size_t memory_bytes() const;
 };
 
 // Mass of a sphere of the given radius and density, kg.

@@ -1,5 +1,7 @@
 #include "dem/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -31,11 +33,16 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::step() {
-  compute_forces();
+  // Forces at t, then velocities to t + dt/2 and positions to t + dt, fused in one sweep.
+  const double t0 = profiling_ ? omp_get_wtime() : 0.0;
+  if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
+    neighbors_.rebuild(particles_, walls_);
+  }
+  const double t1 = profiling_ ? omp_get_wtime() : 0.0;
   const double dt = settings_.dt_s;
-  neighbors_.note_max_displacement(integrate(particles_, materials_.damping(),
-                                             settings_.gravity_m_s2, dt,
-                                             neighbors_.position_at_build_m));
+  neighbors_.note_max_displacement(compute_forces_and_integrate(
+      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, dt, scratch_));
+  const double t2 = profiling_ ? omp_get_wtime() : 0.0;
   if (!walls_.empty()) {
     double moved = 0.0;
     for (Wall& w : walls_) {
@@ -44,6 +51,12 @@ void Simulation::step() {
       w.advance(dt);
     }
     neighbors_.note_wall_displacement(moved);
+  }
+  if (profiling_) {
+    profile_.rebuild_s += t1 - t0;
+    profile_.forces_s += t2 - t1;
+    profile_.walls_s += omp_get_wtime() - t2;
+    ++profile_.steps;
   }
   time_s_ += dt;
   ++step_;
@@ -58,6 +71,15 @@ void Simulation::scale_radii(double factor) {
     growth = std::max(growth, std::abs(r * factor - r));
   }
   neighbors_.note_radius_growth(growth);
+}
+
+std::size_t Simulation::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.pair_share) + bytes(scratch_.ball_sum) + bytes(scratch_.ball_state) +
+         bytes(scratch_.pair_pack) +
+         bytes(scratch_.wall_share) + bytes(scratch_.wall_block_load) +
+         bytes(scratch_.wall_constants) + bytes(scratch_.block_reach) +
+         bytes(scratch_.wall_block_first);
 }
 
 }  // namespace dem

@@ -19,16 +19,61 @@ struct SimulationSettings {
   double skin_m = 0.0;  // neighbour skin; 0 means 10 % of the largest ball diameter
 };
 
-// What a pair hands to its partner j (the owner i keeps its own share in registers).
-struct PartnerShare {
+// One pair's result, read back by both of its balls when they sum their forces (one cache line,
+// so that the partner's read touches one line). The torque on either ball is moment_N times its
+// arm, the ball's radius minus half the overlap.
+struct alignas(64) PairShare {
+  Vec3 force_N;   // on the owner i; the partner j gets the opposite
+  Vec3 moment_N;  // n x F, n the unit normal i -> j, F the force on i
+  double half_overlap_m = 0.0;  // 0 for an open pair
+};
+
+// A ball's state at the start of the force pass, as the pair kernel reads it: position and
+// radius, velocity and inverse mass, spin (m, m/s, 1/kg, rad/s): one record, so that reading a
+// partner touches two cache lines, not five arrays.
+struct alignas(32) BallState {
+  double value[12];  // x y z r | vx vy vz 1/m | wx wy wz (pad)
+};
+
+// A ball's running sum of its pair forces during the force pass.
+struct BallSum {
   Vec3 force_N;
   Vec3 torque_N_m;
 };
 
+// One ball-wall candidate's result, read back by its ball (one cache line).
+struct alignas(64) WallShare {
+  Vec3 force_N;     // on the ball
+  Vec3 torque_N_m;  // on the ball
+  double normal_force_N = 0.0;  // |normal part|, for the wall's mean pressure
+  std::uint32_t touching = 0;
+};
+
 // Scratch of the force pass, kept between steps to avoid allocation.
 struct ForceScratch {
-  std::vector<PartnerShare> partner_share;  // one per pair of the neighbour list
-  std::vector<WallLoad> wall_block_load;    // one per fixed block of wall candidates
+  std::vector<BallState> ball_state;        // one per ball
+  std::vector<BallSum> ball_sum;            // one per ball, zero between passes
+  std::vector<PairShare> pair_share;        // one per pair; written only where a thread's sums
+                                            // cannot take the pair directly
+  std::vector<double> pair_pack;            // per thread: the packed inputs of one block of pairs
+  std::vector<WallShare> wall_share;        // one per wall candidate (NeighborList::wall_slot)
+  std::vector<WallLoad> wall_block_load;    // per wall and block of balls
+  std::vector<PairConstants> wall_constants;  // per wall and ball material
+  // Layout of the blocks of balls for the current neighbour list (remade after each rebuild):
+  // the first partner index not reached by owners before each block, and where each wall's
+  // candidates of each block start.
+  std::vector<std::uint32_t> block_reach;
+  std::vector<std::uint32_t> wall_block_first;
+  std::size_t layout_build = static_cast<std::size_t>(-1);
+  const std::uint32_t* layout_partner = nullptr;
+};
+
+// Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.
+struct StepProfile {
+  double rebuild_s = 0.0;  // neighbour-list rebuilds (spatial sort, pair and wall lists, history)
+  double forces_s = 0.0;   // contact forces, summing them per ball and the leapfrog update
+  double walls_s = 0.0;    // wall motion and the rebuild trigger
+  std::int64_t steps = 0;
 };
 
 class Simulation {
@@ -64,6 +109,14 @@ class Simulation {
   // Changes every ball's radius by `factor`, keeping density (radius expansion).
   void scale_radii(double factor);
 
+  // Bytes held by the balls, the neighbour list and the force scratch (their capacities).
+  std::size_t memory_bytes() const;
+
+  // Timing of step()'s parts (a clock read between passes; off by default).
+  void set_profiling(bool on) { profiling_ = on; }
+  const StepProfile& profile() const { return profile_; }
+  void reset_profile() { profile_ = StepProfile{}; }
+
  private:
   Particles particles_;
   MaterialTable materials_;
@@ -73,12 +126,21 @@ class Simulation {
   ForceScratch scratch_;
   double time_s_ = 0.0;
   std::int64_t step_ = 0;
+  bool profiling_ = false;
+  StepProfile profile_;
 };
 
 // Pair and wall contact forces into particles.force_N / torque_N_m (overwritten) and wall loads.
 void compute_contact_forces(Particles& particles, const MaterialTable& materials,
                             std::vector<Wall>& walls, NeighborList& neighbors, double dt_s,
                             ForceScratch& scratch);
+
+// The time step's main pass: the contact forces of compute_contact_forces() and, in the same
+// sweep over the balls, each one's central-difference update (as integrate()). Returns the
+// largest displacement of a ball since the last neighbour build, m.
+double compute_forces_and_integrate(Particles& particles, const MaterialTable& materials,
+                                    std::vector<Wall>& walls, NeighborList& neighbors,
+                                    const Vec3& gravity_m_s2, double dt_s, ForceScratch& scratch);
 
 // Central-difference update of velocities and positions (gravity and local damping included);
 // returns the largest displacement of a ball since the last neighbour build, m.
