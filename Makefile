@@ -32,9 +32,10 @@ test:
 
 bench: build
 	@tools/bootstrap --with-bench
-	bench/compare-lammps
-	$(DSSDEM) bench --threads 1
-	$(DSSDEM) bench --threads $(THREADS)
+	@mkdir -p $(BUILD)/bench
+	bench/compare-lammps --dssdem $(DSSDEM) --json $(BUILD)/bench/compare-lammps.json
+	$(DSSDEM) bench --threads 1 --json $(BUILD)/bench/bench-threads1.json
+	$(DSSDEM) bench --threads $(THREADS) --json $(BUILD)/bench/bench-threads$(THREADS).json
 
 validate: build
 	tools/validate

@@ -6,14 +6,19 @@
 // shear history, contact stiffness 5e5 N/m, friction 0.2, damping ratios 0.7 (normal) and 0.35
 // (shear), frictionless walls, the top wall moving down at 5 mm/s, dt = 1e-6 s.
 //
-// The packing comes from a geometric relaxation, not from dynamics, so that it takes seconds:
-// random centres at solid fraction 0.60 in the cylinder, then sweeps that push every overlapping
-// pair (and ball-wall overlap) apart by half the overlap each, with momentum (each sweep also
-// repeats 0.9 of the last one's displacement, which makes it converge in hundreds of sweeps rather
-// than thousands), until no overlap exceeds 1e-3 of the diameter. The radius is then grown by
-// 3e-4, so that the pairs that ended (almost) touching overlap by up to about 2 um and carry load,
-// much as in the LAMMPS packing (86 kPa, mean coordination 5.5). Same size and seed give the same
-// packing at any thread count (each sweep is a Jacobi update in a fixed order).
+// The packing is built, not simulated, so that 10^6 balls take seconds: a periodic cube of 3,000
+// balls is jammed once by a geometric relaxation, copies of it fill the cylinder (periodic, so
+// they fit together without overlap), the balls whose centres lie in the cylinder are kept, and
+// a last relaxation inside the walls pushes the cut layer (which sticks out) in, packing it as
+// densely as the inside. A relaxation sweep pushes every overlapping pair apart by half the
+// overlap each, with momentum (each sweep also repeats 0.9 of the last one's displacement, which
+// makes it converge in hundreds of sweeps rather than thousands). The cube starts from random
+// centres at solid fraction 0.55 and its balls grow by steps, a step that no longer relaxes being
+// undone and halved (the packing has jammed), so that it ends just below jamming, nearly every
+// ball touching its neighbours; the radius then grows by 3e-4, so that those pairs overlap by
+// about 0.6 um and carry load, much as in the LAMMPS packing (86 kPa, mean coordination 5.5).
+// Same size and seed give the same packing at any thread count (each sweep is a Jacobi update
+// in a fixed order).
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -55,11 +60,12 @@ struct BenchOptions {
 
 constexpr double kBallRadius_m = 1.0e-3;
 constexpr double kDensity_kg_m3 = 2670.0;
-constexpr double kSolidFraction = 0.60;       // in the container, before the final growth
-constexpr double kOverlapTolerance = 1.0e-3;  // of the diameter, to end the relaxation
+constexpr int kBlockBalls = 3000;             // balls of the periodic cube
+constexpr double kStartSolidFraction = 0.55;  // of the random start
+constexpr double kOverlapTolerance = 1.0e-3;  // of the diameter, for a relaxation to be done
 constexpr double kMomentum = 0.9;             // share of the last sweep's displacement repeated
+constexpr int kRelaxSweeps = 250;             // at most, per relaxation
 constexpr double kFinalGrowth = 3.0e-4;       // relative radius growth that loads the contacts
-constexpr int kMaxSweeps = 5000;
 constexpr double kTopWallSpeed_m_s = 0.005;
 
 // splitmix64: a small, fully specified generator, so a seed means the same packing everywhere.
@@ -79,25 +85,25 @@ struct Packing {
   double radius_m = kBallRadius_m;
   double cylinder_radius_m = 0.0;  // axis along z through the origin
   double height_m = 0.0;           // between the plane z = 0 and the plane z = height_m
-  int sweeps = 0;
-  double max_overlap_m = 0.0;
+  int sweeps = 0;                  // relaxation sweeps of the periodic cube
 };
 
-// Cell grid over the container for the relaxation (cells one diameter wide).
-struct RelaxGrid {
-  double lo_x, lo_y, cell;
-  int nx, ny, nz;
+// The periodic cube of side L (balls of radius r), binned in cells at least a diameter wide.
+struct PeriodicGrid {
+  double side = 0.0;
+  int cells = 1;  // per edge
   std::vector<std::uint32_t> start, ball;
 
-  int clampi(int v, int n) const { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
+  int cell_index(double c) const {
+    const int k = static_cast<int>(c / side * cells);
+    return k < 0 ? 0 : (k >= cells ? cells - 1 : k);
+  }
   std::uint32_t cell_of(const dem::Vec3& x) const {
-    const int ix = clampi(static_cast<int>((x.x - lo_x) / cell), nx);
-    const int iy = clampi(static_cast<int>((x.y - lo_y) / cell), ny);
-    const int iz = clampi(static_cast<int>(x.z / cell), nz);
-    return static_cast<std::uint32_t>((iz * ny + iy) * nx + ix);
+    return static_cast<std::uint32_t>((cell_index(x.z) * cells + cell_index(x.y)) * cells +
+                                      cell_index(x.x));
   }
   void bin(const std::vector<dem::Vec3>& x) {
-    start.assign(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
+    start.assign(static_cast<std::size_t>(cells) * cells * cells + 1, 0);
     for (const dem::Vec3& p : x) ++start[cell_of(p) + 1];
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
@@ -106,61 +112,144 @@ struct RelaxGrid {
   }
 };
 
-Packing generate_packing(std::int64_t n_balls, std::uint64_t seed) {
-  Packing pk;
-  const double r = kBallRadius_m;
-  const double ball_volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  const double volume = static_cast<double>(n_balls) * ball_volume / kSolidFraction;
-  // V = pi R^2 H with H = (2/7) 2R.
-  pk.cylinder_radius_m = std::cbrt(7.0 * volume / (4.0 * std::numbers::pi));
-  pk.height_m = 4.0 / 7.0 * pk.cylinder_radius_m;
-  const double R = pk.cylinder_radius_m, H = pk.height_m;
+double wrap(double c, double side) { return c - side * std::floor(c / side); }
 
-  Random rng{seed};
-  std::vector<dem::Vec3> x(static_cast<std::size_t>(n_balls));
-  for (dem::Vec3& p : x) {
-    const double rho = std::sqrt(rng.uniform()) * (R - r);
-    const double phi = 2.0 * std::numbers::pi * rng.uniform();
-    p = {rho * std::cos(phi), rho * std::sin(phi), r + rng.uniform() * (H - 2.0 * r)};
-  }
-
-  RelaxGrid g;
-  g.cell = 2.0 * r;
-  g.lo_x = g.lo_y = -R;
-  g.nx = g.ny = static_cast<int>(2.0 * R / g.cell) + 1;
-  g.nz = static_cast<int>(H / g.cell) + 1;
+// Relaxes the periodic packing x (radius r, cube side L) by at most kRelaxSweeps sweeps; true
+// when it got to no overlap above the tolerance and no more motion; counts the sweeps.
+bool relax_periodic(std::vector<dem::Vec3>& x, double r, double L, int& sweeps) {
+  PeriodicGrid g;
+  g.side = L;
+  g.cells = std::max(1, static_cast<int>(L / (2.0 * r)));
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
   std::vector<dem::Vec3> next(x.size()), previous(x);
-  const std::int64_t n = n_balls;
-  for (pk.sweeps = 0; pk.sweeps < kMaxSweeps; ++pk.sweeps) {
+  const double tolerance = kOverlapTolerance * 2.0 * r;
+  for (int s = 0; s < kRelaxSweeps; ++s, ++sweeps) {
     g.bin(x);
-    double worst = 0.0;
+    double worst = 0.0, moved = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst, moved)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const std::size_t i = static_cast<std::size_t>(ii);
+      const dem::Vec3 xi = x[i];
+      dem::Vec3 push;
+      const int cx = g.cell_index(xi.x), cy = g.cell_index(xi.y), cz = g.cell_index(xi.z);
+      // The 27 neighbour cells, each once even when the cube is only a few cells wide.
+      const int span = std::min(g.cells, 3);
+      for (int dz = 0; dz < span; ++dz) {
+        for (int dy = 0; dy < span; ++dy) {
+          for (int dx = 0; dx < span; ++dx) {
+            const int zc = (cz + dz - 1 + g.cells) % g.cells, yc = (cy + dy - 1 + g.cells) % g.cells,
+                      xc = (cx + dx - 1 + g.cells) % g.cells;
+            const std::size_t c = (static_cast<std::size_t>(zc) * g.cells + yc) * g.cells + xc;
+            for (std::uint32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
+              const std::uint32_t j = g.ball[k];
+              if (j == i) continue;
+              dem::Vec3 d = x[j] - xi;  // minimum image
+              d.x -= L * std::round(d.x / L);
+              d.y -= L * std::round(d.y / L);
+              d.z -= L * std::round(d.z / L);
+              const double d2 = dem::norm2(d);
+              if (d2 >= 4.0 * r * r || d2 == 0.0) continue;
+              const double dist = std::sqrt(d2);
+              const double overlap = 2.0 * r - dist;
+              worst = std::max(worst, overlap);
+              push -= d * (0.5 * overlap / dist);
+            }
+          }
+        }
+      }
+      const dem::Vec3 step = push + (xi - previous[i]) * kMomentum;
+      next[i] = {wrap(xi.x + step.x, L), wrap(xi.y + step.y, L), wrap(xi.z + step.z, L)};
+      moved = std::max(moved, dem::norm2(step));
+    }
+    // The momentum term needs the previous positions unwrapped relative to the new ones.
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      dem::Vec3 back = x[i] - next[i];
+      back.x -= L * std::round(back.x / L);
+      back.y -= L * std::round(back.y / L);
+      back.z -= L * std::round(back.z / L);
+      previous[i] = next[i] + back;
+    }
+    x.swap(next);
+    if (worst < tolerance && moved < 0.01 * tolerance * tolerance) return true;
+  }
+  return false;
+}
+
+// A jammed periodic cube of kBlockBalls balls of radius 1 (its side returned in `side`).
+std::vector<dem::Vec3> jammed_block(std::uint64_t seed, double& side, int& sweeps) {
+  const double ball_volume = 4.0 / 3.0 * std::numbers::pi;
+  side = std::cbrt(kBlockBalls * ball_volume / kStartSolidFraction);
+  Random rng{seed};
+  std::vector<dem::Vec3> x(kBlockBalls);
+  for (dem::Vec3& p : x) p = {rng.uniform() * side, rng.uniform() * side, rng.uniform() * side};
+  double r = 1.0;
+  relax_periodic(x, r, side, sweeps);
+  // Grow by steps (as a radius factor); a step that does not relax is undone and halved.
+  double step = 0.02;
+  while (step > 2.0e-4) {
+    std::vector<dem::Vec3> trial = x;
+    if (relax_periodic(trial, r * (1.0 + step), side, sweeps)) {
+      x.swap(trial);
+      r *= 1.0 + step;
+    } else {
+      step *= 0.5;
+    }
+  }
+  // Back to radius 1, grown by kFinalGrowth (the cube shrinks instead of the balls growing).
+  const double s = 1.0 / (r * (1.0 + kFinalGrowth));
+  for (dem::Vec3& p : x) p *= s;
+  side *= s;
+  return x;
+}
+
+// Relaxes x (radius r) inside the cylinder of radius R between the planes z = 0 and z = H, the
+// walls pushing balls back in, for `count` sweeps; returns the largest overlap left.
+double relax_in_cylinder(std::vector<dem::Vec3>& x, double r, double R, double H, int count) {
+  const double cell = 2.0 * r;
+  const int nxy = static_cast<int>(2.0 * R / cell) + 1, nz = static_cast<int>(H / cell) + 1;
+  const auto index = [&](double c, double lo, int n) {
+    const int k = static_cast<int>((c - lo) / cell);
+    return k < 0 ? 0 : (k >= n ? n - 1 : k);
+  };
+  const auto cell_of = [&](const dem::Vec3& p) {
+    return static_cast<std::uint32_t>((index(p.z, 0.0, nz) * nxy + index(p.y, -R, nxy)) * nxy +
+                                      index(p.x, -R, nxy));
+  };
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  std::vector<dem::Vec3> next(x.size()), previous(x);
+  std::vector<std::uint32_t> start, ball(x.size());
+  double worst = 0.0;
+  for (int s = 0; s < count; ++s) {
+    start.assign(static_cast<std::size_t>(nxy) * nxy * nz + 1, 0);
+    for (const dem::Vec3& p : x) ++start[cell_of(p) + 1];
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::uint32_t i = 0; i < x.size(); ++i) ball[fill[cell_of(x[i])]++] = i;
+    }
+    worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (std::int64_t ii = 0; ii < n; ++ii) {
       const std::size_t i = static_cast<std::size_t>(ii);
       const dem::Vec3 xi = x[i];
       dem::Vec3 push;
-      const std::uint32_t c = g.cell_of(xi);
-      const int cx = static_cast<int>(c % g.nx), cy = static_cast<int>(c / g.nx % g.ny),
-                cz = static_cast<int>(c / (static_cast<std::uint32_t>(g.nx) * g.ny));
-      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, g.nz - 1); ++z) {
-        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, g.ny - 1); ++y) {
-          const std::size_t row = (static_cast<std::size_t>(z) * g.ny + y) * g.nx;
-          const std::uint32_t begin = g.start[row + std::max(cx - 1, 0)];
-          const std::uint32_t end = g.start[row + std::min(cx + 1, g.nx - 1) + 1];
-          for (std::uint32_t k = begin; k < end; ++k) {
-            const std::uint32_t j = g.ball[k];
+      const int cx = index(xi.x, -R, nxy), cy = index(xi.y, -R, nxy), cz = index(xi.z, 0.0, nz);
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z) {
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, nxy - 1); ++y) {
+          const std::size_t row = (static_cast<std::size_t>(z) * nxy + y) * nxy;
+          for (std::uint32_t k = start[row + std::max(cx - 1, 0)];
+               k < start[row + std::min(cx + 1, nxy - 1) + 1]; ++k) {
+            const std::uint32_t j = ball[k];
             if (j == i) continue;
             const dem::Vec3 d = x[j] - xi;
             const double d2 = dem::norm2(d);
             if (d2 >= 4.0 * r * r || d2 == 0.0) continue;
             const double dist = std::sqrt(d2);
-            const double overlap = 2.0 * r - dist;
-            worst = std::max(worst, overlap);
-            push -= d * (0.5 * overlap / dist);
+            worst = std::max(worst, 2.0 * r - dist);
+            push -= d * (0.5 * (2.0 * r - dist) / dist);
           }
         }
       }
-      // The container: planes z = 0 and z = H, cylinder of radius R.
       if (xi.z < r) push.z += r - xi.z;
       if (xi.z > H - r) push.z -= xi.z - (H - r);
       const double rho = std::hypot(xi.x, xi.y);
@@ -172,14 +261,39 @@ Packing generate_packing(std::int64_t n_balls, std::uint64_t seed) {
     }
     previous.swap(x);
     x.swap(next);
-    pk.max_overlap_m = worst;
-    if (worst < kOverlapTolerance * 2.0 * r) break;
   }
-  // Grow the balls slightly by shrinking the geometry (the radius stays 1 mm).
-  const double s = 1.0 / (1.0 + kFinalGrowth);
-  for (dem::Vec3& p : x) p *= s;
-  pk.cylinder_radius_m *= s;
-  pk.height_m *= s;
+  return worst;
+}
+
+Packing generate_packing(std::int64_t n_balls, std::uint64_t seed) {
+  Packing pk;
+  double side = 0.0;
+  const std::vector<dem::Vec3> block = jammed_block(seed, side, pk.sweeps);
+  const double r = 1.0;  // radius in the block's units
+  // The cylinder (height 2/7 of its diameter) holding about n_balls at the block's density.
+  const double density = static_cast<double>(kBlockBalls) / (side * side * side);
+  const double R = std::cbrt(7.0 * static_cast<double>(n_balls) / density / (4.0 * std::numbers::pi));
+  const double H = 4.0 / 7.0 * R;
+  const int tiles_xy = static_cast<int>(std::ceil(R / side)), tiles_z = static_cast<int>(std::ceil(H / side));
+  // Copies of the block, cut to the cylinder by the centres: the balls at the cut stick out of
+  // the walls, and the relaxation below pushes them in, which packs the cut layer as densely as
+  // the inside (walls tangent to the balls left the cut layer loose, and it unloaded at once).
+  std::vector<dem::Vec3> x;
+  for (int tz = 0; tz < tiles_z; ++tz) {
+    for (int ty = -tiles_xy; ty < tiles_xy; ++ty) {
+      for (int tx = -tiles_xy; tx < tiles_xy; ++tx) {
+        for (const dem::Vec3& b : block) {
+          const dem::Vec3 c = b + dem::Vec3{tx * side, ty * side, tz * side};
+          if (std::hypot(c.x, c.y) < R && c.z < H) x.push_back(c);
+        }
+      }
+    }
+  }
+  relax_in_cylinder(x, r, R, H, kRelaxSweeps);
+  const double scale = kBallRadius_m / r;
+  for (dem::Vec3& c : x) c *= scale;
+  pk.cylinder_radius_m = R * scale;
+  pk.height_m = H * scale;
   pk.centre_m = std::move(x);
   return pk;
 }

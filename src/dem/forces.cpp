@@ -1,45 +1,46 @@
 // The force pass: ball-ball contacts over the half neighbour list and ball-wall contacts, both
-// through the one contact law; each ball then sums what its contacts left for it and, in the
-// time step, moves.
+// through the one contact law (linear_contact_law.hpp); each ball then sums what its contacts
+// left for it and, in the time step, moves.
 //
-// Shape of the pass: one sweep over fixed blocks of balls (one OpenMP parallel region, each
-// thread a contiguous run of blocks). For each block:
-//  1. its pairs (those its balls own), in fixed chunks: gathered into contiguous arrays, then the
-//     contact law on whole SIMD registers (new shear history, force, n x F, half overlap), then
-//     each pair's force and torques added to its two balls' sums;
-//  2. its wall candidates, likewise, into WallShare records;
-//  3. each of its balls takes its sum, adds its wall contacts (wall order) and moves (leapfrog).
+// Shape of the pass: one OpenMP parallel region per step. First every ball's state is copied
+// into one record per ball (BallState: the kernel then reads two cache lines per partner, not
+// five arrays). Then one sweep over fixed blocks of 128 balls, each thread taking a contiguous
+// run of blocks with about equal numbers of pairs. For each block:
+//  1. its pairs (those its balls own), in fixed chunks of 128: the contact law on SIMD lanes,
+//     2 x 8 pairs at a time (new shear history, force, n x F, half overlap), then each pair's
+//     force and torques added to its two balls' running sums (the owner's kept in registers);
+//  2. its wall candidates: the shape's contact geometry, the law on lanes, the sums;
+//  3. each of its balls stores its sum as force and torque and moves (leapfrog).
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
-// its own pairs in list order; and a ball may move as soon as every pair that reads it is done,
-// which is the case when the sweep has passed it. The exception is the first balls of a thread's
-// run that earlier threads' pairs still read: their pairs are stored (PairShare) instead, and
-// they are summed in the same order from those records after one barrier. Only the thread that
-// owns a ball writes its sum, so there are no locks, atomics or per-thread copies.
+// its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
+// sweep has passed it, every pair that reads it being done. The exception is the first balls of
+// a thread's run that an earlier thread's pairs still read: their pairs and wall contacts are
+// stored (PairShare, WallShare) instead, and after one barrier all threads sum them from those
+// records, in the same order, and move them. Only the thread that owns a ball's block writes its
+// sum, so there are no locks, atomics or per-thread copies of the forces.
 //
 // Determinism: both ways of summing perform the same operations in the same order, fixed by the
 // lists alone, and a pair's arithmetic depends only on its inputs; so 1 and N threads give
-// bitwise equal results. The blocks and chunks are fixed (not per thread), so the same pairs
-// share a SIMD instruction at any thread count (the vector and scalar forms of the law may
-// round differently where the compiler fuses a multiply and an add in one but not the other).
+// bitwise equal results. Every pair goes through the same SIMD instructions (a short group fills
+// its spare lanes with copies), and blocks and chunks are fixed, not per thread.
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/leapfrog.hpp"
 #include "dem/linear_contact_law.hpp"
 #include "dem/simulation.hpp"
+
+// See lanes.hpp: lane packs passed by value between inline functions of this file only.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace dem {
 
 namespace {
 
 constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (about 500 pairs)
-
-inline double pick(bool c, double a, double b) { return c ? a : b; }
-inline Vec3 pick(bool c, const Vec3& a, const Vec3& b) {
-  return {pick(c, a.x, b.x), pick(c, a.y, b.y), pick(c, a.z, b.z)};
-}
 
 // t + m a with one rounding per component where the hardware fuses multiply and add, so that
 // the result does not depend on where the compiler chooses to fuse (it may differ between two
@@ -76,10 +77,13 @@ struct alignas(64) PairChunk {
   double ri[kChunk], rj[kChunk];              // radii, m
 };
 
-// Copies balls [begin, end) into the state records the pair kernel reads.
+// Copies balls [begin, end) into the state records the pair kernel reads; widens [lo, hi] to
+// their inverse masses.
 void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t begin,
-                    std::size_t end) {
+                    std::size_t end, double& lo, double& hi) {
   for (std::size_t i = begin; i < end; ++i) {
+    lo = std::min(lo, p.inv_mass_per_kg[i]);
+    hi = std::max(hi, p.inv_mass_per_kg[i]);
     const Vec3& x = p.position_m[i];
     const Vec3& v = p.velocity_m_s[i];
     const Vec3& w = p.spin_rad_s[i];
@@ -149,16 +153,19 @@ static_assert(kChunk % kGroup == 0);
 // Ball-ball contacts of pairs [first, first + count) (count <= kChunk), kGroup pairs per step of
 // the loop, into the chunk; the shear histories are updated in place. The last step of a short
 // chunk repeats its last pair in the spare lanes and keeps only the real ones, so that every
-// pair goes through the same (SIMD) instructions. kUniform: one ball material, so the constants
-// are the same in every lane.
-template <bool kUniform>
+// pair goes through the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
+// of them, by listing the touching ones first, was measured slower: the listing costs more than
+// the lanes it saves.) kUniform: one ball material, so the constants are the same in every lane;
+// kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
+// computed as the lanes would, so the results do not change).
+template <bool kUniform, bool kUniformMass>
 [[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
                                   const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner,
                                   const std::uint16_t* __restrict material,
-                                  const MaterialTable& mt, double dt, Vec3* __restrict shear,
-                                  PairChunk* __restrict out, std::int64_t first,
-                                  std::int64_t count) {
+                                  const MaterialTable& mt, double dt, double uniform_sqrt_m_eff,
+                                  Vec3* __restrict shear, PairChunk* __restrict out,
+                                  std::int64_t first, std::int64_t count) {
   LawConstants<Lanes2> uniform{};
   if constexpr (kUniform) {
     const PairConstants& c = mt.pair(0, 0);
@@ -168,10 +175,15 @@ template <bool kUniform>
   for (std::int64_t q = 0; q < count; q += kGroup) {
     const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));
     std::uint32_t oi[kGroup], pj[kGroup];
-    for (int l = 0; l < kGroup; ++l) {
-      const std::int64_t k = first + q + std::min(l, valid - 1);
-      oi[l] = owner[k];
-      pj[l] = partner[k];
+    if (valid == kGroup) {
+      __builtin_memcpy(oi, owner + first + q, sizeof(oi));
+      __builtin_memcpy(pj, partner + first + q, sizeof(pj));
+    } else {
+      for (int l = 0; l < kGroup; ++l) {
+        const std::int64_t k = first + q + std::min(l, valid - 1);
+        oi[l] = owner[k];
+        pj[l] = partner[k];
+      }
     }
     // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
     Lanes ia[4], ib[4], ja[4], jb[4];
@@ -190,7 +202,7 @@ template <bool kUniform>
     const Vector3<Lanes2> dv{{ia[0] - ja[0], ib[0] - jb[0]},
                              {ia[1] - ja[1], ib[1] - jb[1]},
                              {ia[2] - ja[2], ib[2] - jb[2]}};
-    const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
+    [[maybe_unused]] const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
     load_quads(state, oi, 8, ia);
     load_quads(state, oi + kLanes, 8, ib);
     load_quads(state, pj, 8, ja);
@@ -208,7 +220,12 @@ template <bool kUniform>
     // Velocity of i's contact point relative to j's.
     const Vector3<Lanes2> v_rel =
         dv + cross(wi * (ri - half_overlap) + wj * (rj - half_overlap), nrm);
-    const Lanes2 sqrt_m_eff = root(1.0 / inv_m_sum);
+    Lanes2 sqrt_m_eff;
+    if constexpr (kUniformMass) {
+      sqrt_m_eff = Lanes2{broadcast(uniform_sqrt_m_eff), broadcast(uniform_sqrt_m_eff)};
+    } else {
+      sqrt_m_eff = root(1.0 / inv_m_sum);
+    }
     LawConstants<Lanes2> c = uniform;
     if constexpr (!kUniform) {
       for (int l = 0; l < kGroup; ++l) {
@@ -250,9 +267,10 @@ template <bool kUniform>
   }
 }
 
-// Adds the chunk's pairs [first, first + count) to the sums of their balls. A ball outside
-// [sum_begin, sum_end) is summed later from records instead (it is still read by another
-// thread's pairs, or it is another thread's), so such pairs are stored as PairShare.
+// Adds the chunk's pairs [first, first + count) to the sums of their balls (an open pair adds
+// zeros). A ball outside [sum_begin, sum_end) is summed later from records instead (it is still
+// read by another thread's pairs, or it is another thread's), so such pairs are stored as
+// PairShare.
 [[gnu::noinline]] void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner, BallSum* __restrict sum,
                                   PairShare* __restrict share, std::uint32_t sum_begin,
@@ -280,94 +298,160 @@ template <bool kUniform>
   }
 }
 
-struct WallInputs {
-  const Vec3* x;
-  const Vec3* v;
-  const Vec3* w;
-  const double* r;
-  const double* mass;
-  const std::uint16_t* mat;
-  const PairConstants* per_material;  // this wall against each ball material
-  double dt;
+// A chunk of one wall's candidates: the contact geometry (from the wall's shape, one candidate
+// at a time), then the contact law on lanes, then the results.
+constexpr std::int64_t kWallChunk = 64;
+static_assert(kWallChunk % kLanes == 0);
+struct alignas(64) WallChunk {
+  double gap[kWallChunk];                                 // surface gap, m (< 0: overlap)
+  double nx[kWallChunk], ny[kWallChunk], nz[kWallChunk];  // unit normal, ball -> wall
+  double vx[kWallChunk], vy[kWallChunk], vz[kWallChunk];  // wall velocity at the contact, m/s
+  double fx[kWallChunk], fy[kWallChunk], fz[kWallChunk];  // force on the ball, N
+  double tx[kWallChunk], ty[kWallChunk], tz[kWallChunk];  // torque on the ball, N m
+  double fn[kWallChunk];                                  // |normal part| of the force, N
+  double touching[kWallChunk];                            // 1 or 0
 };
 
-// Ball-wall contacts of candidates [begin, end) of one wall; returns their summed load.
+// The contact geometry of candidates [first, first + count) of a wall of shape `shape`.
 template <class Shape>
-[[gnu::noinline]] WallLoad wall_block(const Shape& wall_shape, const WallInputs& in, const std::uint32_t* __restrict ball,
-                    Vec3* __restrict shear, WallShare* __restrict out, std::int64_t begin,
-                    std::int64_t end) {
-  const Shape shape = wall_shape;  // a local copy: the stores below cannot alias it
-  const Vec3* __restrict x = in.x;
-  const Vec3* __restrict v = in.v;
-  const Vec3* __restrict w = in.w;
-  const double* __restrict r = in.r;
-  const double* __restrict mass = in.mass;
-  const std::uint16_t* __restrict mat = in.mat;
-  const PairConstants* __restrict per_material = in.per_material;
-  const double dt = in.dt;
-
-  for (std::int64_t k = begin; k < end; ++k) {
-    const std::uint32_t i = ball[k];
-    const double ri = r[i];
-    const WallContact c = shape.contact(x[i], ri);
-    const bool touching = c.gap_m < 0.0;
-    const double overlap = -c.gap_m;
-    const double arm = ri - 0.5 * overlap;
-    const Vec3 v_rel = v[i] + cross(w[i], c.normal * arm) - c.wall_velocity_m_s;
-    const PairConstants& pc = per_material[mat[i]];
-    Vec3 s{shear[k].x, shear[k].y, shear[k].z};
-    const ContactForce f =
-        LinearContactLaw::evaluate(pc, c.normal, overlap, v_rel, mass[i], dt, s);
-    const Vec3 zero;
-    shear[k] = pick(touching, s, zero);
-    out[k].force_N = pick(touching, f.on_first_N, zero);
-    out[k].torque_N_m = pick(touching, cross(c.normal, f.on_first_N) * arm, zero);
-    out[k].normal_force_N = pick(touching, -dot(f.on_first_N, c.normal), 0.0);
-    out[k].touching = touching ? 1u : 0u;
+[[gnu::noinline]] void wall_geometry(const Shape& shape, const Particles& p,
+                                     const std::uint32_t* __restrict ball,
+                                     WallChunk* __restrict out, std::int64_t first,
+                                     std::int64_t count) {
+  for (std::int64_t q = 0; q < count; ++q) {
+    const std::uint32_t i = ball[first + q];
+    const WallContact c = shape.contact(p.position_m[i], p.radius_m[i]);
+    out->gap[q] = c.gap_m;
+    out->nx[q] = c.normal.x;
+    out->ny[q] = c.normal.y;
+    out->nz[q] = c.normal.z;
+    out->vx[q] = c.wall_velocity_m_s.x;
+    out->vy[q] = c.wall_velocity_m_s.y;
+    out->vz[q] = c.wall_velocity_m_s.z;
   }
-  WallLoad load;
-  for (std::int64_t k = begin; k < end; ++k) {
-    if (!out[k].touching) continue;
-    load.force_N -= out[k].force_N;
-    load.normal_force_sum_N += out[k].normal_force_N;
-    load.stiffness_sum_N_per_m += in.per_material[in.mat[ball[k]]].kn;
-    ++load.contacts;
-  }
-  return load;
 }
 
+// The contact law for the chunk's candidates, kLanes at a time (a short last step repeats its
+// last candidate in the spare lanes); a wall counts as infinitely heavy, so m* is the ball's
+// mass. Shear histories updated in place.
+[[gnu::noinline]] void wall_lanes(const BallState* __restrict state, const Particles& p,
+                                  const std::uint32_t* __restrict ball,
+                                  const PairConstants* __restrict per_material, double dt,
+                                  Vec3* __restrict shear, WallChunk* __restrict w,
+                                  std::int64_t first, std::int64_t count) {
+  for (std::int64_t q = 0; q < count; q += kLanes) {
+    const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q));
+    std::uint32_t idx[kLanes];
+    LawConstants<Lanes> c;
+    Lanes mass;
+    for (int l = 0; l < kLanes; ++l) {
+      idx[l] = ball[first + q + std::min(l, valid - 1)];
+      const PairConstants& pc = per_material[p.material[idx[l]]];
+      c.kn[l] = pc.kn;
+      c.ks[l] = pc.ks;
+      c.mu[l] = pc.mu;
+      c.dashpot_n[l] = pc.dashpot_n;
+      c.dashpot_s[l] = pc.dashpot_s;
+      mass[l] = p.mass_kg[idx[l]];
+    }
+    const auto lanes = [&](const double* a) {
+      Lanes v;
+      for (int l = 0; l < kLanes; ++l) v[l] = a[q + std::min(l, valid - 1)];
+      return v;
+    };
+    const Lanes gap = lanes(w->gap);
+    const Vector3<Lanes> n{lanes(w->nx), lanes(w->ny), lanes(w->nz)};
+    const Vector3<Lanes> wall_v{lanes(w->vx), lanes(w->vy), lanes(w->vz)};
+    Lanes a[4];
+    load_quads(state, idx, 0, a);
+    const Lanes r = a[3];
+    load_quads(state, idx, 4, a);
+    const Vector3<Lanes> v{a[0], a[1], a[2]};
+    load_quads(state, idx, 8, a);
+    const Vector3<Lanes> spin{a[0], a[1], a[2]};
 
-// Balls [begin, end) whose sums are complete: each adds its wall contacts (wall order), stores
-// its force and torque, clears its sum for the next pass and, with `move`, takes its leapfrog
-// step. Returns the largest squared displacement since the last build.
+    const LaneMask touching = gap < 0.0;
+    const Lanes overlap = 0.0 - gap;
+    const Lanes arm = r - 0.5 * overlap;
+    const Vector3<Lanes> v_rel = v + cross(spin, n * arm) - wall_v;
+    double* shear_q = &shear[first + q].x;
+    double spare[3 * kLanes] = {};
+    if (valid < kLanes) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
+    double* shear_io = valid < kLanes ? spare : shear_q;
+    Vector3<Lanes> s = load_vec3s(shear_io);
+    const LawResult<Lanes> f =
+        LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, root(mass), dt, s);
+    const Lanes zero{};
+    const Vector3<Lanes> zero3{zero, zero, zero};
+    store_vec3s(shear_io, select(touching, s, zero3));
+    if (valid < kLanes) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
+    const Vector3<Lanes> force = select(touching, f.on_first_N, zero3);
+    const Vector3<Lanes> torque = select(touching, cross(n, f.on_first_N) * arm, zero3);
+    const Lanes fn = select(touching, zero - dot(f.on_first_N, n), zero);
+    const Lanes on = select(touching, zero + 1.0, zero);
+    __builtin_memcpy(w->fx + q, &force.x, sizeof(Lanes));
+    __builtin_memcpy(w->fy + q, &force.y, sizeof(Lanes));
+    __builtin_memcpy(w->fz + q, &force.z, sizeof(Lanes));
+    __builtin_memcpy(w->tx + q, &torque.x, sizeof(Lanes));
+    __builtin_memcpy(w->ty + q, &torque.y, sizeof(Lanes));
+    __builtin_memcpy(w->tz + q, &torque.z, sizeof(Lanes));
+    __builtin_memcpy(w->fn + q, &fn, sizeof(Lanes));
+    __builtin_memcpy(w->touching + q, &on, sizeof(Lanes));
+  }
+}
+
+// Adds the chunk's touching candidates to their balls' sums (balls below sum_begin are summed
+// later from records: for those the result is stored as WallShare) and to the wall's load.
+void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restrict ball,
+                     const PairConstants* per_material, const std::uint16_t* material,
+                     BallSum* __restrict sum, WallShare* __restrict share,
+                     std::uint32_t sum_begin, std::int64_t first, std::int64_t count,
+                     WallLoad& load) {
+  for (std::int64_t q = 0; q < count; ++q) {
+    const std::int64_t k = first + q;
+    const std::uint32_t i = ball[k];
+    const bool touching = w->touching[q] != 0.0;
+    const Vec3 force{w->fx[q], w->fy[q], w->fz[q]};
+    const Vec3 torque{w->tx[q], w->ty[q], w->tz[q]};
+    if (i < sum_begin) {
+      share[k] = WallShare{force, torque, w->fn[q], touching ? 1u : 0u};
+    } else if (touching) {
+      sum[i].force_N += force;
+      sum[i].torque_N_m += torque;
+    }
+    if (!touching) continue;
+    load.force_N -= force;
+    load.normal_force_sum_N += w->fn[q];
+    load.stiffness_sum_N_per_m += per_material[material[i]].kn;
+    ++load.contacts;
+  }
+}
+
+// Balls [begin, end) whose sums are complete: each stores its force and torque, clears its sum
+// for the next pass and, with `move`, takes its leapfrog step. Returns the largest squared
+// displacement since the last build.
 [[gnu::noinline]] double finish_balls(Particles& p, const NeighborList& nl,
-                                      BallSum* __restrict sum,
-                                      const WallShare* __restrict wall_share,
-                                      const LeapfrogSettings* move, std::uint32_t begin,
-                                      std::uint32_t end) {
-  const std::uint32_t* __restrict slot_offset = nl.wall_slot_offset.data();
-  const std::uint32_t* __restrict slot = nl.wall_slot.data();
+                                      BallSum* __restrict sum, const LeapfrogSettings* move,
+                                      std::uint32_t begin, std::uint32_t end) {
   Vec3* __restrict force = p.force_N.data();
   Vec3* __restrict torque = p.torque_N_m.data();
-  double max_d2 = 0.0;
   for (std::uint32_t i = begin; i < end; ++i) {
-    Vec3 f = sum[i].force_N, t = sum[i].torque_N_m;
+    force[i] = sum[i].force_N;
+    torque[i] = sum[i].torque_N_m;
     sum[i] = BallSum{};
-    for (std::uint32_t q = slot_offset[i], q_end = slot_offset[i + 1]; q < q_end; ++q) {
-      const WallShare& s = wall_share[slot[q]];
-      f += s.force_N;
-      t += s.torque_N_m;
+  }
+  double max_d2 = 0.0;
+  if (move) {
+    for (std::uint32_t i = begin; i < end; ++i) {
+      max_d2 = std::max(max_d2, leapfrog_ball(p, i, *move, nl.position_at_build_m[i]));
     }
-    force[i] = f;
-    torque[i] = t;
-    if (move) max_d2 = std::max(max_d2, leapfrog_ball(p, i, *move, nl.position_at_build_m[i]));
   }
   return max_d2;
 }
 
-// Balls [begin, end) summed from the stored pair records, after the barrier: partner pairs in
-// reverse-list order, then own pairs in list order (the order a sum receives them in the sweep),
-// then as finish_balls().
+// Balls [begin, end) summed from the stored records, after the barrier: partner pairs in
+// reverse-list order, then own pairs in list order, then touching wall candidates in wall order
+// (the order a sum receives them in the sweep), then as finish_balls().
 double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum,
                             const PairShare* share, const WallShare* wall_share,
                             const LeapfrogSettings* move, std::uint32_t begin, std::uint32_t end) {
@@ -382,9 +466,15 @@ double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum,
       const PairShare& s = share[k];
       take_as_owner(f, t, s.force_N, s.moment_N, s.half_overlap_m, ri);
     }
+    for (std::uint32_t q = nl.wall_slot_offset[i]; q < nl.wall_slot_offset[i + 1]; ++q) {
+      const WallShare& s = wall_share[nl.wall_slot[q]];
+      if (!s.touching) continue;
+      f += s.force_N;
+      t += s.torque_N_m;
+    }
     sum[i] = BallSum{f, t};
   }
-  return finish_balls(p, nl, sum, wall_share, move, begin, end);
+  return finish_balls(p, nl, sum, move, begin, end);
 }
 
 // Block layout of the current neighbour list: block_reach[b] is one past the largest partner of
@@ -458,27 +548,50 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   const std::uint16_t* material = p.material.data();
   WallShare* wall_share = scratch.wall_share.data();
   const std::uint32_t* offset = nl.offset.data();
-  // One pack per thread.
+  // One pair chunk and one wall chunk per thread.
   const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
-  scratch.pair_pack.resize(max_threads * (sizeof(PairChunk) / sizeof(double)) + 8);
+  constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
+  scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
 
   scratch.ball_state.resize(n);
   BallState* state = scratch.ball_state.data();
 
+  scratch.waiting.assign(2 * max_threads, 0);
+  std::uint32_t* waiting = scratch.waiting.data();  // per thread: its first ball, its wait end
+
   double max_d2 = 0.0;
+  double inv_m_lo = std::numeric_limits<double>::infinity();
+  double inv_m_hi = -inv_m_lo;
 #pragma omp parallel reduction(max : max_d2)
   {
     // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(min : inv_m_lo) reduction(max : inv_m_hi)
     for (std::size_t b = 0; b < blocks; ++b) {
-      snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock));
+      snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock),
+                     inv_m_lo, inv_m_hi);
     }
+    // After the loop's barrier every thread sees the range.
+    const bool uniform_mass = inv_m_lo == inv_m_hi;
+    const double sqrt_m_eff = std::sqrt(1.0 / (inv_m_lo + inv_m_lo));
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t b_begin = blocks * me / threads, b_end = blocks * (me + 1) / threads;
-    double* base = scratch.pair_pack.data() + me * (sizeof(PairChunk) / sizeof(double));
+    // Contiguous runs of blocks with about equal numbers of pairs (the pairs are the work).
+    const auto run_start = [&](std::size_t thread) {
+      if (thread == 0) return std::size_t{0};
+      if (thread >= threads) return blocks;
+      const std::uint64_t target = static_cast<std::uint64_t>(offset[n]) * thread / threads;
+      std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (offset[std::min(n, mid * kBallBlock)] < target) lo = mid + 1; else hi = mid;
+      }
+      return lo;
+    };
+    const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
+    double* base = scratch.pair_pack.data() + me * kScratchDoubles;
     base += (8 - reinterpret_cast<std::uintptr_t>(base) / sizeof(double) % 8) % 8;
     PairChunk* chunk = reinterpret_cast<PairChunk*>(base);
+    WallChunk* wall_chunk = reinterpret_cast<WallChunk*>(base + sizeof(PairChunk) / sizeof(double));
     const std::uint32_t first_ball = static_cast<std::uint32_t>(std::min(n, b_begin * kBallBlock));
     const std::uint32_t end_ball = static_cast<std::uint32_t>(std::min(n, b_end * kBallBlock));
     // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
@@ -490,37 +603,51 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
       for (std::int64_t k0 = offset[b0], k1 = offset[b1]; k0 < k1; k0 += kChunk) {
         const std::int64_t count = std::min(kChunk, k1 - k0);
-        if (uniform) {
-          pair_lanes<true>(state, owner, partner, material, mt, dt, shear, chunk, k0, count);
-        } else {
-          pair_lanes<false>(state, owner, partner, material, mt, dt, shear, chunk, k0, count);
-        }
+        const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
+                                    : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
+        kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
         take_chunk(chunk, owner, partner, sum, share, wait_end, end_ball, k0, count);
       }
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
-        if (first[b] == first[b + 1]) continue;
         WallCandidates& cand = nl.walls[w];
-        const WallInputs win{p.position_m.data(), p.velocity_m_s.data(), p.spin_rad_s.data(),
-                             p.radius_m.data(), p.mass_kg.data(), p.material.data(),
-                             scratch.wall_constants.data() + w * mt.size(), dt};
-        WallShare* out = wall_share + nl.wall_first_slot[w];
-        scratch.wall_block_load[w * blocks + b] = std::visit(
-            [&](const auto& shape) {
-              return wall_block(shape, win, cand.ball.data(), cand.shear_N.data(), out, first[b],
-                                first[b + 1]);
-            },
-            walls[w].shape);
+        const PairConstants* per_material = scratch.wall_constants.data() + w * mt.size();
+        WallShare* w_share = wall_share + nl.wall_first_slot[w];
+        WallLoad load;
+        for (std::int64_t c0 = first[b], c1 = first[b + 1]; c0 < c1; c0 += kWallChunk) {
+          const std::int64_t count = std::min(kWallChunk, c1 - c0);
+          std::visit([&](const auto& shape) {
+            wall_geometry(shape, p, cand.ball.data(), wall_chunk, c0, count);
+          }, walls[w].shape);
+          wall_lanes(state, p, cand.ball.data(), per_material, dt, cand.shear_N.data(), wall_chunk,
+                     c0, count);
+          take_wall_chunk(wall_chunk, cand.ball.data(), per_material, material, sum, w_share,
+                          wait_end, c0, count, load);
+        }
+        scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
-        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, wall_share, move,
-                                               std::max(b0, wait_end), b1));
+        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, move, std::max(b0, wait_end), b1));
       }
     }
+    waiting[2 * me] = first_ball;
+    waiting[2 * me + 1] = wait_end;
 #pragma omp barrier
-    if (wait_end > first_ball) {
-      max_d2 = std::max(max_d2, finish_waiting_balls(p, nl, sum, share, wall_share, move,
-                                                     first_ball, wait_end));
+    // All threads share the waiting balls of all runs (each ball is independent by now).
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < threads; ++r) total += waiting[2 * r + 1] - waiting[2 * r];
+    const std::size_t share_begin = total * me / threads, share_end = total * (me + 1) / threads;
+    std::size_t seen = 0;
+    for (std::size_t r = 0; r < threads; ++r) {
+      const std::size_t begin = std::max(share_begin, seen), end = std::min(share_end,
+          seen + waiting[2 * r + 1] - waiting[2 * r]);
+      if (end > begin) {
+        const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
+        max_d2 = std::max(max_d2, finish_waiting_balls(
+            p, nl, sum, share, wall_share, move, base_ball + static_cast<std::uint32_t>(begin),
+            base_ball + static_cast<std::uint32_t>(end)));
+      }
+      seen += waiting[2 * r + 1] - waiting[2 * r];
     }
   }
 

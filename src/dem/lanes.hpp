@@ -8,6 +8,12 @@
 #include <cmath>
 #include <cstdint>
 
+// Without AVX-512 the compiler notes that passing a 64-byte vector by value has its own calling
+// convention; every function here is inline in one translation unit's build flags, so no two
+// conventions ever meet.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace dem {
 
 inline constexpr int kLanes = 8;
@@ -88,3 +94,5 @@ inline Vector3<R> select(M c, const Vector3<R>& a, const Vector3<R>& b) {
 }
 
 }  // namespace dem
+
+#pragma GCC diagnostic pop

@@ -9,6 +9,9 @@
 #include "dem/material.hpp"
 #include "dem/vec3.hpp"
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see lanes.hpp
+
 namespace dem {
 
 // What one evaluation returns besides the updated shear history.
@@ -96,3 +99,5 @@ struct LinearContactLaw {
 };
 
 }  // namespace dem
+
+#pragma GCC diagnostic pop

@@ -62,16 +62,20 @@ Grid make_grid(const Particles& p, double skin_m, Vec3& centre, double& radius) 
 
 void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
   const std::size_t n = p.size();
-  std::vector<std::uint32_t> old_tag = p.tag;
-  std::vector<std::uint32_t> old_offset = std::move(offset);
-  std::vector<std::uint32_t> old_partner = std::move(partner);
-  std::vector<Vec3> old_shear = std::move(shear_N);
-  std::vector<WallCandidates> old_walls = std::move(walls);
+  // The old lists move to the previous_* members (which keep their capacity from build to build,
+  // so a rebuild allocates nothing once sizes settle).
+  previous_tag_.assign(p.tag.begin(), p.tag.end());
+  previous_offset_.swap(offset);
+  previous_partner_.swap(partner);
+  previous_shear_.swap(shear_N);
+  previous_walls_.swap(walls);
 
   offset.assign(n + 1, 0);
-  partner.clear();
-  shear_N.clear();
-  walls.assign(wall_list.size(), {});
+  walls.resize(wall_list.size());
+  for (WallCandidates& w : walls) {
+    w.ball.clear();
+    w.shear_N.clear();
+  }
 
   if (n > 0) {
     // Counting sort of the balls by cell: cell order is the memory order from here on.
@@ -86,16 +90,19 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     }
     for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
     order_.resize(n);
-    {
-      std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    }
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     p.permute(order_);
 
-    // Half list: partner j > i within r_i + r_j + skin.
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Vec3 xi = p.position_m[i];
-      const double ri = p.radius_m[i];
+    // Half list: partner j > i within r_i + r_j + skin. Two passes over the balls, in parallel:
+    // count each ball's partners, then (after the prefix sum) write them; the list is the same
+    // at any thread count.
+    const Vec3* x = p.position_m.data();
+    const double* r = p.radius_m.data();
+    const double skin = skin_m_;
+    const auto for_each_partner = [&](std::uint32_t i, auto&& take) {
+      const Vec3 xi = x[i];
+      const double ri = r[i];
       const int cx = g.ix(xi.x), cy = g.iy(xi.y), cz = g.iz(xi.z);
       for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, g.nz - 1); ++z) {
         for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, g.ny - 1); ++y) {
@@ -103,29 +110,40 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
           const std::uint32_t begin = cell_start_[row + std::max(cx - 1, 0)];
           const std::uint32_t end = cell_start_[row + std::min(cx + 1, g.nx - 1) + 1];
           for (std::uint32_t j = std::max(begin, i + 1); j < end; ++j) {
-            const double reach = ri + p.radius_m[j] + skin_m_;
-            if (norm2(p.position_m[j] - xi) < reach * reach) partner.push_back(j);
+            const double reach = ri + r[j] + skin;
+            if (norm2(x[j] - xi) < reach * reach) take(j);
           }
         }
       }
-      offset[i + 1] = static_cast<std::uint32_t>(partner.size());
+    };
+    const std::int64_t balls = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < balls; ++ii) {
+      std::uint32_t count = 0;
+      for_each_partner(static_cast<std::uint32_t>(ii), [&](std::uint32_t) { ++count; });
+      offset[ii + 1] = count;
     }
-    shear_N.assign(partner.size(), Vec3{});
-    owner.resize(partner.size());
-    for (std::uint32_t i = 0; i < n; ++i) {
-      std::fill(owner.begin() + offset[i], owner.begin() + offset[i + 1], i);
+    for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+    const std::size_t pairs = offset[n];
+    partner.resize(pairs);
+    owner.resize(pairs);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < balls; ++ii) {
+      const std::uint32_t i = static_cast<std::uint32_t>(ii);
+      std::uint32_t k = offset[i];
+      for_each_partner(i, [&](std::uint32_t j) {
+        owner[k] = i;
+        partner[k++] = j;
+      });
     }
+    shear_N.assign(pairs, Vec3{});
 
     reverse_offset.assign(n + 1, 0);
     for (std::uint32_t j : partner) ++reverse_offset[j + 1];
     for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
-    reverse_pair.resize(partner.size());
-    {
-      std::vector<std::uint32_t> fill(reverse_offset.begin(), reverse_offset.end() - 1);
-      for (std::uint32_t i = 0; i < n; ++i) {
-        for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) reverse_pair[fill[partner[k]]++] = k;
-      }
-    }
+    reverse_pair.resize(pairs);
+    fill_.assign(reverse_offset.begin(), reverse_offset.end() - 1);
+    for (std::uint32_t k = 0; k < pairs; ++k) reverse_pair[fill_[partner[k]]++] = k;
 
     for (std::size_t w = 0; w < wall_list.size(); ++w) {
       for (std::uint32_t i = 0; i < n; ++i) {
@@ -136,11 +154,16 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
       walls[w].shear_N.assign(walls[w].ball.size(), Vec3{});
     }
     build_wall_slots(n);
-    remap_history(p, old_tag, old_offset, old_partner, old_shear, old_walls);
+    remap_history(p, previous_tag_, previous_offset_, previous_partner_, previous_shear_,
+                  previous_walls_);
   }
 
   if (n == 0) {
+    partner.clear();
     owner.clear();
+    shear_N.clear();
+    reverse_offset.assign(1, 0);
+    reverse_pair.clear();
     build_wall_slots(0);
   }
   position_at_build_m = p.position_m;
@@ -174,7 +197,8 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
                                  const std::vector<WallCandidates>& old_walls) {
   const std::size_t n = p.size();
   if (old_tag.size() != n) return;  // balls were added or removed: history starts afresh
-  std::vector<std::uint32_t> old_index_of_tag(n);
+  std::vector<std::uint32_t>& old_index_of_tag = index_of_tag_;
+  old_index_of_tag.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) old_index_of_tag[old_tag[k]] = k;
 
   if (!old_offset.empty()) {
@@ -189,7 +213,10 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
       }
       return false;
     };
-    for (std::uint32_t i = 0; i < n; ++i) {
+    const std::int64_t balls = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < balls; ++ii) {
+      const std::uint32_t i = static_cast<std::uint32_t>(ii);
       for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
         const std::uint32_t ti = p.tag[i], tj = p.tag[partner[k]];
         Vec3 s;
@@ -202,7 +229,7 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
     }
   }
 
-  std::vector<Vec3> by_tag;
+  std::vector<Vec3>& by_tag = wall_shear_by_tag_;
   for (std::size_t w = 0; w < old_walls.size() && w < walls.size(); ++w) {
     by_tag.assign(n, Vec3{});
     for (std::size_t k = 0; k < old_walls[w].ball.size(); ++k) {
@@ -219,9 +246,12 @@ std::size_t NeighborList::memory_bytes() const {
   std::size_t total = bytes(offset) + bytes(partner) + bytes(owner) + bytes(shear_N) +
                       bytes(reverse_offset) + bytes(reverse_pair) + bytes(wall_slot_offset) +
                       bytes(wall_slot) + bytes(wall_first_slot) + bytes(position_at_build_m) +
-                      bytes(cell_of_) + bytes(cell_start_) + bytes(order_) +
+                      bytes(cell_of_) + bytes(cell_start_) + bytes(order_) + bytes(fill_) +
+                      bytes(previous_tag_) + bytes(previous_offset_) + bytes(previous_partner_) +
+                      bytes(previous_shear_) + bytes(index_of_tag_) + bytes(wall_shear_by_tag_) +
                       walls.capacity() * sizeof(WallCandidates);
   for (const WallCandidates& w : walls) total += bytes(w.ball) + bytes(w.shear_N);
+  for (const WallCandidates& w : previous_walls_) total += bytes(w.ball) + bytes(w.shear_N);
   return total;
 }
 

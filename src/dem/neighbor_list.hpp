@@ -79,6 +79,15 @@ class NeighborList {
   std::vector<std::uint32_t> cell_of_;   // scratch, per ball
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> order_;
+  std::vector<std::uint32_t> fill_;
+  // The lists of the previous build, kept for the history and to reuse their memory.
+  std::vector<std::uint32_t> previous_tag_;
+  std::vector<std::uint32_t> previous_offset_;
+  std::vector<std::uint32_t> previous_partner_;
+  std::vector<Vec3> previous_shear_;
+  std::vector<WallCandidates> previous_walls_;
+  std::vector<std::uint32_t> index_of_tag_;
+  std::vector<Vec3> wall_shear_by_tag_;
 };
 
 }  // namespace dem

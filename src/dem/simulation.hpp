@@ -29,8 +29,9 @@ struct alignas(64) PairShare {
 };
 
 // A ball's state at the start of the force pass, as the pair kernel reads it: position and
-// radius, velocity and inverse mass, spin (m, m/s, 1/kg, rad/s): one record, so that reading a
-// partner touches two cache lines, not five arrays.
+// radius, velocity and inverse mass, spin (m, m/s, 1/kg, rad/s). One record per ball, so that
+// reading a partner touches two cache lines rather than five arrays (measured: the copy pays for
+// itself, the kernel is 20 % faster with it).
 struct alignas(32) BallState {
   double value[12];  // x y z r | vx vy vz 1/m | wx wy wz (pad)
 };
@@ -64,6 +65,7 @@ struct ForceScratch {
   // candidates of each block start.
   std::vector<std::uint32_t> block_reach;
   std::vector<std::uint32_t> wall_block_first;
+  std::vector<std::uint32_t> waiting;  // per thread: the balls summed after the barrier
   std::size_t layout_build = static_cast<std::size_t>(-1);
   const std::uint32_t* layout_partner = nullptr;
 };
