@@ -37,6 +37,9 @@ add_library(dssdem_io
   io/lab_data.cpp
   io/case_config.cpp
   io/run_outputs.cpp
+  io/binary_io.cpp
+  io/checkpoint_codec.cpp
+  io/checkpoint_store.cpp
 )
 target_link_libraries(dssdem_io PUBLIC dssdem_dss PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)
@@ -55,6 +58,7 @@ target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSI
 
 add_library(dssdem_cli
   cli/progress.cpp
+  cli/interrupt.cpp
   cli/scene_command.cpp
   cli/bench_command.cpp
   cli/report_command.cpp

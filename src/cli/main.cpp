@@ -8,6 +8,7 @@
 
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
+#include "io/output_dir.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dssdem: discrete element simulation of the direct simple shear test"};
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
       cli::add_report_verb(app, common),
       cli::add_run_verb(app, common),
       cli::add_check_verb(app, common),
+      cli::add_resume_verb(app, common),
       cli::add_sweep_verb(app, common),
   };
 
@@ -38,6 +40,10 @@ int main(int argc, char** argv) {
   } catch (const io::InputError& e) {
     fmt::print(stderr, "dssdem: error: {}\n", e.what());
     return 2;
+  } catch (const io::OutputError& e) {
+    fmt::print(stderr, "dssdem: error: cannot write the results: {}; what was written before is "
+               "kept (a run can go on with `dssdem resume DIR` once the disk has room)\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "dssdem: the simulation failed: {}\n", e.what());
     return 3;

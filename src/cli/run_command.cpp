@@ -8,11 +8,13 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/dss_run.hpp"
 #include "io/case_config.hpp"
+#include "io/checkpoint.hpp"
 #include "io/force_chains.hpp"
 #include "io/vtk_writer.hpp"
 #include "report/report.hpp"
@@ -52,14 +54,72 @@ namespace {
 
 const char* stage_label(dss::Stage s) { return dss::stage_name(s); }
 
-// Writes what the run produces into the results folder and shows progress.
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// A run stopped by SIGINT or SIGTERM after writing its checkpoint.
+struct RunInterrupted {
+  int signal;
+  std::int64_t step;
+  std::string checkpoint;
+};
+
+io::HistoryWriter open_history(const std::string& dir, const io::ResultsState* resumed) {
+  const std::string path = dir + "/history.csv";
+  return resumed ? io::HistoryWriter(path, resumed->history_bytes) : io::HistoryWriter(path);
+}
+
+// Writes what the run produces into the results folder, shows progress, and writes the
+// checkpoints: every checkpoint_every_s of wall time, at each stage's end, and on an interrupt.
+// `resumed` is the checkpoint's record of the folder when the run resumes from one.
 class FolderObserver : public dss::RunObserver {
  public:
-  FolderObserver(const std::string& dir, bool quiet, bool vtk)
-      : dir_(dir), history_(dir + "/history.csv"), log_(dir + "/log.txt"), quiet_(quiet),
-        vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"), start_(std::chrono::steady_clock::now()) {}
+  FolderObserver(const std::string& dir, bool quiet, bool vtk, double checkpoint_every_s,
+                 const dss::CaseSpec& spec, const io::ResultsState* resumed = nullptr)
+      : dir_(dir), history_(open_history(dir, resumed)), log_(dir + "/log.txt", resumed != nullptr),
+        quiet_(quiet), vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"),
+        start_(std::chrono::steady_clock::now()), spec_(spec),
+        checkpoint_every_s_(checkpoint_every_s), last_checkpoint_(start_) {
+    if (resumed) {
+      series_.load_existing();
+      series_.keep_first(resumed->vtk_series_entries);
+      wall_before_ = resumed->wall_seconds;
+      sessions_ = resumed->sessions + 1;
+    }
+  }
 
   void on_sample(const dss::Sample& s) override { history_.write(s); }
+
+  void on_safe_point(const dss::DssRun& run, bool stage_end) override {
+    const int signal = interrupt_signal();
+    if (!stage_end && signal == 0) {
+      // A clock read every 16 steps is enough for an interval of seconds.
+      if (checkpoint_every_s_ <= 0.0 || ++safe_points_ % 16 != 0) return;
+      if (seconds_since(last_checkpoint_) < checkpoint_every_s_) return;
+    }
+    const std::string path = save(run);
+    if (signal != 0) throw RunInterrupted{signal, run.simulation().step_count(), path};
+  }
+
+  // Writes a checkpoint of the run now; returns its path.
+  std::string save(const dss::DssRun& run) {
+    io::ResultsState r;
+    r.history_bytes = history_.bytes();
+    r.vtk_series_entries = series_.size();
+    r.wall_seconds = wall_seconds();
+    r.sessions = sessions_;
+    const std::string path = io::write_checkpoint(
+        dir_, run.simulation().step_count(), io::encode_checkpoint(spec_, run.state(), run.simulation(), r));
+    last_checkpoint_ = std::chrono::steady_clock::now();
+    log_.line(fmt::format("checkpoint: {} ({} stage, step {})", path,
+                          stage_label(run.position().stage), run.simulation().step_count()));
+    return path;
+  }
+
+  // Wall time of this run, over all its sessions (a killed session's time after its last
+  // checkpoint is lost).
+  double wall_seconds() const { return wall_before_ + seconds_since(start_); }
 
   // Force chains (for `report`) and, if asked, VTK snapshots (for ParaView) at a chosen strain.
   void on_snapshot(const dem::Simulation& sim, double gamma) override {
@@ -113,42 +173,45 @@ class FolderObserver : public dss::RunObserver {
   std::chrono::steady_clock::time_point start_, stage_start_;
   dss::Stage stage_ = dss::Stage::generate;
   std::int64_t stage_start_step_ = 0;
+  const dss::CaseSpec& spec_;
+  double checkpoint_every_s_;
+  std::chrono::steady_clock::time_point last_checkpoint_;
+  std::uint64_t safe_points_ = 0;
+  double wall_before_ = 0.0;
+  std::uint32_t sessions_ = 1;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-}  // namespace
-
-int run_case(const RunOptions& o) {
-  const dss::CaseSpec spec = load_case(o);
-  const std::string dir = o.out_dir.empty() ? "results/" + spec.id : o.out_dir;
-  io::prepare_output_dir(dir, o.force);
-  io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
-
-  const auto start = std::chrono::steady_clock::now();
-  FolderObserver observer(dir, o.quiet, spec.output.vtk);
-  observer.on_message(fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
-                                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls,
-                                  spec.scale, omp_get_max_threads(), dir));
-  dss::DssRun run(spec, observer);
+// Runs (or goes on with) `run` to its end, an interrupt or a failure; writes summary.json and,
+// at the end, the figures. Returns the exit code.
+int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
   io::RunStats stats;
   stats.threads = omp_get_max_threads();
   stats.version = DSSDEM_VERSION_STRING;
   int code = 0;
-  try {
-    run.run_all();
-  } catch (const dss::SimulationFailure& e) {
-    stats.status = std::string("failed: ") + e.what();
-    code = 3;
+  std::string stopped;
+  {
+    InterruptGuard guard;
+    try {
+      run.run_all();
+    } catch (const dss::SimulationFailure& e) {
+      stats.status = std::string("failed: ") + e.what();
+      stopped = fmt::format("the simulation failed: {}; the history so far is in {}/history.csv and "
+                            "the last checkpoint (if any) in {}", e.what(), dir, io::checkpoint_dir(dir));
+      code = 3;
+    } catch (const RunInterrupted& e) {
+      stats.status = fmt::format("interrupted at step {}: continue with `dssdem resume {}`", e.step, dir);
+      stopped = fmt::format("interrupted (signal {}) at step {}: checkpoint written to {}; continue "
+                            "the run with: dssdem resume {}", e.signal, e.step, e.checkpoint, dir);
+      code = 130;
+    }
   }
   observer.finish();
-  stats.wall_seconds = seconds_since(start);
-  io::write_file_atomically(dir + "/summary.json", summary_json(run, stats).dump(2) + "\n");
+  stats.wall_seconds = observer.wall_seconds();
+  if (run.started()) {
+    io::write_file_atomically(dir + "/summary.json", summary_json(run, stats).dump(2) + "\n");
+  }
   if (code != 0) {
-    observer.on_message("the simulation failed: " + stats.status.substr(8) +
-                        "; the history so far is in history.csv");
+    observer.on_message(stopped);
     return code;
   }
   // The figures of the run (report.html included) in DIR/figures; a missing plotting tool costs
@@ -165,7 +228,50 @@ int run_case(const RunOptions& o) {
   return 0;
 }
 
+}  // namespace
+
+int run_case(const RunOptions& o) {
+  const dss::CaseSpec spec = load_case(o);
+  const std::string dir = o.out_dir.empty() ? "results/" + spec.id : o.out_dir;
+  if (!o.force && std::filesystem::exists(io::checkpoint_dir(dir))) {
+    throw io::InputError(fmt::format(
+        "{}: the results folder holds a run's checkpoint; continue that run with `dssdem resume "
+        "{}`, or pass --force to start again (the checkpoint is then removed)", dir, dir));
+  }
+  io::prepare_output_dir(dir, o.force);
+  io::remove_checkpoints(dir);  // a forced run starts afresh: no old checkpoint may be resumed into it
+  io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
+
+  FolderObserver observer(dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec);
+  observer.on_message(fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
+                                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls,
+                                  spec.scale, omp_get_max_threads(), dir));
+  dss::DssRun run(spec, observer);
+  return drive(run, observer, dir);
+}
+
+int resume_run(const ResumeOptions& o) {
+  if (!std::filesystem::is_directory(o.dir)) {
+    throw io::InputError(fmt::format("{}: no such results folder, expected the --out folder of a `dssdem run`", o.dir));
+  }
+  std::string path;
+  std::vector<std::string> skipped;
+  io::Checkpoint c = io::read_newest_checkpoint(o.dir, path, skipped);
+  const dss::CaseSpec spec = c.spec;
+  FolderObserver observer(o.dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec, &c.results);
+  for (const std::string& s : skipped) observer.on_message("resume: passed over " + s);
+  const dss::RunPosition pos = c.run.position;
+  observer.on_message(fmt::format(
+      "dssdem {} resume {}: case {} from {} ({} stage{}, step {}), {} threads; history.csv cut "
+      "to its {} bytes at the checkpoint", DSSDEM_VERSION_STRING, o.dir, spec.id, path,
+      stage_label(pos.stage), pos.finished ? ", finished" : "", c.sim->step_count(),
+      omp_get_max_threads(), c.results.history_bytes));
+  dss::DssRun run(spec, observer, std::move(c.run), std::move(c.sim));
+  return drive(run, observer, o.dir);
+}
+
 int check_case(const RunOptions& o) {
+  // Reads and checks only: it opens nothing for writing.
   const dss::CaseSpec spec = load_case(o);
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
@@ -197,8 +303,23 @@ Verb add_run_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_option("--out", o->out_dir, "Results folder (default results/<case id>)");
   cmd->add_flag("--force", o->force, "Write over an existing results folder");
   cmd->add_flag("--quiet", o->quiet, "No live progress line");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
+                  "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
+      ->check(CLI::NonNegativeNumber);
   add_threads_option(cmd, common);
   return {cmd, [o] { return run_case(*o); }};
+}
+
+Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
+  auto o = std::make_shared<ResumeOptions>();
+  CLI::App* cmd = app.add_subcommand("resume", "Continue an interrupted run from its newest valid checkpoint");
+  cmd->add_option("DIR", o->dir, "Results folder of the run")->required();
+  cmd->add_flag("--quiet", o->quiet, "No live progress line");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
+                  "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
+      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, common);
+  return {cmd, [o] { return resume_run(*o); }};
 }
 
 Verb add_check_verb(CLI::App& app, CommonOptions&) {

@@ -15,6 +15,13 @@ struct RunOptions {
   std::optional<double> gamma_max_pct;
   bool force = false;
   bool quiet = false;               // no progress line (sweep children)
+  double checkpoint_every_s = 300;  // wall seconds between checkpoints (0: stage ends only)
+};
+
+struct ResumeOptions {
+  std::string dir;
+  bool quiet = false;
+  double checkpoint_every_s = 300;
 };
 
 // Reads the case and applies the command-line overrides (throws io::InputError).
@@ -22,5 +29,7 @@ dss::CaseSpec load_case(const RunOptions& options);
 
 int run_case(const RunOptions& options);
 int check_case(const RunOptions& options);
+// `dssdem resume DIR`: continues the run of DIR from its newest valid checkpoint.
+int resume_run(const ResumeOptions& options);
 
 }  // namespace cli

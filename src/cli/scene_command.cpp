@@ -32,8 +32,9 @@ dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* l
   s.skin_m = cfg.skin_m.value_or(0.0);
   if (s.dt_s > crit.dt_s) {
     throw io::InputError(fmt::format(
-        "{}: [scene] dt_s: found {:.4g} s, expected at most the critical time step {:.4g} s "
-        "(set by the {} mode); use a smaller dt_s", cfg.file, s.dt_s, crit.dt_s, crit.mode));
+        "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
+        "mode); use a smaller dt_s", cfg.dt_where.empty() ? cfg.file + ": [scene] dt_s" : cfg.dt_where,
+        s.dt_s, crit.dt_s, crit.mode));
   }
   if (log) {
     *log += fmt::format("time step {:.4g} s = {:.3f} x critical {:.4g} s ({}); {:.3f} x the "

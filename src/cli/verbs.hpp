@@ -31,6 +31,7 @@ Verb add_bench_verb(CLI::App& app, CommonOptions& common);
 Verb add_report_verb(CLI::App& app, CommonOptions& common);
 Verb add_run_verb(CLI::App& app, CommonOptions& common);
 Verb add_check_verb(CLI::App& app, CommonOptions& common);
+Verb add_resume_verb(CLI::App& app, CommonOptions& common);
 Verb add_sweep_verb(CLI::App& app, CommonOptions& common);
 
 }  // namespace cli

@@ -11,6 +11,16 @@
 
 namespace dem {
 
+// The list's own bookkeeping (its arrays are public members), for checkpoints: with it and the
+// arrays restored, the next steps rebuild at the same steps and give the same bits.
+struct NeighborListCounters {
+  bool built = false;
+  double max_displacement_m = 0.0;
+  double wall_displacement_m = 0.0;
+  double radius_growth_m = 0.0;
+  std::uint64_t rebuilds = 0;
+};
+
 // The balls that may touch one wall, with each one's shear history.
 struct WallCandidates {
   std::vector<std::uint32_t> ball;
@@ -34,6 +44,16 @@ class NeighborList {
   void note_wall_displacement(double d_m) { wall_displacement_m_ += d_m; }
   void note_radius_growth(double dr_m) { radius_growth_m_ += dr_m; }
   void invalidate() { built_ = false; }
+  NeighborListCounters counters() const {
+    return {built_, max_displacement_m_, wall_displacement_m_, radius_growth_m_, rebuilds_};
+  }
+  void restore_counters(const NeighborListCounters& c) {
+    built_ = c.built;
+    max_displacement_m_ = c.max_displacement_m;
+    wall_displacement_m_ = c.wall_displacement_m;
+    radius_growth_m_ = c.radius_growth_m;
+    rebuilds_ = c.rebuilds;
+  }
 
   double skin_m() const { return skin_m_; }
   std::size_t rebuild_count() const { return rebuilds_; }

@@ -40,7 +40,47 @@ DssRun::DssRun(CaseSpec spec, RunObserver& observer) : spec_(std::move(spec)), o
   initial_height_m_ = height_ref_m_ = spec_.specimen.height_m;
 }
 
+DssRun::DssRun(CaseSpec spec, RunObserver& observer, RunState st, std::unique_ptr<dem::Simulation> sim)
+    : spec_(std::move(spec)), observer_(observer), sim_(std::move(sim)) {
+  consolidation_ = st.consolidation;
+  samples_ = std::move(st.samples);
+  cap_area_m2_ = st.cap_area_m2;
+  radius_m_ = st.radius_m;
+  initial_height_m_ = st.initial_height_m;
+  height_ref_m_ = st.height_ref_m;
+  solid_volume_m3_ = st.solid_volume_m3;
+  wall_dashpot_ = st.wall_dashpot;
+  servo_max_error_Pa_ = st.servo_max_error_Pa;
+  servo_outside_ = st.servo_outside;
+  pos_ = st.position;
+}
+
 DssRun::~DssRun() = default;
+
+RunState DssRun::state() const {
+  RunState st;
+  st.position = pos_;
+  st.consolidation = consolidation_;
+  st.samples = samples_;
+  st.cap_area_m2 = cap_area_m2_;
+  st.radius_m = radius_m_;
+  st.initial_height_m = initial_height_m_;
+  st.height_ref_m = height_ref_m_;
+  st.solid_volume_m3 = solid_volume_m3_;
+  st.wall_dashpot = wall_dashpot_;
+  st.servo_max_error_Pa = servo_max_error_Pa_;
+  st.servo_outside = servo_outside_;
+  return st;
+}
+
+void DssRun::next_stage(Stage stage) {
+  const RunPosition done = pos_;
+  pos_ = RunPosition{};
+  pos_.stage = stage;
+  pos_.placement_radius_m = done.placement_radius_m;
+  pos_.finished = stage == done.stage;  // the last stage names itself: the run is over
+  safe_point(true);
+}
 
 void DssRun::set_stage_materials(double ball_friction) {
   sim_->set_materials(ball_materials(spec_, ball_friction));
@@ -126,74 +166,88 @@ void DssRun::check_health(Stage stage) const {
 }
 
 void DssRun::generate() {
-  dem::Particles balls = place_balls(spec_);
-  const double r_final = 0.5 * spec_.specimen.ball_diameter_m;
-  const double r0 = balls.radius_m.empty() ? r_final : balls.radius_m[0];
-  solid_volume_m3_ = static_cast<double>(balls.size()) * 4.0 / 3.0 * std::numbers::pi * r_final *
-                     r_final * r_final;
-  dem::SimulationSettings settings;
-  settings.dt_s = spec_.generation.dt_s;
-  settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
-  sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(spec_, spec_.generation.friction),
-                                           make_apparatus(spec_), settings);
-  const dem::CriticalTimeStep crit = critical_time_step(spec_, r0);
-  observer_.on_message(fmt::format(
-      "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
-      "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
-      sim_->particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
-      settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s, crit.mode));
-
   const GenerationSpec& g = spec_.generation;
+  const double r_final = 0.5 * spec_.specimen.ball_diameter_m;
+  if (pos_.phase == 0) {
+    dem::Particles balls = place_balls(spec_);
+    const double r0 = balls.radius_m.empty() ? r_final : balls.radius_m[0];
+    solid_volume_m3_ = static_cast<double>(balls.size()) * 4.0 / 3.0 * std::numbers::pi * r_final *
+                       r_final * r_final;
+    dem::SimulationSettings settings;
+    settings.dt_s = spec_.generation.dt_s;
+    settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
+    sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(spec_, spec_.generation.friction),
+                                             make_apparatus(spec_), settings);
+    const dem::CriticalTimeStep crit = critical_time_step(spec_, r0);
+    observer_.on_message(fmt::format(
+        "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
+        "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
+        sim_->particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
+        settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s, crit.mode));
+    record(take_sample(Stage::generate));
+    pos_.phase = 1;
+    pos_.phase_steps = 0;
+    pos_.placement_radius_m = pos_.radius_now_m = r0;
+  }
+  const double r0 = pos_.placement_radius_m;
   const std::int64_t total = g.growth_steps + g.settle_max_steps;
-  record(take_sample(Stage::generate));
-  double r_now = r0;
-  for (std::int64_t s = 1; s <= g.growth_steps; ++s) {
-    // Linear growth of the radius from r0 to r_final.
-    const double r_next = r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
-    sim_->scale_radii(r_next / r_now);
-    r_now = r_next;
-    sim_->step();
-    if (s % g.sample_every_steps == 0) {
-      check_health(Stage::generate);
-      record(take_sample(Stage::generate));
+  if (pos_.phase == 1) {
+    while (pos_.phase_steps < g.growth_steps) {
+      const std::int64_t s = ++pos_.phase_steps;
+      // Linear growth of the radius from r0 to r_final.
+      const double r_next = r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
+      sim_->scale_radii(r_next / pos_.radius_now_m);
+      pos_.radius_now_m = r_next;
+      sim_->step();
+      if (s % g.sample_every_steps == 0) {
+        check_health(Stage::generate);
+        record(take_sample(Stage::generate));
+      }
+      if (s % kProgressEvery == 0) {
+        progress(Stage::generate, static_cast<double>(s) / total, fmt::format("radius {:.4f} mm", r_next * 1e3));
+      }
+      safe_point();
     }
-    if (s % kProgressEvery == 0) {
-      progress(Stage::generate, static_cast<double>(s) / total, fmt::format("radius {:.4f} mm", r_now * 1e3));
-    }
+    pos_.phase = 2;
+    pos_.phase_steps = 0;
+    pos_.mean_speed_m_s = mean_speed(sim_->particles());
   }
   // Growth pushes the balls apart at about the growth speed of the radius, and in a loose specimen
   // (no gravity) such a gas only cools through rare collisions. Settling therefore calms the
   // specimen as PFC's CALM does: every kCalmEvery steps the velocities and spins are zeroed, until
   // the mean speed reached in kCalmEvery steps is below the case's threshold.
   constexpr std::int64_t kCalmEvery = 100;
-  std::int64_t settled = 0;
-  double speed = mean_speed(sim_->particles());
-  for (; settled < g.settle_max_steps; ++settled) {
+  while (pos_.phase_steps < g.settle_max_steps) {
+    const std::int64_t settled = pos_.phase_steps;
     if (settled % kCalmEvery == 0) {
       if (settled > 0) {
-        speed = mean_speed(sim_->particles());
-        if (speed < g.settle_speed_m_s) break;
+        pos_.mean_speed_m_s = mean_speed(sim_->particles());
+        if (pos_.mean_speed_m_s < g.settle_speed_m_s) break;
       }
       dem::Particles& p = sim_->particles();
       std::fill(p.velocity_m_s.begin(), p.velocity_m_s.end(), dem::Vec3{});
       std::fill(p.spin_rad_s.begin(), p.spin_rad_s.end(), dem::Vec3{});
     }
     sim_->step();
+    ++pos_.phase_steps;
     if ((settled + 1) % g.sample_every_steps == 0) {
       check_health(Stage::generate);
       record(take_sample(Stage::generate));
     }
     if ((settled + 1) % kProgressEvery == 0) {
       progress(Stage::generate, static_cast<double>(g.growth_steps + settled) / total,
-               fmt::format("settling, mean speed {:.3g} mm/s", speed * 1e3));
+               fmt::format("settling, mean speed {:.3g} mm/s", pos_.mean_speed_m_s * 1e3));
     }
+    safe_point();
   }
+  const double speed = pos_.mean_speed_m_s;
   check_health(Stage::generate);
   record(take_sample(Stage::generate));
   observer_.on_message(fmt::format(
       "generate: grown in {} steps, settled in {} steps to a mean speed {:.3g} mm/s{}",
-      g.growth_steps, settled, speed * 1e3,
+      g.growth_steps, pos_.phase_steps, speed * 1e3,
       speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)" : ""));
+  next_stage(Stage::consolidate);
 }
 
 void DssRun::consolidate() {
@@ -203,7 +257,6 @@ void DssRun::consolidate() {
   sim_->set_time_step(c.dt_s);
   const double target = c.sigma_zz_Pa;
   const double dt = c.dt_s;
-  std::int64_t steps = 0;
   {
     // Normal dashpot of one ball-cap contact, c = 2 beta_n sqrt(m k) (the cap counts as rigid).
     const dem::PairConstants pc = sim_->materials().wall_pair(
@@ -212,11 +265,16 @@ void DssRun::consolidate() {
   }
 
   // Phase 1: both caps close at the platen speed until the mean cap stress reaches the target.
-  plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, -c.platen_speed_m_s};
-  plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, c.platen_speed_m_s};
+  if (pos_.phase == 0) {
+    plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, -c.platen_speed_m_s};
+    plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, c.platen_speed_m_s};
+    pos_.phase = 1;
+    pos_.phase_steps = 0;
+  }
+  if (pos_.phase == 1) {
   for (;;) {
     sim_->step();
-    ++steps;
+    const std::int64_t steps = ++pos_.phase_steps;
     const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
     if (b.sigma_zz_Pa >= target) break;
     if (steps % c.sample_every_steps == 0) {
@@ -230,18 +288,24 @@ void DssRun::consolidate() {
     if (b.height_m < 2.0 * spec_.specimen.ball_diameter_m) {
       throw SimulationFailure(fmt::format(
           "consolidate stage, step {}: the caps closed to {:.3g} mm without reaching {} kPa; the "
-          "contacts are too soft for the target stress", sim_->step_count(), b.height_m * 1e3, target / kPa));
+          "contacts are too soft for the target stress; try a higher [contact] stiffness_N_per_m or a "
+          "lower [consolidation] sigma_zz_kPa", sim_->step_count(), b.height_m * 1e3, target / kPa));
     }
+    safe_point();
   }
   record(take_sample(Stage::consolidate));
   observer_.on_message(fmt::format("consolidate: target {} kPa reached by the platens after {} steps",
-                                   target / kPa, steps));
+                                   target / kPa, pos_.phase_steps));
+  pos_.phase = 2;
+  pos_.phase_steps = 0;
+  pos_.equilibrium = false;
+  pos_.unbalanced_ratio = 1.0;
+  }
 
   // Phase 2: servo each cap on its own stress until equilibrium.
-  std::int64_t servo_steps = 0;
-  bool equilibrium = false;
-  double unbalanced = 1.0;
-  while (servo_steps < c.equilibrium_max_steps) {
+  bool& equilibrium = pos_.equilibrium;
+  double& unbalanced = pos_.unbalanced_ratio;
+  while (!equilibrium && pos_.phase_steps < c.equilibrium_max_steps) {
     const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
     const auto& walls = sim_->walls();
     const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
@@ -251,7 +315,7 @@ void DssRun::consolidate() {
     plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, v_top};
     plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, -v_bot};
     sim_->step();
-    ++servo_steps;
+    const std::int64_t servo_steps = ++pos_.phase_steps;
     if (servo_steps % 200 == 0) {
       const BoundaryReadings now = read_boundary(*sim_, cap_area_m2_, radius_m_);
       unbalanced = dem::unbalanced_force_ratio(*sim_);
@@ -270,6 +334,7 @@ void DssRun::consolidate() {
       progress(Stage::consolidate, 0.5 + 0.5 * static_cast<double>(servo_steps) / c.equilibrium_max_steps,
                fmt::format("servo, sigma_zz {:.2f} kPa, unbalanced {:.2g}", b.sigma_zz_Pa / kPa, unbalanced));
     }
+    safe_point();
   }
   plane(*sim_, kTopCap).velocity_m_s = {};
   plane(*sim_, kBottomCap).velocity_m_s = {};
@@ -290,7 +355,7 @@ void DssRun::consolidate() {
       "consolidate: {} after {} servo steps: caps {:.2f} kPa (top {:.2f}, bottom {:.2f}), sphere "
       "sigma_zz {:.2f} kPa, e_c {:.4f} (global {:.4f}), k0 {:.3f} (wall {:.3f}), height {:.4f} mm, "
       "unbalanced ratio {:.2g}",
-      equilibrium ? "equilibrium" : "NO equilibrium within equilibrium_max_steps", servo_steps,
+      equilibrium ? "equilibrium" : "NO equilibrium within equilibrium_max_steps", pos_.phase_steps,
       end.sigma_zz_Pa / kPa, end.sigma_top_Pa / kPa, end.sigma_bottom_Pa / kPa,
       end.sigma_zz_ms_Pa / kPa, end.void_ratio, end.void_ratio_global, end.k_ms, end.k_wall,
       end.height_m * 1e3, end.unbalanced_ratio));
@@ -298,6 +363,7 @@ void DssRun::consolidate() {
       spec_.output.snapshot_gamma.end()) {
     observer_.on_snapshot(*sim_, 0.0);
   }
+  next_stage(Stage::shear);
 }
 
 void DssRun::shear() {
@@ -308,22 +374,26 @@ void DssRun::shear() {
   sim_->set_time_step(sh.dt_s);
   const double dt = sh.dt_s;
   const double target = c.sigma_zz_Pa;
-  height_ref_m_ = read_boundary(*sim_, cap_area_m2_, radius_m_).height_m;
-
   dem::CylinderWall& lateral = cylinder(*sim_);
-  lateral.spin_axis = {0.0, 1.0, 0.0};
-  lateral.spin_point_m = {};
-  lateral.spin_rate_rad_s = sh.rate_per_s;
   const double theta_max = std::atan(sh.gamma_max);
 
   std::vector<double> snapshots;
   for (double g : spec_.output.snapshot_gamma) if (g > 0.0) snapshots.push_back(g);
   std::sort(snapshots.begin(), snapshots.end());
-  std::size_t next_snapshot = 0;
-  double next_sample = sh.sample_every_gamma;
-  record(take_sample(Stage::shear));
+  if (pos_.phase == 0) {
+    height_ref_m_ = read_boundary(*sim_, cap_area_m2_, radius_m_).height_m;
+    lateral.spin_axis = {0.0, 1.0, 0.0};
+    lateral.spin_point_m = {};
+    lateral.spin_rate_rad_s = sh.rate_per_s;
+    pos_.next_snapshot = 0;
+    pos_.next_sample_gamma = sh.sample_every_gamma;
+    record(take_sample(Stage::shear));
+    pos_.phase = 1;
+    pos_.phase_steps = 0;
+  }
+  std::uint64_t& next_snapshot = pos_.next_snapshot;
+  double& next_sample = pos_.next_sample_gamma;
 
-  std::int64_t steps = 0;
   for (;;) {
     const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
     if (b.tilt_rad >= theta_max) break;
@@ -342,7 +412,7 @@ void DssRun::shear() {
     top.velocity_m_s = {(tan_next * z_top_next - top.point_m.x) / dt, 0.0, v_top};
     bottom.velocity_m_s = {(tan_next * z_bot_next - bottom.point_m.x) / dt, 0.0, -v_bot};
     sim_->step();
-    ++steps;
+    const std::int64_t steps = ++pos_.phase_steps;
 
     const double gamma = std::tan(b.tilt_rad + sh.rate_per_s * dt);
     if (gamma >= next_sample || gamma >= sh.gamma_max) {
@@ -353,6 +423,7 @@ void DssRun::shear() {
       servo_max_error_Pa_ = std::max(servo_max_error_Pa_, error);
       if (error > sh.sigma_tolerance_Pa) ++servo_outside_;
       record(s);
+      check_servo(s, target);
     }
     while (next_snapshot < snapshots.size() && gamma >= snapshots[next_snapshot]) {
       observer_.on_snapshot(*sim_, snapshots[next_snapshot]);
@@ -363,6 +434,7 @@ void DssRun::shear() {
                fmt::format("gamma {:.2f} %, tau/sigma {:.3f}", 100.0 * gamma,
                            b.sigma_zz_Pa > 0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0));
     }
+    safe_point();
   }
   lateral.spin_rate_rad_s = 0.0;
   plane(*sim_, kTopCap).velocity_m_s = {};
@@ -370,8 +442,26 @@ void DssRun::shear() {
   observer_.on_message(fmt::format(
       "shear: reached gamma {:.3f} % in {} steps; servo: largest |sigma_zz - target| at a sample "
       "{:.3f} kPa, {} samples outside the {:.2f} kPa tolerance",
-      100.0 * std::tan(read_boundary(*sim_, cap_area_m2_, radius_m_).tilt_rad), steps,
+      100.0 * std::tan(read_boundary(*sim_, cap_area_m2_, radius_m_).tilt_rad), pos_.phase_steps,
       servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
+  next_stage(Stage::shear);
+}
+
+void DssRun::check_servo(const Sample& s, double target_Pa) {
+  // The servo has lost the specimen when the caps stay off their target by more than half of it
+  // for kServoLostSamples rows in a row (1 % of strain at the default sampling): the caps cannot
+  // follow the specimen's volume change at the shear rate, or the specimen has failed.
+  constexpr std::int64_t kServoLostSamples = 40;
+  if (std::abs(s.sigma_zz_Pa - target_Pa) <= 0.5 * target_Pa) {
+    pos_.servo_lost_samples = 0;
+    return;
+  }
+  if (++pos_.servo_lost_samples < kServoLostSamples) return;
+  throw SimulationFailure(fmt::format(
+      "shear stage, step {}: the servo could not hold sigma_zz: {:.3g} kPa against the target "
+      "{:.3g} kPa for the last {} samples (gamma {:.3f} %); try a lower [shear] rate_per_s or a "
+      "larger [shear] servo_max_speed_mm_per_s", s.step, s.sigma_zz_Pa / kPa, target_Pa / kPa,
+      kServoLostSamples, 100.0 * s.gamma));
 }
 
 }  // namespace dss

@@ -10,6 +10,7 @@
 
 #include "dem/simulation.hpp"
 #include "dss/case_spec.hpp"
+#include "dss/run_state.hpp"
 #include "dss/sample.hpp"
 
 namespace dss {
@@ -21,6 +22,8 @@ struct RunProgress {
   std::int64_t step;   // engine steps so far
 };
 
+class DssRun;
+
 // Receives what a run produces. Not on the hot path (called per sample, or every few hundred
 // steps for progress).
 class RunObserver {
@@ -30,19 +33,10 @@ class RunObserver {
   virtual void on_progress(const RunProgress&) {}
   virtual void on_snapshot(const dem::Simulation&, double /*gamma*/) {}
   virtual void on_message(const std::string&) {}
-};
-
-// The end of consolidation, as the paper's Table 2 reports it.
-struct ConsolidationResult {
-  double e_c = 0.0;            // measurement sphere
-  double e_c_global = 0.0;     // whole specimen volume
-  double sigma_zz_c_Pa = 0.0;  // measurement sphere
-  double sigma_zz_caps_Pa = 0.0;
-  double k0 = 0.0;             // sphere sigma_xx / sigma_zz
-  double k0_wall = 0.0;        // lateral wall pressure / cap sigma_zz
-  double height_m = 0.0;
-  double unbalanced_ratio = 0.0;
-  bool equilibrium_reached = false;
+  // Called between two steps, where the run's state() is whole and a checkpoint of it resumes
+  // to the same bits, and at each stage's end (stage_end). Called every step: keep it cheap. It
+  // may throw to stop the run (an interrupt).
+  virtual void on_safe_point(const DssRun&, bool /*stage_end*/) {}
 };
 
 // Why a run stopped early (instability, escaped balls, ...): the cause and a likely fix.
@@ -54,16 +48,25 @@ class SimulationFailure : public std::runtime_error {
 class DssRun {
  public:
   DssRun(CaseSpec spec, RunObserver& observer);
+  // Resumes a run from a checkpoint's state and engine; run_all() goes on from its position.
+  DssRun(CaseSpec spec, RunObserver& observer, RunState state, std::unique_ptr<dem::Simulation> sim);
   ~DssRun();
 
+  // Each stage runs from the position reached (its start, or where a checkpoint left it) to its
+  // end, then moves the position to the next stage.
   void generate();
   void consolidate();
   void shear();
   void run_all() {
-    generate();
-    consolidate();
-    shear();
+    if (pos_.stage == Stage::generate && !pos_.finished) generate();
+    if (pos_.stage == Stage::consolidate && !pos_.finished) consolidate();
+    if (pos_.stage == Stage::shear && !pos_.finished) shear();
   }
+
+  // Everything the run has changed apart from the engine (see run_state.hpp).
+  RunState state() const;
+  const RunPosition& position() const { return pos_; }
+  bool started() const { return sim_ != nullptr; }
 
   const CaseSpec& spec() const { return spec_; }
   const ConsolidationResult& consolidation_result() const { return consolidation_; }
@@ -76,8 +79,11 @@ class DssRun {
   Sample take_sample(Stage stage);
   void record(const Sample& s);
   void check_health(Stage stage) const;
+  void check_servo(const Sample& s, double target_Pa);
   void progress(Stage stage, double fraction, const std::string& detail);
   void set_stage_materials(double ball_friction);
+  void safe_point(bool stage_end = false) { observer_.on_safe_point(*this, stage_end); }
+  void next_stage(Stage stage);
 
   CaseSpec spec_;
   RunObserver& observer_;
@@ -92,7 +98,7 @@ class DssRun {
   double wall_dashpot_ = 0.0;  // normal dashpot of one ball-cap contact, N s/m
   double servo_max_error_Pa_ = 0.0;
   std::int64_t servo_outside_ = 0;
-  int progress_counter_ = 0;
+  RunPosition pos_;  // loop variables of the stages (run_state.hpp)
 };
 
 }  // namespace dss

@@ -15,6 +15,9 @@ namespace dss {
 inline constexpr double kMaxFillFraction = 0.60;
 // Random sequential placement jams near 0.38; placing at 0.25 keeps it quick.
 inline constexpr double kPlacementFillFraction = 0.25;
+// A chosen placement radius that asks for more than this is refused: above it the search for
+// free spots slows sharply and may not finish.
+inline constexpr double kMaxPlacementFillFraction = 0.35;
 
 double specimen_volume_m3(const SpecimenSpec& s);
 double fill_fraction(const SpecimenSpec& s);

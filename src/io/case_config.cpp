@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dss/feasibility.hpp"
@@ -85,6 +86,87 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
 
 }  // namespace
 
+namespace {
+// Names "file:line: [section] key" for a physical check: the key's own line where the file has
+// it, else its section's line, else the file alone (overrides, defaults).
+class KeyLocator {
+ public:
+  KeyLocator(std::string path, const toml::table* root) : path_(std::move(path)), root_(root) {}
+  std::string operator()(const std::string& section, const std::string& key) const {
+    std::string out = path_;
+    const toml::node* node = nullptr;
+    if (root_) {
+      if (const toml::table* t = root_->get_as<toml::table>(section)) {
+        node = t->get(key);
+        if (!node) node = t;
+      }
+    }
+    if (node && node->source().begin.line > 0) out += fmt::format(":{}", node->source().begin.line);
+    return out + ": [" + section + "] " + key;
+  }
+
+ private:
+  std::string path_;
+  const toml::table* root_;
+};
+
+void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
+  const dss::SpecimenSpec& sp = spec.specimen;
+  const double r = 0.5 * sp.ball_diameter_m;
+  if (sp.ball_diameter_m >= sp.height_m || sp.ball_diameter_m >= sp.diameter_m) {
+    throw InputError(fmt::format(
+        "{}: found {} mm, expected less than the specimen's height ({} mm) and diameter ({} mm)",
+        at("specimen", "ball_diameter_mm"), sp.ball_diameter_m / mm, sp.height_m / mm,
+        sp.diameter_m / mm));
+  }
+  const double fill = dss::fill_fraction(sp);
+  if (fill > dss::kMaxFillFraction) {
+    throw InputError(fmt::format(
+        "{}: found {}, which would fill {:.3f} of the specimen; expected at most {:.2f} (about {} "
+        "balls of {} mm) since radius expansion cannot reach a denser packing",
+        at("specimen", "n_balls"), sp.n_balls, fill, dss::kMaxFillFraction, dss::max_balls(sp),
+        sp.ball_diameter_m / mm));
+  }
+  // Random sequential placement at the reduced radius jams near a fill of 0.38: a chosen
+  // multiplier that asks for more cannot place the balls (the run would fail after a long search).
+  const double m = dss::radius_multiplier(spec);
+  const double placement_fill = fill / (m * m * m);
+  if (placement_fill > dss::kMaxPlacementFillFraction) {
+    throw InputError(fmt::format(
+        "{}: found {}, with which the balls would be placed at a fill fraction of {:.3f}; expected "
+        "at least {:.3f} (or 0, automatic) so that they can be placed at random without overlap "
+        "(at most {:.2f})", at("generation", "radius_multiplier"), spec.generation.radius_multiplier,
+        placement_fill, std::cbrt(fill / dss::kMaxPlacementFillFraction), dss::kMaxPlacementFillFraction));
+  }
+  const double ms = spec.measurement.sphere_radius_m;
+  if (ms > 0.5 * sp.height_m - r || ms > 0.5 * sp.diameter_m - r) {
+    throw InputError(fmt::format(
+        "{}: found {} mm, expected at most {} mm so that the sphere stays a ball radius inside "
+        "the specimen (half height {} mm)", at("measurement", "sphere_radius_mm"), ms / mm,
+        (std::min(0.5 * sp.height_m, 0.5 * sp.diameter_m) - r) / mm, 0.5 * sp.height_m / mm));
+  }
+  struct Stage {
+    const char* section;
+    double dt;
+    double ball_radius_m;  // the lightest ball of the stage sets its fastest mode
+  };
+  const Stage stages[] = {
+      {"generation", spec.generation.dt_s, r / m},
+      {"consolidation", spec.consolidation.dt_s, r},
+      {"shear", spec.shear.dt_s, r},
+  };
+  for (const Stage& s : stages) {
+    const dem::CriticalTimeStep crit = dss::critical_time_step(spec, s.ball_radius_m);
+    if (s.dt > crit.dt_s) {
+      throw InputError(fmt::format(
+          "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
+          "mode with these stiffnesses and damping ratios); use a smaller dt_s or smaller damping "
+          "ratios", at(s.section, "dt_s"), s.dt, crit.dt_s, crit.mode));
+    }
+  }
+}
+}  // namespace
+
 dss::CaseSpec read_case(const std::string& path) {
   const toml::table root = parse_toml_file(path);
   TableReader top(root, path, "");
@@ -115,53 +197,12 @@ dss::CaseSpec read_case(const std::string& path) {
     t.finish();
   }
   top.finish();
-  check_case_physics(spec, path);
+  check_physics(spec, KeyLocator(path, &root));
   return spec;
 }
 
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
-  const dss::SpecimenSpec& sp = spec.specimen;
-  const double r = 0.5 * sp.ball_diameter_m;
-  if (sp.ball_diameter_m >= sp.height_m || sp.ball_diameter_m >= sp.diameter_m) {
-    throw InputError(fmt::format(
-        "{}: [specimen] ball_diameter_mm: found {} mm, expected less than the specimen's height "
-        "({} mm) and diameter ({} mm)", path, sp.ball_diameter_m / mm, sp.height_m / mm,
-        sp.diameter_m / mm));
-  }
-  const double fill = dss::fill_fraction(sp);
-  if (fill > dss::kMaxFillFraction) {
-    throw InputError(fmt::format(
-        "{}: [specimen] n_balls: found {}, which would fill {:.3f} of the specimen; expected at "
-        "most {:.2f} (about {} balls of {} mm) since radius expansion cannot reach a denser "
-        "packing", path, sp.n_balls, fill, dss::kMaxFillFraction, dss::max_balls(sp),
-        sp.ball_diameter_m / mm));
-  }
-  const double ms = spec.measurement.sphere_radius_m;
-  if (ms > 0.5 * sp.height_m - r || ms > 0.5 * sp.diameter_m - r) {
-    throw InputError(fmt::format(
-        "{}: [measurement] sphere_radius_mm: found {} mm, expected at most {} mm so that the "
-        "sphere stays a ball radius inside the specimen (half height {} mm)", path, ms / mm,
-        (std::min(0.5 * sp.height_m, 0.5 * sp.diameter_m) - r) / mm, 0.5 * sp.height_m / mm));
-  }
-  struct Stage {
-    const char* section;
-    double dt;
-    double ball_radius_m;  // the lightest ball of the stage sets its fastest mode
-  };
-  const Stage stages[] = {
-      {"generation", spec.generation.dt_s, r / dss::radius_multiplier(spec)},
-      {"consolidation", spec.consolidation.dt_s, r},
-      {"shear", spec.shear.dt_s, r},
-  };
-  for (const Stage& s : stages) {
-    const dem::CriticalTimeStep crit = dss::critical_time_step(spec, s.ball_radius_m);
-    if (s.dt > crit.dt_s) {
-      throw InputError(fmt::format(
-          "{}: [{}] dt_s: found {:.4g} s, expected at most the critical time step {:.4g} s (set "
-          "by the {} mode with these stiffnesses and damping ratios); use a smaller dt_s or smaller damping ratios",
-          path, s.section, s.dt, crit.dt_s, crit.mode));
-    }
-  }
+  check_physics(spec, KeyLocator(path, nullptr));
 }
 
 std::string case_to_toml(const dss::CaseSpec& c) {

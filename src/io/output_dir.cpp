@@ -26,12 +26,15 @@ void prepare_output_dir(const std::string& dir, bool force) {
     }
   }
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
+  if (ec) {
+    throw InputError(fmt::format("{}: cannot create the results folder: {}; expected a folder that "
+                                 "can be written (choose another --out)", dir, ec.message()));
+  }
 }
 
 std::FILE* open_for_writing(const std::string& path, const char* mode) {
   std::FILE* f = std::fopen(path.c_str(), mode);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  if (!f) throw OutputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
   return f;
 }
 

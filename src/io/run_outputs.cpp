@@ -2,33 +2,56 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 #include "dss/summary.hpp"
+#include "io/input_error.hpp"
 
 namespace io {
 
 namespace {
 void check_written(std::FILE* f, const std::string& path) {
   if (std::fflush(f) != 0 || std::ferror(f)) {
-    throw std::runtime_error(fmt::format("{}: write failed (disk full or folder not writable)", path));
+    throw OutputError(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
   }
 }
 }  // namespace
 
 HistoryWriter::HistoryWriter(const std::string& path) : path_(path), file_(open_for_writing(path)) {
-  std::fputs(dss::history_header().c_str(), file_.get());
+  const std::string header = dss::history_header();
+  std::fputs(header.c_str(), file_.get());
   check_written(file_.get(), path_);
+  bytes_ = header.size();
+}
+
+HistoryWriter::HistoryWriter(const std::string& path, std::uint64_t keep_bytes) : path_(path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size < keep_bytes) {
+    throw InputError(fmt::format("{}: {} bytes, expected at least the {} the checkpoint recorded "
+                                 "(the file was changed or cut after the run)", path,
+                                 ec ? 0 : size, keep_bytes));
+  }
+  // The rows written after the checkpoint are cut: the resumed run writes them again.
+  std::filesystem::resize_file(path, keep_bytes, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot cut to {} bytes: {}", path, keep_bytes, ec.message()));
+  file_.reset(open_for_writing(path, "a"));
+  bytes_ = keep_bytes;
 }
 
 void HistoryWriter::write(const dss::Sample& s) {
-  std::fputs(dss::history_row(s).c_str(), file_.get());
+  const std::string row = dss::history_row(s);
+  std::fputs(row.c_str(), file_.get());
   check_written(file_.get(), path_);
+  bytes_ += row.size();
 }
 
-LogWriter::LogWriter(const std::string& path) : path_(path), file_(open_for_writing(path)) {}
+LogWriter::LogWriter(const std::string& path, bool append)
+    : path_(path), file_(open_for_writing(path, append ? "a" : "w")) {}
 
 void LogWriter::line(const std::string& text) {
   std::fputs(text.c_str(), file_.get());
@@ -84,7 +107,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+  if (ec) throw OutputError(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
 }
 
 }  // namespace io

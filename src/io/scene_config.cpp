@@ -83,6 +83,7 @@ SceneConfig read_scene(const std::string& path) {
 
   TableReader scene = top.table("scene");
   cfg.dt_s = scene.optional_number("dt_s", Bounds::positive());
+  cfg.dt_where = scene.where("dt_s");
   cfg.steps = scene.integer("steps", 0, 0, std::int64_t{1} << 50);
   if (!scene.has("steps")) {
     throw InputError(scene.where("steps") + ": found nothing, expected an integer >= 0 (the key is required)");

@@ -53,7 +53,11 @@ std::string describe_node(const toml::node& node) {
   } else if (node.is_table()) {
     s << "a table";
   } else if (node.is_array()) {
-    s << "an array " << *node.as_array();
+    // On one line, whatever its length: a message is one line.
+    s << "an array [";
+    const toml::array& a = *node.as_array();
+    for (std::size_t k = 0; k < a.size(); ++k) s << (k ? ", " : "") << describe_node(*a.get(k));
+    s << "]";
   } else {
     node.visit([&](auto&& v) { s << v; });
   }

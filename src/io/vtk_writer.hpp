@@ -49,6 +49,10 @@ class PvdSeries {
   // Reads back the entries of the .pvd at path() that an earlier write() left, so that a resumed
   // run extends its series instead of starting it again; returns how many (0: no file).
   std::size_t load_existing();
+  // Drops the entries after the first n (a resumed run writes those snapshots again).
+  void keep_first(std::size_t n) {
+    if (entries_.size() > n) entries_.resize(n);
+  }
 
   const std::string& path() const { return path_; }
   std::size_t size() const { return entries_.size(); }

@@ -1,0 +1,260 @@
+// The checkpoint payload, field by field. Each struct is written member by member, in
+// declaration order; a static_assert on each struct's size fails when a member is added, as a
+// reminder to add it here (and to bump kCheckpointFormat).
+#include <fmt/format.h>
+
+#include "io/binary_io.hpp"
+#include "io/checkpoint.hpp"
+
+namespace io {
+
+namespace {
+
+// Section markers: a reader that loses its place fails at the next one, not much later.
+constexpr std::uint32_t kSpecMark = 0x53504543, kSimMark = 0x53494D55, kRunMark = 0x52554E53,
+                        kResultsMark = 0x52455355, kEndMark = 0x454E4421;
+
+void mark(ByteWriter& w, std::uint32_t m) { w.value(m); }
+void expect_mark(ByteReader& r, std::uint32_t m, const char* what) {
+  if (r.value<std::uint32_t>() != m) throw CorruptData(fmt::format("the {} section is damaged", what));
+}
+
+// --- the case -------------------------------------------------------------------------------
+static_assert(sizeof(dss::SpecimenSpec) == 48 && sizeof(dss::GenerationSpec) == 56 &&
+                  sizeof(dss::ContactSpec) == 48 && sizeof(dss::WallSpec) == 16 &&
+                  sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 72 &&
+                  sizeof(dss::MeasurementSpec) == 8,
+              "a case field was added: encode it in encode_spec / decode_spec");
+
+template <class Stream, class Spec>
+void spec_fields(Stream& s, Spec& c) {
+  // One list for both directions: Stream is ByteWriter (Spec const) or ByteReader.
+  auto& sp = c.specimen;
+  s.value(sp.diameter_m), s.value(sp.height_m), s.value(sp.ball_diameter_m), s.value(sp.n_balls);
+  s.value(sp.specific_gravity), s.value(sp.seed);
+  auto& g = c.generation;
+  s.value(g.radius_multiplier), s.value(g.friction), s.value(g.growth_steps);
+  s.value(g.settle_speed_m_s), s.value(g.settle_max_steps), s.value(g.dt_s), s.value(g.sample_every_steps);
+  auto& ct = c.contact;
+  s.value(ct.normal_stiffness_N_per_m), s.value(ct.shear_stiffness_N_per_m), s.value(ct.friction);
+  s.value(ct.damping.normal_ratio), s.value(ct.damping.shear_ratio), s.value(ct.damping.local_alpha);
+  s.value(c.walls.normal_stiffness_N_per_m), s.value(c.walls.shear_stiffness_N_per_m);
+  auto& co = c.consolidation;
+  s.value(co.sigma_zz_Pa), s.value(co.platen_speed_m_s), s.value(co.dt_s), s.value(co.wall_friction);
+  s.value(co.servo_alpha), s.value(co.servo_max_speed_m_s), s.value(co.sigma_tolerance_Pa);
+  s.value(co.unbalanced_ratio_tolerance), s.value(co.equilibrium_max_steps), s.value(co.sample_every_steps);
+  auto& sh = c.shear;
+  s.value(sh.mode), s.value(sh.rate_per_s), s.value(sh.dt_s), s.value(sh.gamma_max);
+  s.value(sh.cap_friction), s.value(sh.lateral_friction), s.value(sh.sigma_tolerance_Pa);
+  s.value(sh.servo_max_speed_m_s), s.value(sh.sample_every_gamma);
+  s.value(c.measurement.sphere_radius_m);
+  s.values(c.output.snapshot_gamma);
+  s.value(c.output.vtk);
+  s.value(c.scale);
+}
+
+// --- the engine -----------------------------------------------------------------------------
+static_assert(sizeof(dem::Material) == 32 && sizeof(dem::Damping) == 24 &&
+                  sizeof(dem::PlaneWall) == 72 && sizeof(dem::CylinderWall) == 144 &&
+                  sizeof(dem::SimulationSettings) == 40 && sizeof(dem::NeighborListCounters) == 40,
+              "an engine field was added: encode it in the checkpoint codec");
+
+void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
+  const dem::Particles& p = sim.particles();
+  w.values(p.id), w.values(p.tag), w.values(p.position_m), w.values(p.velocity_m_s);
+  w.values(p.spin_rad_s), w.values(p.force_N), w.values(p.torque_N_m), w.values(p.radius_m);
+  w.values(p.mass_kg), w.values(p.inv_mass_per_kg), w.values(p.inv_inertia_per_kg_m2);
+  w.values(p.material);
+
+  const dem::MaterialTable& mt = sim.materials();
+  std::vector<dem::Material> materials;
+  for (std::size_t m = 0; m < mt.size(); ++m) materials.push_back(mt.material(static_cast<std::uint16_t>(m)));
+  w.values(materials);
+  w.value(mt.damping());
+
+  w.value<std::uint64_t>(sim.walls().size());
+  for (const dem::Wall& wall : sim.walls()) {
+    w.text(wall.name);
+    w.value<std::uint32_t>(static_cast<std::uint32_t>(wall.shape.index()));
+    if (const auto* plane = std::get_if<dem::PlaneWall>(&wall.shape)) w.value(*plane);
+    if (const auto* cyl = std::get_if<dem::CylinderWall>(&wall.shape)) w.value(*cyl);
+    w.value(wall.normal_stiffness_N_per_m), w.value(wall.shear_stiffness_N_per_m), w.value(wall.friction);
+    w.value(wall.load.force_N), w.value(wall.load.normal_force_sum_N);
+    w.value(wall.load.stiffness_sum_N_per_m), w.value(wall.load.contacts);
+  }
+  w.value(sim.settings());
+  w.value(sim.time_s()), w.value(sim.step_count());
+
+  const dem::NeighborList& nl = sim.neighbors();
+  w.value(nl.skin_m());
+  w.value(nl.counters());
+  w.values(nl.offset), w.values(nl.partner), w.values(nl.owner), w.values(nl.shear_N);
+  w.values(nl.reverse_offset), w.values(nl.reverse_pair);
+  w.value<std::uint64_t>(nl.walls.size());
+  for (const dem::WallCandidates& c : nl.walls) w.values(c.ball), w.values(c.shear_N);
+  w.values(nl.wall_slot_offset), w.values(nl.wall_slot), w.values(nl.wall_first_slot);
+  w.values(nl.position_at_build_m);
+  w.value(nl.bounds_centre_m), w.value(nl.bounds_radius_m);
+}
+
+std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
+  dem::Particles p;
+  r.values(p.id), r.values(p.tag), r.values(p.position_m), r.values(p.velocity_m_s);
+  r.values(p.spin_rad_s), r.values(p.force_N), r.values(p.torque_N_m), r.values(p.radius_m);
+  r.values(p.mass_kg), r.values(p.inv_mass_per_kg), r.values(p.inv_inertia_per_kg_m2);
+  r.values(p.material);
+  const std::size_t n = p.id.size();
+  for (std::size_t size : {p.tag.size(), p.position_m.size(), p.velocity_m_s.size(), p.spin_rad_s.size(),
+                           p.force_N.size(), p.torque_N_m.size(), p.radius_m.size(), p.mass_kg.size(),
+                           p.inv_mass_per_kg.size(), p.inv_inertia_per_kg_m2.size(), p.material.size()}) {
+    if (size != n) throw CorruptData("the ball arrays differ in length");
+  }
+  std::vector<dem::Material> materials;
+  r.values(materials);
+  if (materials.empty()) throw CorruptData("no material");
+  for (std::uint16_t m : p.material) {
+    if (m >= materials.size()) throw CorruptData("a ball names a material that is not there");
+  }
+  const auto damping = r.value<dem::Damping>();
+
+  const std::uint64_t n_walls = r.value<std::uint64_t>();
+  if (n_walls > 1000) throw CorruptData("too many walls");
+  std::vector<dem::Wall> walls(n_walls);
+  for (dem::Wall& wall : walls) {
+    wall.name = r.text();
+    const auto kind = r.value<std::uint32_t>();
+    if (kind == 0) {
+      wall.shape = r.value<dem::PlaneWall>();
+    } else if (kind == 1) {
+      wall.shape = r.value<dem::CylinderWall>();
+    } else {
+      throw CorruptData("a wall of unknown shape");
+    }
+    r.value(wall.normal_stiffness_N_per_m), r.value(wall.shear_stiffness_N_per_m), r.value(wall.friction);
+    r.value(wall.load.force_N), r.value(wall.load.normal_force_sum_N);
+    r.value(wall.load.stiffness_sum_N_per_m), r.value(wall.load.contacts);
+  }
+  const auto settings = r.value<dem::SimulationSettings>();
+  const auto time_s = r.value<double>();
+  const auto step = r.value<std::int64_t>();
+  const auto skin_m = r.value<double>();
+  const auto counters = r.value<dem::NeighborListCounters>();
+  if (!(skin_m > 0.0) || skin_m != settings.skin_m) throw CorruptData("the neighbour skin is damaged");
+
+  auto sim = std::make_unique<dem::Simulation>(std::move(p), dem::MaterialTable(std::move(materials), damping),
+                                               std::move(walls), settings);
+  dem::NeighborList& nl = sim->neighbors();
+  r.values(nl.offset), r.values(nl.partner), r.values(nl.owner), r.values(nl.shear_N);
+  r.values(nl.reverse_offset), r.values(nl.reverse_pair);
+  const std::uint64_t n_candidates = r.value<std::uint64_t>();
+  if (n_candidates > 1000) throw CorruptData("too many wall candidate lists");
+  nl.walls.resize(n_candidates);
+  for (dem::WallCandidates& c : nl.walls) {
+    r.values(c.ball), r.values(c.shear_N);
+    if (c.ball.size() != c.shear_N.size()) throw CorruptData("a wall's candidate arrays differ in length");
+    for (std::uint32_t b : c.ball) if (b >= n) throw CorruptData("a wall candidate is not a ball");
+  }
+  r.values(nl.wall_slot_offset), r.values(nl.wall_slot), r.values(nl.wall_first_slot);
+  r.values(nl.position_at_build_m);
+  r.value(nl.bounds_centre_m), r.value(nl.bounds_radius_m);
+  nl.restore_counters(counters);
+  // The force pass trusts these indices: check that they name balls and pairs.
+  if (counters.built) {
+    if (nl.offset.size() != n + 1 || nl.offset.back() != nl.partner.size() ||
+        nl.owner.size() != nl.partner.size() || nl.shear_N.size() != nl.partner.size() ||
+        nl.reverse_offset.size() != n + 1 || nl.reverse_pair.size() != nl.partner.size() ||
+        nl.position_at_build_m.size() != n || nl.walls.size() != sim->walls().size()) {
+      throw CorruptData("the neighbour list's arrays do not fit the balls");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (nl.offset[i] > nl.offset[i + 1]) throw CorruptData("the neighbour list's offsets are damaged");
+    }
+    for (std::uint32_t j : nl.partner) if (j >= n) throw CorruptData("a neighbour pair names no ball");
+    for (std::uint32_t i : nl.owner) if (i >= n) throw CorruptData("a neighbour pair names no ball");
+    for (std::uint32_t k : nl.reverse_pair) if (k >= nl.partner.size()) throw CorruptData("a reverse pair is damaged");
+  }
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t t : sim->particles().tag) {
+    if (t >= n || seen[t]) throw CorruptData("the ball tags are not 0..N-1");
+    seen[t] = 1;
+  }
+  sim->set_clock(time_s, step);
+  return sim;
+}
+
+// --- the run --------------------------------------------------------------------------------
+static_assert(sizeof(dss::Sample) == 184 && sizeof(dss::RunPosition) == 88 &&
+                  sizeof(dss::ConsolidationResult) == 72 && sizeof(dss::RunState) == 248,
+              "a run state field was added: encode it in run_fields / sample_fields");
+
+template <class Stream, class S>
+void sample_fields(Stream& s, S& x) {
+  s.value(x.stage), s.value(x.step), s.value(x.time_s), s.value(x.gamma), s.value(x.tau_xz_Pa);
+  s.value(x.sigma_zz_Pa), s.value(x.stress_ratio), s.value(x.eps_v), s.value(x.void_ratio);
+  s.value(x.k_ms), s.value(x.k_wall), s.value(x.coordination), s.value(x.unbalanced_ratio);
+  s.value(x.tau_xz_ms_Pa), s.value(x.sigma_xx_ms_Pa), s.value(x.sigma_yy_ms_Pa);
+  s.value(x.sigma_zz_ms_Pa), s.value(x.sigma_top_Pa), s.value(x.sigma_bottom_Pa);
+  s.value(x.lateral_pressure_Pa), s.value(x.height_m), s.value(x.void_ratio_global);
+  s.value(x.kinetic_energy_J);
+}
+
+template <class Stream, class R>
+void run_fields(Stream& s, R& st) {
+  auto& p = st.position;
+  s.value(p.stage), s.value(p.phase), s.value(p.phase_steps), s.value(p.finished);
+  s.value(p.placement_radius_m), s.value(p.radius_now_m), s.value(p.mean_speed_m_s);
+  s.value(p.unbalanced_ratio), s.value(p.equilibrium), s.value(p.next_sample_gamma);
+  s.value(p.next_snapshot), s.value(p.servo_lost_samples);
+  auto& c = st.consolidation;
+  s.value(c.e_c), s.value(c.e_c_global), s.value(c.sigma_zz_c_Pa), s.value(c.sigma_zz_caps_Pa);
+  s.value(c.k0), s.value(c.k0_wall), s.value(c.height_m), s.value(c.unbalanced_ratio);
+  s.value(c.equilibrium_reached);
+  s.value(st.cap_area_m2), s.value(st.radius_m), s.value(st.initial_height_m), s.value(st.height_ref_m);
+  s.value(st.solid_volume_m3), s.value(st.wall_dashpot), s.value(st.servo_max_error_Pa);
+  s.value(st.servo_outside);
+}
+
+}  // namespace
+
+std::vector<char> encode_checkpoint(const dss::CaseSpec& spec, const dss::RunState& run,
+                                    const dem::Simulation& sim, const ResultsState& results) {
+  ByteWriter w;
+  mark(w, kSpecMark);
+  w.text(spec.id);
+  spec_fields(w, spec);
+  mark(w, kSimMark);
+  encode_sim(w, sim);
+  mark(w, kRunMark);
+  run_fields(w, run);
+  w.value<std::uint64_t>(run.samples.size());
+  for (const dss::Sample& x : run.samples) sample_fields(w, x);
+  mark(w, kResultsMark);
+  w.value(results.history_bytes), w.value(results.vtk_series_entries);
+  w.value(results.wall_seconds), w.value(results.sessions);
+  mark(w, kEndMark);
+  return w.bytes();
+}
+
+Checkpoint decode_checkpoint(const std::vector<char>& payload) {
+  ByteReader r(payload.data(), payload.size());
+  Checkpoint c;
+  expect_mark(r, kSpecMark, "case");
+  c.spec.id = r.text();
+  spec_fields(r, c.spec);
+  expect_mark(r, kSimMark, "engine");
+  c.sim = decode_sim(r);
+  expect_mark(r, kRunMark, "run");
+  run_fields(r, c.run);
+  const std::uint64_t n_samples = r.value<std::uint64_t>();
+  if (n_samples > payload.size()) throw CorruptData("the sample count is damaged");
+  c.run.samples.resize(n_samples);
+  for (dss::Sample& x : c.run.samples) sample_fields(r, x);
+  expect_mark(r, kResultsMark, "results");
+  r.value(c.results.history_bytes), r.value(c.results.vtk_series_entries);
+  r.value(c.results.wall_seconds), r.value(c.results.sessions);
+  expect_mark(r, kEndMark, "final");
+  if (!r.at_end()) throw CorruptData("data after the end mark");
+  return c;
+}
+
+}  // namespace io

@@ -1,0 +1,163 @@
+// Never lose a result: a run killed with SIGKILL at several points (in each stage), resumed each
+// time from its newest checkpoint, ends with the same history.csv (byte for byte) and the same
+// summary.json (every key but the two wall-time ones) as the run left alone; SIGINT writes a
+// checkpoint and exits 130; a damaged newest checkpoint is passed over for the one before.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <map>
+
+#include "process.hpp"
+
+namespace {
+
+using namespace reliability;
+
+const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_case.toml";
+
+// The keys of summary.json that measure the machine, not the physics: a resumed run's wall time
+// (summed over its sessions) differs from an uninterrupted one's.
+nlohmann::json physics_keys(const fs::path& dir) {
+  nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
+  s.erase("wall_seconds");
+  s.erase("particle_steps_per_second");
+  return s;
+}
+
+// The step of the middle row of each stage in a history.csv.
+std::vector<std::int64_t> mid_stage_steps(const fs::path& history) {
+  std::map<std::string, std::vector<std::int64_t>> steps;
+  std::stringstream in(slurp(history));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    steps[line.substr(0, a)].push_back(std::stoll(line.substr(a + 1, b - a - 1)));
+  }
+  std::vector<std::int64_t> out;
+  for (const char* stage : {"generate", "consolidate", "shear"}) {
+    const auto& v = steps[stage];
+    if (!v.empty()) out.push_back(v[v.size() / 2]);
+  }
+  return out;
+}
+
+class Resume : public testing::Test {
+ protected:
+  // Each test its own folder and reference run: ctest runs the tests as separate processes,
+  // two at a time.
+  fs::path work() const {
+    return fs::path(testing::TempDir()) / "reliability_resume" /
+           testing::UnitTest::GetInstance()->current_test_info()->name();
+  }
+  fs::path reference() const { return work() / "reference"; }
+  void SetUp() override {
+    fs::remove_all(work());
+    fs::create_directories(work());
+    ASSERT_EQ(run({"run", kCase, "--out", reference().string(), "--threads", "1", "--quiet",
+                   "--checkpoint-every", "0"}, work() / "reference.log"), 0)
+        << slurp(work() / "reference.log");
+  }
+  void expect_same_results(const fs::path& dir) {
+    const std::string ha = slurp(reference() / "history.csv"), hb = slurp(dir / "history.csv");
+    EXPECT_GT(ha.size(), 2000u);
+    EXPECT_EQ(ha, hb) << "history.csv of " << dir << " differs from the uninterrupted run's";
+    EXPECT_EQ(physics_keys(reference()), physics_keys(dir));
+    EXPECT_EQ(physics_keys(dir)["status"], "complete");
+  }
+};
+
+TEST_F(Resume, KilledInEachStageResumesToTheSameBits) {
+  const fs::path dir = work() / "killed";
+  const fs::path log = work() / "killed.log";
+  const std::vector<std::int64_t> kills = mid_stage_steps(reference() / "history.csv");
+  ASSERT_EQ(kills.size(), 3u);
+  // Checkpoints every 20 ms of wall time: many per stage, and a kill lands between two of them,
+  // after rows the next session must cut.
+  std::vector<std::string> args = {"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
+                                   "--checkpoint-every", "0.02"};
+  for (std::int64_t step : kills) {
+    const pid_t pid = start(args, log);
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(signal_at_checkpoint(pid, dir, step, SIGKILL), 128 + SIGKILL)
+        << "the run ended before a checkpoint at step " << step << ":\n" << slurp(log);
+    args = {"resume", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0.02"};
+  }
+  ASSERT_EQ(run(args, log), 0) << slurp(log);
+  expect_same_results(dir);
+  // Each resume said where it went on from, and that it cut the history.
+  const std::string text = slurp(dir / "log.txt");
+  std::size_t resumes = 0;
+  for (std::size_t p = text.find("resume "); p != std::string::npos; p = text.find("resume ", p + 1)) {
+    resumes += text.compare(p, 7, "resume ") == 0 && text.find("history.csv cut", p) != std::string::npos;
+  }
+  EXPECT_GE(resumes, 3u) << text;
+}
+
+TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
+  const fs::path dir = work() / "interrupted";
+  const fs::path log = work() / "interrupted.log";
+  // No periodic checkpoints: the ones there are come from the stage ends and the interrupt.
+  const pid_t pid = start({"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
+                           "--checkpoint-every", "0"}, log);
+  ASSERT_GT(pid, 0);
+  // The first checkpoint is the end of generation; interrupt during consolidation.
+  const int code = signal_at_checkpoint(pid, dir, 1, SIGINT);
+  ASSERT_EQ(code, 130) << slurp(log);
+  const std::string out = slurp(log);
+  EXPECT_NE(out.find("interrupted (signal 2)"), std::string::npos) << out;
+  EXPECT_NE(out.find("dssdem resume " + dir.string()), std::string::npos) << out;
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(s["status"].get<std::string>().rfind("interrupted at step", 0), 0u) << s.dump();
+  ASSERT_EQ(run({"resume", dir.string(), "--threads", "1", "--quiet"}, log), 0) << slurp(log);
+  expect_same_results(dir);
+}
+
+TEST_F(Resume, DamagedNewestCheckpointIsPassedOver) {
+  const fs::path dir = work() / "damaged";
+  const fs::path log = work() / "damaged.log";
+  const pid_t pid = start({"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
+                           "--checkpoint-every", "0.02"}, log);
+  ASSERT_GT(pid, 0);
+  ASSERT_EQ(signal_at_checkpoint(pid, dir, mid_stage_steps(reference() / "history.csv")[1], SIGKILL),
+            128 + SIGKILL);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoint")) {
+    if (e.path().extension() == ".ckpt") files.push_back(e.path());
+  }
+  ASSERT_EQ(files.size(), 2u) << "the newest two are kept";
+  std::sort(files.begin(), files.end());
+  {
+    // One flipped byte in the middle of the newest: its checksum no longer matches.
+    std::fstream f(files.back(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(fs::file_size(files.back()) / 2));
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x10);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(files.back()) / 2));
+    f.write(&c, 1);
+  }
+  ASSERT_EQ(run({"resume", dir.string(), "--threads", "1", "--quiet"}, log), 0) << slurp(log);
+  const std::string text = slurp(dir / "log.txt");
+  EXPECT_NE(text.find("passed over " + files.back().string() + ": checksum mismatch"), std::string::npos) << text;
+  expect_same_results(dir);
+}
+
+TEST_F(Resume, RefusalsExitTwo) {
+  const fs::path log = work() / "refusals.log";
+  fs::remove(log);
+  EXPECT_EQ(run({"resume", (work() / "no_such_folder").string()}, log), 2);
+  const fs::path empty = work() / "empty";
+  fs::create_directories(empty);
+  EXPECT_EQ(run({"resume", empty.string()}, log), 2);
+  // A folder with a checkpoint is not started again without --force.
+  EXPECT_EQ(run({"run", kCase, "--out", reference().string(), "--threads", "1", "--quiet"}, log), 2);
+  const std::string out = slurp(log);
+  EXPECT_NE(out.find("no such results folder"), std::string::npos) << out;
+  EXPECT_NE(out.find("no checkpoint to resume from (there is none)"), std::string::npos) << out;
+  EXPECT_NE(out.find("continue that run with `dssdem resume"), std::string::npos) << out;
+}
+
+}  // namespace
