@@ -127,7 +127,10 @@ TEST_F(Resume, DamagedNewestCheckpointIsPassedOver) {
   for (const auto& e : fs::directory_iterator(dir / "checkpoint")) {
     if (e.path().extension() == ".ckpt") files.push_back(e.path());
   }
-  ASSERT_EQ(files.size(), 2u) << "the newest two are kept";
+  // The newest two are kept (three for a moment, if the kill fell between a new one's rename and
+  // the removal of the oldest).
+  ASSERT_GE(files.size(), 2u);
+  ASSERT_LE(files.size(), 3u);
   std::sort(files.begin(), files.end());
   {
     // One flipped byte in the middle of the newest: its checksum no longer matches.
