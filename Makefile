@@ -8,7 +8,9 @@ RUN_OUT  ?= results/K5e5-F0.2-100-D-M
 # Half size by default: the full-size case took 25 min on the 2-core machine (see README).
 RUN_ARGS ?= --scale 0.5
 
-.PHONY: all bootstrap build run test bench validate clean
+FUZZ_SECONDS ?= 20
+
+.PHONY: all bootstrap build run test test-sanitize fuzz bench validate clean
 
 all: build
 
@@ -29,6 +31,20 @@ test:
 	@tools/bootstrap --with-report
 	@$(MAKE) --no-print-directory build
 	ctest --preset $(PRESET)
+
+# The whole suite again, built with AddressSanitizer and UndefinedBehaviorSanitizer (build/sanitize).
+test-sanitize:
+	@tools/bootstrap --with-report
+	@cmake --preset sanitize >/dev/null
+	@cmake --build --preset sanitize -j $(THREADS)
+	ctest --preset sanitize
+
+# libFuzzer on the case, scene and ball-file parsers (clang, build/fuzz), FUZZ_SECONDS each.
+fuzz:
+	@tools/bootstrap --with-fuzz
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(THREADS) --target fuzz_case fuzz_scene fuzz_balls
+	tools/fuzz $(FUZZ_SECONDS)
 
 bench: build
 	@tools/bootstrap --with-bench

@@ -31,6 +31,10 @@ std::vector<std::string> split(const std::string& line) {
 std::vector<BallRecord> read_ball_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the ball file (does it exist?)", path));
+  return read_ball_csv(in, path);
+}
+
+std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) throw InputError(fmt::format("{}:1: empty file, expected a header", path));
   const std::vector<std::string> header = split(line);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,7 @@ struct BallRecord {
 // Throws InputError naming the file, line and column for any defect (missing column, duplicate
 // id, non-numeric or non-finite value, non-positive radius).
 std::vector<BallRecord> read_ball_csv(const std::string& path);
+// The same from a stream (`name` stands for the file in messages).
+std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& name);
 
 }  // namespace io

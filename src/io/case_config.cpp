@@ -167,8 +167,18 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
 }
 }  // namespace
 
-dss::CaseSpec read_case(const std::string& path) {
-  const toml::table root = parse_toml_file(path);
+namespace {
+dss::CaseSpec read_case_table(const toml::table& root, const std::string& path);
+}  // namespace
+
+dss::CaseSpec read_case(const std::string& path) { return read_case_table(parse_toml_file(path), path); }
+
+dss::CaseSpec read_case_text(const std::string& text, const std::string& name) {
+  return read_case_table(parse_toml_text(text, name), name);
+}
+
+namespace {
+dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) {
   TableReader top(root, path, "");
   dss::CaseSpec spec;
   spec.id = top.required_string("id");
@@ -200,6 +210,7 @@ dss::CaseSpec read_case(const std::string& path) {
   check_physics(spec, KeyLocator(path, &root));
   return spec;
 }
+}  // namespace
 
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
   check_physics(spec, KeyLocator(path, nullptr));

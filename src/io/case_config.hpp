@@ -12,6 +12,8 @@ namespace io {
 // including the physical checks: the balls fit, the measurement sphere fits, each stage's fixed
 // time step is below the critical one.
 dss::CaseSpec read_case(const std::string& path);
+// The same for a case's text already read (`name` stands for the file in messages).
+dss::CaseSpec read_case_text(const std::string& text, const std::string& name);
 
 // Re-checks the physical constraints after overrides such as --scale or --gamma-max.
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path);

@@ -75,8 +75,18 @@ dem::Wall read_wall(TableReader t, double factor) {
 }
 }  // namespace
 
-SceneConfig read_scene(const std::string& path) {
-  const toml::table root = parse_toml_file(path);
+namespace {
+SceneConfig read_scene_table(const toml::table& root, const std::string& path);
+}  // namespace
+
+SceneConfig read_scene(const std::string& path) { return read_scene_table(parse_toml_file(path), path); }
+
+SceneConfig read_scene_text(const std::string& text, const std::string& path) {
+  return read_scene_table(parse_toml_text(text, path), path);
+}
+
+namespace {
+SceneConfig read_scene_table(const toml::table& root, const std::string& path) {
   TableReader top(root, path, "");
   SceneConfig cfg;
   cfg.file = path;
@@ -117,5 +127,7 @@ SceneConfig read_scene(const std::string& path) {
   top.finish();
   return cfg;
 }
+
+}  // namespace
 
 }  // namespace io

@@ -28,6 +28,8 @@ struct SceneConfig {
 
 // Reads and checks a scene file (throws InputError); the ball file is checked by read_ball_csv.
 SceneConfig read_scene(const std::string& path);
+// The same for a scene's text already read (`path` stands for the file: messages, the ball file).
+SceneConfig read_scene_text(const std::string& text, const std::string& path);
 
 // Reads the [material] damping keys shared with DSS cases: damping = "viscous" | "local" |
 // "none", damping_ratio, shear_damping_ratio.

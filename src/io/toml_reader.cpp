@@ -249,10 +249,14 @@ toml::table parse_toml_file(const std::string& path) {
   if (!in) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return parse_toml_text(buffer.str(), path);
+}
+
+toml::table parse_toml_text(const std::string& text, const std::string& name) {
   try {
-    return toml::parse(buffer.str(), path);
+    return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path,
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name,
                                  e.source().begin.line, e.source().begin.column, e.description()));
   }
 }

@@ -68,6 +68,8 @@ class TableReader {
 
 // Parses a TOML file; syntax errors become InputError with the line and column.
 toml::table parse_toml_file(const std::string& path);
+// The same for text already read; `name` stands for the file in messages.
+toml::table parse_toml_text(const std::string& text, const std::string& name);
 
 // Levenshtein distance, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
