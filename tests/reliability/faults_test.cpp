@@ -102,6 +102,18 @@ TEST_F(Faults, FullDiskIsAClearError) {
   EXPECT_NE(out.find("history.csv: write failed: No space left on device"), std::string::npos) << out;
 }
 
+TEST_F(Faults, CheckWritesNothing) {
+  const fs::path cwd = work() / "cwd";
+  fs::create_directories(cwd);
+  const std::string cmd = "cd '" + cwd.string() + "' && '" + DSSDEM_BINARY + "' check '" + kCase +
+                          "' > '" + (work() / "log").string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(work() / "log");
+  EXPECT_TRUE(fs::is_empty(cwd));
+  EXPECT_NE(slurp(work() / "log").find("is valid"), std::string::npos);
+}
+
 TEST_F(Faults, ExistingResultsAreNotOverwrittenWithoutForce) {
   const fs::path dir = work() / "out", log = work() / "log";
   fs::create_directories(dir);

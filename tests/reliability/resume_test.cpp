@@ -83,6 +83,8 @@ TEST_F(Resume, KilledInEachStageResumesToTheSameBits) {
     ASSERT_GT(pid, 0);
     ASSERT_EQ(signal_at_checkpoint(pid, dir, step, SIGKILL), 128 + SIGKILL)
         << "the run ended before a checkpoint at step " << step << ":\n" << slurp(log);
+    // A write torn by the kill: half a row, no newline. The resume must cut it with the rest.
+    std::ofstream(dir / "history.csv", std::ios::app) << "shear,999999,0.0123,4";
     args = {"resume", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0.02"};
   }
   ASSERT_EQ(run(args, log), 0) << slurp(log);
