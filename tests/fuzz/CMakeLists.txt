@@ -2,9 +2,18 @@
 # clang): one libFuzzer executable per parser, run by tools/fuzz (`make fuzz`). In the normal
 # build: the replay test of every crash a fuzz run found (regressions/) and of the seed corpora.
 if(DSSDEM_FUZZ)
+  # The parsers and the checks they call, without the engine's force pass (whose SIMD shuffles
+  # are gcc's): what a user's file reaches before any simulation starts.
+  set(src ${PROJECT_SOURCE_DIR}/src)
+  add_library(dssdem_parsers_fuzz STATIC
+    ${src}/io/toml_reader.cpp ${src}/io/case_config.cpp ${src}/io/scene_config.cpp
+    ${src}/io/ball_csv.cpp ${src}/dss/feasibility.cpp ${src}/dss/case_spec.cpp
+    ${src}/dem/time_step.cpp ${src}/dem/particles.cpp ${src}/dem/material.cpp ${src}/dem/walls.cpp)
+  target_include_directories(dssdem_parsers_fuzz PUBLIC ${src})
+  target_link_libraries(dssdem_parsers_fuzz PUBLIC PkgConfig::TOMLPP fmt::fmt PRIVATE dssdem_warnings)
   foreach(target case scene balls)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE dssdem_io dssdem_warnings)
+    target_link_libraries(fuzz_${target} PRIVATE dssdem_parsers_fuzz dssdem_warnings)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
 else()
