@@ -113,8 +113,16 @@ TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
   EXPECT_NE(out.find("dssdem resume " + dir.string()), std::string::npos) << out;
   const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(s["status"].get<std::string>().rfind("interrupted at step", 0), 0u) << s.dump();
-  ASSERT_EQ(run({"resume", dir.string(), "--threads", "1", "--quiet"}, log), 0) << slurp(log);
-  expect_same_results(dir);
+  // Resumed at two threads: the engine sums in an order independent of the thread count, and
+  // the restored state rebuilds its per-thread scratch, so only the `threads` key may differ.
+  ASSERT_EQ(run({"resume", dir.string(), "--threads", "2", "--quiet"}, log), 0) << slurp(log);
+  EXPECT_EQ(slurp(reference() / "history.csv"), slurp(dir / "history.csv"));
+  nlohmann::json a = physics_keys(reference()), b = physics_keys(dir);
+  EXPECT_EQ(a["threads"], 1);
+  EXPECT_EQ(b["threads"], 2);
+  a.erase("threads");
+  b.erase("threads");
+  EXPECT_EQ(a, b);
 }
 
 TEST_F(Resume, DamagedNewestCheckpointIsPassedOver) {
