@@ -1,6 +1,8 @@
 // The checkpoint payload, field by field. Each struct is written member by member, in
 // declaration order; a static_assert on each struct's size fails when a member is added, as a
-// reminder to add it here (and to bump kCheckpointFormat).
+// reminder to add it here (and to bump kCheckpointFormat). Only structs without padding (all
+// doubles: Vec3, the wall shapes, Material, Damping, SimulationSettings) are written whole, so
+// that no indeterminate byte reaches the file.
 #include <fmt/format.h>
 
 #include "io/binary_io.hpp"
@@ -87,7 +89,10 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
 
   const dem::NeighborList& nl = sim.neighbors();
   w.value(nl.skin_m());
-  w.value(nl.counters());
+  // Field by field: the struct has padding after `built`, whose bytes are indeterminate.
+  const dem::NeighborListCounters counters = nl.counters();
+  w.value(counters.built), w.value(counters.max_displacement_m), w.value(counters.wall_displacement_m);
+  w.value(counters.radius_growth_m), w.value(counters.rebuilds);
   w.values(nl.offset), w.values(nl.partner), w.values(nl.owner), w.values(nl.shear_N);
   w.values(nl.reverse_offset), w.values(nl.reverse_pair);
   w.value<std::uint64_t>(nl.walls.size());
@@ -138,7 +143,9 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
   const auto time_s = r.value<double>();
   const auto step = r.value<std::int64_t>();
   const auto skin_m = r.value<double>();
-  const auto counters = r.value<dem::NeighborListCounters>();
+  dem::NeighborListCounters counters;
+  r.value(counters.built), r.value(counters.max_displacement_m), r.value(counters.wall_displacement_m);
+  r.value(counters.radius_growth_m), r.value(counters.rebuilds);
   if (!(skin_m > 0.0) || skin_m != settings.skin_m) throw CorruptData("the neighbour skin is damaged");
 
   auto sim = std::make_unique<dem::Simulation>(std::move(p), dem::MaterialTable(std::move(materials), damping),
