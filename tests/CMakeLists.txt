@@ -6,6 +6,10 @@ include(GoogleTest)
 
 # dssdem_test(NAME SOURCES... [THREADED]): a GoogleTest executable registered with ctest; with
 # THREADED it is registered twice, under OMP_NUM_THREADS=1 and 2.
+# The test presets point gtest's TempDir() (TEST_TMPDIR) at this folder of the build, so that two
+# builds or two checkouts running the suite at once do not write into each other's files.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+
 function(dssdem_test name)
   cmake_parse_arguments(T "THREADED" "" "" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
