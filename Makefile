@@ -5,8 +5,8 @@ DSSDEM   := $(BUILD)/src/dssdem
 THREADS  ?= $(shell nproc)
 RUN_CASE ?= cases/paper/K5e5-F0.2-100-D-M.toml
 RUN_OUT  ?= results/K5e5-F0.2-100-D-M
-# Half size by default: the full-size case took 25 min on the 2-core machine (see README).
-RUN_ARGS ?= --scale 0.5
+# Extra `dssdem run` options, e.g. RUN_ARGS="--scale 0.5" for a quick half-size run.
+RUN_ARGS ?=
 
 .PHONY: all bootstrap build run test bench validate clean
 

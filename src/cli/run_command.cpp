@@ -57,7 +57,8 @@ class FolderObserver : public dss::RunObserver {
  public:
   FolderObserver(const std::string& dir, bool quiet, bool vtk)
       : dir_(dir), history_(dir + "/history.csv"), log_(dir + "/log.txt"), quiet_(quiet),
-        vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"), start_(std::chrono::steady_clock::now()) {}
+        vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"), start_(std::chrono::steady_clock::now()),
+        stage_start_(start_) {}
 
   void on_sample(const dss::Sample& s) override { history_.write(s); }
 
@@ -85,13 +86,15 @@ class FolderObserver : public dss::RunObserver {
   }
 
   void on_progress(const dss::RunProgress& p) override {
-    if (quiet_ || !progress_.due()) return;
+    // A stage's clock starts at its first report, not at the first one shown, so that its rate
+    // and ETA count all of it.
     const auto now = std::chrono::steady_clock::now();
     if (p.stage != stage_) {
       stage_ = p.stage;
       stage_start_ = now;
       stage_start_step_ = p.step;
     }
+    if (quiet_ || !progress_.due()) return;
     const double stage_elapsed = std::chrono::duration<double>(now - stage_start_).count();
     const double rate = stage_elapsed > 0 ? (p.step - stage_start_step_) / stage_elapsed : 0.0;
     const double eta = p.fraction > 0.01 ? stage_elapsed * (1.0 - p.fraction) / p.fraction : NAN;

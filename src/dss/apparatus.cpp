@@ -56,11 +56,35 @@ void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral
   sim.walls()[kLateral].friction = lateral_friction;
 }
 
+namespace {
+
+double servo_gain(const dem::WallLoad& load, double area, double dt, double alpha, double dashpot) {
+  return alpha * area / (load.stiffness_sum_N_per_m * dt + dashpot * load.contacts);
+}
+
+bool touching(const dem::WallLoad& load) {
+  return load.contacts > 0 && load.stiffness_sum_N_per_m > 0.0;
+}
+
+}  // namespace
+
 double servo_speed(const dem::WallLoad& load, double sigma, double target, double area, double dt,
                    double alpha, double max_speed, double dashpot) {
-  if (load.contacts == 0 || load.stiffness_sum_N_per_m <= 0.0) return -max_speed;
-  const double gain = alpha * area / (load.stiffness_sum_N_per_m * dt + dashpot * load.contacts);
-  return std::clamp(gain * (sigma - target), -max_speed, max_speed);
+  if (!touching(load)) return -max_speed;
+  return std::clamp(servo_gain(load, area, dt, alpha, dashpot) * (sigma - target), -max_speed,
+                    max_speed);
+}
+
+double servo_speed(const dem::WallLoad& load, double sigma, double target, double area, double dt,
+                   double alpha, double max_speed, double dashpot, double integral_time_s,
+                   CapServo& state) {
+  if (!touching(load)) return -max_speed;
+  const double proportional = servo_gain(load, area, dt, alpha, dashpot) * (sigma - target);
+  if (integral_time_s > 0.0) {
+    state.integral_m_s = std::clamp(state.integral_m_s + proportional * dt / integral_time_s,
+                                    -max_speed, max_speed);
+  }
+  return std::clamp(proportional + state.integral_m_s, -max_speed, max_speed);
 }
 
 }  // namespace dss

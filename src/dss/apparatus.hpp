@@ -41,4 +41,18 @@ double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa,
                    double dt_s, double alpha, double max_speed_m_s,
                    double dashpot_per_contact_N_s_per_m);
 
+// The servo with an integral term, for a cap that must keep moving to hold its stress (a sheared
+// specimen contracting or dilating at a steady rate). The proportional servo alone then lags by
+// the error that makes its speed: at full size, a contraction of ~3 mm/s per cap left the caps
+// 2.5 kPa under their target. The integral term accumulates G e dt / integral_time and carries
+// that speed instead; it is clamped to +-max_speed (no wind-up while the speed is capped) and
+// left unchanged while the cap touches nothing. integral_time_s = 0 gives servo_speed().
+struct CapServo {
+  double integral_m_s = 0.0;  // the integral term's speed, m/s (state between steps)
+};
+
+double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa, double area_m2,
+                   double dt_s, double alpha, double max_speed_m_s,
+                   double dashpot_per_contact_N_s_per_m, double integral_time_s, CapServo& state);
+
 }  // namespace dss

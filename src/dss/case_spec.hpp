@@ -71,6 +71,9 @@ struct ShearSpec {
   // size the caps, capped at 2 mm/s, lost 100 kPa by 8 % of strain. The caps' shear speed
   // gamma_dot h / 2 is ~24 mm/s; the servo may move at up to twice that.
   double servo_max_speed_m_s = 0.050;
+  // Integral time of the caps' servo while shearing (apparatus.hpp, CapServo); 0: proportional
+  // only, as PFC's servo. The proportional servo's own response time is ~0.03 ms at K = 5e5.
+  double servo_integral_time_s = 1.0e-3;
   double sample_every_gamma = 2.5e-4; // history row every 0.025 % of strain
 };
 

@@ -327,12 +327,15 @@ void DssRun::shear() {
   for (;;) {
     const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
     if (b.tilt_rad >= theta_max) break;
-    // Servo: each cap on its own stress, at most the shear stage's servo speed.
+    // Servo: each cap on its own stress, at most the shear stage's servo speed, with an integral
+    // term that carries the steady speed of a contracting or dilating specimen.
     const auto& walls = sim_->walls();
     const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
-                                     c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
+                                     c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_,
+                                     sh.servo_integral_time_s, shear_servo_top_);
     const double v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_,
-                                     dt, c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
+                                     dt, c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_,
+                                     sh.servo_integral_time_s, shear_servo_bottom_);
     // Caps follow the tilted wall in x: x_cap = tan(theta) z_cap, reached exactly after this step.
     const double tan_next = std::tan(b.tilt_rad + sh.rate_per_s * dt);
     dem::PlaneWall& top = plane(*sim_, kTopCap);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/simulation.hpp"
+#include "dss/apparatus.hpp"
 #include "dss/case_spec.hpp"
 #include "dss/sample.hpp"
 
@@ -90,6 +91,7 @@ class DssRun {
   double height_ref_m_ = 0.0;  // eps_v reference: h0 before shear, h_c during shear
   double solid_volume_m3_ = 0.0;
   double wall_dashpot_ = 0.0;  // normal dashpot of one ball-cap contact, N s/m
+  CapServo shear_servo_top_, shear_servo_bottom_;  // the shear stage's servo state
   double servo_max_error_Pa_ = 0.0;
   std::int64_t servo_outside_ = 0;
   int progress_counter_ = 0;

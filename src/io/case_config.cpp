@@ -11,7 +11,7 @@
 namespace io {
 
 namespace {
-constexpr double mm = 1.0e-3, kPa = 1.0e3, pct = 1.0e-2;
+constexpr double mm = 1.0e-3, kPa = 1.0e3, pct = 1.0e-2, msec = 1.0e-3;
 
 void read_specimen(TableReader t, dss::SpecimenSpec& s) {
   s.diameter_m = mm * t.number("diameter_mm", 70.0, Bounds::positive());
@@ -79,6 +79,7 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
   s.lateral_friction = t.number("lateral_friction", 0.0, Bounds::non_negative());
   s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
   s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
+  s.servo_integral_time_s = msec * t.number("servo_integral_time_ms", 1.0, Bounds::non_negative());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
   t.finish();
 }
@@ -215,9 +216,10 @@ std::string case_to_toml(const dss::CaseSpec& c) {
   out += fmt::format(
       "[shear]\nmode = \"drained\"\nrate_per_s = {}\ndt_s = {}\ngamma_max_pct = {}\ncap_friction = {}\n"
       "lateral_friction = {}\nsigma_tolerance_kPa = {}\nservo_max_speed_mm_per_s = {}\n"
-      "sample_every_gamma_pct = {}\n\n",
+      "servo_integral_time_ms = {}\nsample_every_gamma_pct = {}\n\n",
       sh.rate_per_s, sh.dt_s, sh.gamma_max / pct, sh.cap_friction, sh.lateral_friction,
-      sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.sample_every_gamma / pct);
+      sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.servo_integral_time_s / msec,
+      sh.sample_every_gamma / pct);
   out += fmt::format("[measurement]\nsphere_radius_mm = {}\n\n", c.measurement.sphere_radius_m / mm);
   out += fmt::format("[output]\nsnapshot_gamma_pct = [{}]\nvtk = {}\n", snapshots, c.output.vtk);
   return out;
