@@ -73,7 +73,7 @@ struct ShearSpec {
   double servo_max_speed_m_s = 0.050;
   // Integral time of the caps' servo while shearing (apparatus.hpp, CapServo); 0: proportional
   // only, as PFC's servo. The proportional servo's own response time is ~0.03 ms at K = 5e5.
-  double servo_integral_time_s = 1.0e-3;
+  double servo_integral_time_s = 0.3e-3;
   double sample_every_gamma = 2.5e-4; // history row every 0.025 % of strain
 };
 

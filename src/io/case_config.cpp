@@ -79,7 +79,7 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
   s.lateral_friction = t.number("lateral_friction", 0.0, Bounds::non_negative());
   s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
   s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
-  s.servo_integral_time_s = msec * t.number("servo_integral_time_ms", 1.0, Bounds::non_negative());
+  s.servo_integral_time_s = msec * t.number("servo_integral_time_ms", 0.3, Bounds::non_negative());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
   t.finish();
 }
