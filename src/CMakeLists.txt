@@ -21,6 +21,8 @@ add_library(dssdem_dss
   dss/specimen.cpp
   dss/measurement_sphere.cpp
   dss/apparatus.cpp
+  dss/cyclic.cpp
+  dss/cycle_table.cpp
   dss/sample.cpp
   dss/summary.cpp
   dss/dss_run.cpp
@@ -37,6 +39,7 @@ add_library(dssdem_io
   io/lab_data.cpp
   io/case_config.cpp
   io/run_outputs.cpp
+  io/mode_summary.cpp
 )
 target_link_libraries(dssdem_io PUBLIC dssdem_dss PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)

@@ -3,6 +3,8 @@
 // and is shared with ball-ball contacts.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <variant>
@@ -70,7 +72,74 @@ struct CylinderWall {
   }
 };
 
-using WallShape = std::variant<PlaneWall, CylinderWall>;
+// A stack of `count` equal horizontal rings of inner radius `radius_m` (balls inside) filling z in
+// [z_bottom_m, z_top_m], as in a ring-stack or laminar simple shear device: ring k, of mid-height
+// z_k, is centred at x = center.x + shear (z_k - center.z), y = center.y, so the stack follows
+// a simple shear of strain `shear` while every ring stays horizontal and circular. The ends move
+// vertically at their own speeds (the rings share the height equally) and `shear` changes at
+// `shear_rate_per_s`.
+// A ball meets the stack once, at the nearest point of the rings' solids (each ring is the region
+// beyond radius_m within its band): the inner face of the ring at its height, or, where rings
+// are offset, the corner or the horizontal ledge of a neighbour that stands out. Taking the
+// nearest point, rather than one contact per ring, means an aligned stack is exactly a smooth
+// cylinder (no doubled contact at a joint between two rings).
+struct RingStackWall {
+  Vec3 center_m;  // shear pivot: x, y of the rings' common axis at height center.z when shear = 0
+  double radius_m = 0.035;
+  double z_bottom_m = -0.01, z_top_m = 0.01;
+  int count = 10;
+  double shear = 0.0;  // x offset of the rings per unit height (tan of the shear angle)
+  double shear_rate_per_s = 0.0;
+  double z_bottom_velocity_m_s = 0.0, z_top_velocity_m_s = 0.0;
+
+  double ring_height_m() const { return (z_top_m - z_bottom_m) / count; }
+  double ring_mid_height_m(int k) const { return z_bottom_m + (k + 0.5) * ring_height_m(); }
+  double ring_offset_x_m(int k) const { return shear * (ring_mid_height_m(k) - center_m.z); }
+
+  WallContact contact(const Vec3& x, double r) const {
+    const double h = ring_height_m();
+    // Only rings whose bands come within r of the ball's height can be nearest.
+    const int k_lo = std::clamp(static_cast<int>(std::floor((x.z - r - z_bottom_m) / h)), 0, count - 1);
+    const int k_hi = std::clamp(static_cast<int>(std::floor((x.z + r - z_bottom_m) / h)), 0, count - 1);
+    WallContact best{std::numeric_limits<double>::infinity(), {0.0, 0.0, 1.0}, {}};
+    for (int k = k_lo; k <= k_hi; ++k) {
+      const double z_lo = z_bottom_m + k * h, z_hi = z_lo + h, z_mid = z_lo + 0.5 * h;
+      const double dx = x.x - (center_m.x + shear * (z_mid - center_m.z)), dy = x.y - center_m.y;
+      const double rho = std::sqrt(dx * dx + dy * dy);
+      if (rho == 0.0) continue;
+      const Vec3 radial{dx / rho, dy / rho, 0.0};
+      const double a = radius_m - rho;                        // to the inner face, radially
+      const double below = z_lo - x.z, above = x.z - z_hi;    // > 0: the ball's centre is off the band
+      const double b = std::max({below, above, 0.0});          // to the band, axially
+      const double side = below > 0.0 ? 1.0 : -1.0;            // the ring is above (+1) or below
+      double dist;
+      Vec3 n;
+      if (b == 0.0) {          // inner face
+        dist = a;
+        n = radial;
+      } else if (a > 0.0) {    // corner of the ring's inner face
+        dist = std::sqrt(a * a + b * b);
+        n = (radial * a + Vec3{0.0, 0.0, side * b}) * (1.0 / dist);
+      } else {                 // the ring's horizontal face, straight above or below the centre
+        dist = b;
+        n = {0.0, 0.0, side};
+      }
+      if (dist - r < best.gap_m) {
+        const double vz = z_bottom_velocity_m_s +
+                          (k + 0.5) / count * (z_top_velocity_m_s - z_bottom_velocity_m_s);
+        best = {dist - r, n, {shear_rate_per_s * (z_mid - center_m.z) + shear * vz, 0.0, vz}};
+      }
+    }
+    return best;
+  }
+  void advance(double dt_s) {
+    z_bottom_m += z_bottom_velocity_m_s * dt_s;
+    z_top_m += z_top_velocity_m_s * dt_s;
+    shear += shear_rate_per_s * dt_s;
+  }
+};
+
+using WallShape = std::variant<PlaneWall, CylinderWall, RingStackWall>;
 
 // What the balls do to a wall, summed over its contacts at the last force evaluation.
 struct WallLoad {

@@ -34,7 +34,6 @@ BoundaryReadings read_boundary(const dem::Simulation& sim, double area, double r
   const auto& walls = sim.walls();
   const auto& bottom = std::get<dem::PlaneWall>(walls[kBottomCap].shape);
   const auto& top = std::get<dem::PlaneWall>(walls[kTopCap].shape);
-  const auto& lateral = std::get<dem::CylinderWall>(walls[kLateral].shape);
   BoundaryReadings b;
   b.height_m = top.point_m.z - bottom.point_m.z;
   // Loads are the forces the balls exert on each wall: up on the top cap, down on the bottom.
@@ -43,11 +42,58 @@ BoundaryReadings read_boundary(const dem::Simulation& sim, double area, double r
   b.sigma_zz_Pa = 0.5 * (b.sigma_top_Pa + b.sigma_bottom_Pa);
   // The top cap drags the balls in +x, so they push it in -x; the bottom the other way.
   b.tau_xz_Pa = 0.5 * (-walls[kTopCap].load.force_N.x + walls[kBottomCap].load.force_N.x) / area;
-  b.tilt_rad = std::atan2(lateral.axis.x, lateral.axis.z);
-  // The lateral surface between the caps: 2 pi R times its length along the tilted axis.
-  const double lateral_area = 2.0 * std::numbers::pi * radius * b.height_m / std::cos(b.tilt_rad);
+  double lateral_area = 0.0;
+  if (const auto* stack = std::get_if<dem::RingStackWall>(&walls[kLateral].shape)) {
+    // Horizontal rings: the specimen's section stays the cap's circle, its side 2 pi R h.
+    b.tilt_rad = std::atan(stack->shear);
+    lateral_area = 2.0 * std::numbers::pi * radius * b.height_m;
+    b.volume_m3 = area * b.height_m;
+  } else {
+    const auto& lateral = std::get<dem::CylinderWall>(walls[kLateral].shape);
+    b.tilt_rad = std::atan2(lateral.axis.x, lateral.axis.z);
+    // The lateral surface between the caps: 2 pi R times its length along the tilted axis; a
+    // tilted cylinder cut by horizontal caps holds pi R^2 h / cos(theta).
+    lateral_area = 2.0 * std::numbers::pi * radius * b.height_m / std::cos(b.tilt_rad);
+    b.volume_m3 = area * b.height_m / std::cos(b.tilt_rad);
+  }
   b.lateral_pressure_Pa = walls[kLateral].load.normal_force_sum_N / lateral_area;
   return b;
+}
+
+void install_ring_stack(dem::Simulation& sim, const CaseSpec& spec) {
+  auto& walls = sim.walls();
+  const double z_bot = std::get<dem::PlaneWall>(walls[kBottomCap].shape).point_m.z;
+  const double z_top = std::get<dem::PlaneWall>(walls[kTopCap].shape).point_m.z;
+  dem::RingStackWall stack;
+  stack.radius_m = 0.5 * spec.specimen.diameter_m;
+  stack.z_bottom_m = z_bot;
+  stack.z_top_m = z_top;
+  stack.count = std::max(1, static_cast<int>(std::lround((z_top - z_bot) / spec.specimen.ring_height_m)));
+  walls[kLateral].shape = stack;
+  walls[kLateral].name = "lateral rings";
+  // The candidates of the lateral wall were found for the cylinder: find them again.
+  sim.neighbors().invalidate();
+}
+
+void drive_lateral(dem::Simulation& sim, double tilt_rate, double gamma_next, double dt,
+                   double v_bottom, double v_top) {
+  dem::WallShape& shape = sim.walls()[kLateral].shape;
+  if (auto* stack = std::get_if<dem::RingStackWall>(&shape)) {
+    stack->shear_rate_per_s = (gamma_next - stack->shear) / dt;
+    stack->z_bottom_velocity_m_s = v_bottom;
+    stack->z_top_velocity_m_s = v_top;
+  } else {
+    std::get<dem::CylinderWall>(shape).spin_rate_rad_s = tilt_rate;
+  }
+}
+
+void stop_lateral(dem::Simulation& sim) {
+  dem::WallShape& shape = sim.walls()[kLateral].shape;
+  if (auto* stack = std::get_if<dem::RingStackWall>(&shape)) {
+    stack->shear_rate_per_s = stack->z_bottom_velocity_m_s = stack->z_top_velocity_m_s = 0.0;
+  } else {
+    std::get<dem::CylinderWall>(shape).spin_rate_rad_s = 0.0;
+  }
 }
 
 void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral_friction) {

@@ -23,10 +23,24 @@ struct BoundaryReadings {
   double sigma_zz_Pa = 0.0;        // mean of the two caps
   double tau_xz_Pa = 0.0;          // cap shear force over the cap area, mean of both caps
   double lateral_pressure_Pa = 0.0;  // mean normal pressure on the lateral wall
-  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y
+  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y (rings: atan of their shear)
+  double volume_m3 = 0.0;          // between the caps inside the lateral boundary
 };
 
 BoundaryReadings read_boundary(const dem::Simulation& sim, double cap_area_m2, double radius_m);
+
+// Replaces the lateral cylinder by a stack of rings over the caps' current span, aligned (the
+// same smooth cylinder until it shears), about ring_height_m high each.
+void install_ring_stack(dem::Simulation& sim, const CaseSpec& spec);
+
+// Moves the lateral boundary for one step so that its shear strain is gamma_next after it: the
+// cylinder turns at tilt_rate_rad_s about y; a ring stack shears at (gamma_next - gamma)/dt and
+// its ends follow the caps' vertical speeds.
+void drive_lateral(dem::Simulation& sim, double tilt_rate_rad_s, double gamma_next, double dt_s,
+                   double v_bottom_z_m_s, double v_top_z_m_s);
+
+// Stops the lateral boundary (no turning, no shearing, ends at rest).
+void stop_lateral(dem::Simulation& sim);
 
 // Sets the friction of the caps and of the lateral wall.
 void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral_friction);

@@ -5,6 +5,15 @@
 
 namespace dss {
 
+const char* shear_mode_name(ShearMode m) {
+  switch (m) {
+    case ShearMode::drained: return "drained";
+    case ShearMode::constant_volume: return "constant_volume";
+    case ShearMode::cyclic: return "cyclic";
+  }
+  return "?";
+}
+
 void apply_scale(CaseSpec& spec, double s) {
   spec.specimen.diameter_m *= s;
   spec.specimen.height_m *= s;

@@ -10,6 +10,11 @@
 
 namespace dss {
 
+// The lateral boundary during shear: the paper's rigid cylinder that tilts about y, or a stack of
+// rigid horizontal rings each translating in x with its height (NGI wire-reinforced membrane,
+// ring-stack devices). Both are the same smooth cylinder until shearing starts.
+enum class LateralBoundary { cylinder, rings };
+
 struct SpecimenSpec {
   double diameter_m = 0.070;
   double height_m = 0.020;
@@ -17,6 +22,8 @@ struct SpecimenSpec {
   std::int64_t n_balls = 10000;
   double specific_gravity = 2.67;  // density = 1000 kg/m3 x specific gravity
   std::uint64_t seed = 1;
+  LateralBoundary lateral = LateralBoundary::cylinder;
+  double ring_height_m = 0.002;  // rings: the consolidated height is split into rings about this high
   double density_kg_m3() const { return 1000.0 * specific_gravity; }
 };
 
@@ -57,7 +64,35 @@ struct ConsolidationSpec {
   std::int64_t sample_every_steps = 2000;
 };
 
-enum class ShearMode { drained };
+// drained: the servo holds sigma_zz; constant_volume: the caps are fixed in z (height held, the
+// change of sigma'_zz is the equivalent excess pore pressure); cyclic: see CyclicSpec.
+enum class ShearMode { drained, constant_volume, cyclic };
+
+enum class CyclicControl { stress, strain };
+enum class Waveform { sine, triangle };
+// Which criteria make a cyclic test count as liquefied.
+enum class LiquefactionCriterion { either, both, gamma, r_u };
+
+// Cyclic shearing (ASTM D8296-like): the boundary shear stress follows CSR sigma'_zz0 w(f t)
+// (stress control, a controller on the caps' shear drives the shear rate) or the shear strain
+// follows gamma_a w(f t) (strain control), at constant volume or drained; w is a unit sine or
+// triangle starting at 0 and rising.
+struct CyclicSpec {
+  CyclicControl control = CyclicControl::stress;
+  bool constant_volume = true;       // drainage: constant volume (true) or drained
+  double csr = 0.1;                  // tau_cyc / sigma'_zz0 (stress control)
+  double gamma_amplitude = 0.005;    // single amplitude, fraction (strain control)
+  Waveform waveform = Waveform::sine;
+  double frequency_Hz = 50.0;
+  std::int64_t cycles = 20;          // cycles to apply at most
+  std::int64_t samples_per_cycle = 100;
+  double liquefaction_gamma_sa = 0.0375;  // single-amplitude shear strain, fraction
+  double liquefaction_r_u = 0.95;
+  LiquefactionCriterion criterion = LiquefactionCriterion::either;
+  bool stop_at_liquefaction = true;
+  double controller_alpha = 0.5;     // fraction of the tau error the caps' contacts take up per step (as the servo)
+  double max_rate_per_s = 10.0;      // |d gamma / dt| the controller may ask for
+};
 
 struct ShearSpec {
   ShearMode mode = ShearMode::drained;
@@ -72,6 +107,7 @@ struct ShearSpec {
   // gamma_dot h / 2 is ~24 mm/s; the servo may move at up to twice that.
   double servo_max_speed_m_s = 0.050;
   double sample_every_gamma = 2.5e-4; // history row every 0.025 % of strain
+  CyclicSpec cyclic;                  // used when mode is cyclic
 };
 
 struct MeasurementSpec {
@@ -95,6 +131,9 @@ struct CaseSpec {
   OutputSpec output{{0.0, 0.04}, true};
   double scale = 1.0;  // --scale applied (diameter and height multiplied by it)
 };
+
+// "drained", "constant_volume" or "cyclic", as in case files.
+const char* shear_mode_name(ShearMode m);
 
 // Applies --scale S: diameter, height and measurement sphere radius times S, balls times S^3.
 void apply_scale(CaseSpec& spec, double scale);

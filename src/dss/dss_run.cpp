@@ -10,6 +10,7 @@
 #include "dem/diagnostics.hpp"
 #include "dem/time_step.hpp"
 #include "dss/apparatus.hpp"
+#include "dss/cyclic.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/measurement_sphere.hpp"
 #include "dss/specimen.hpp"
@@ -28,9 +29,6 @@ double mean_speed(const dem::Particles& p) {
 
 dem::PlaneWall& plane(dem::Simulation& sim, std::size_t w) {
   return std::get<dem::PlaneWall>(sim.walls()[w].shape);
-}
-dem::CylinderWall& cylinder(dem::Simulation& sim) {
-  return std::get<dem::CylinderWall>(sim.walls()[kLateral].shape);
 }
 }  // namespace
 
@@ -76,10 +74,18 @@ Sample DssRun::take_sample(Stage stage) {
   s.sigma_bottom_Pa = b.sigma_bottom_Pa;
   s.lateral_pressure_Pa = b.lateral_pressure_Pa;
   s.height_m = b.height_m;
-  // A tilted cylinder cut by horizontal caps holds pi R^2 h / cos(theta).
-  const double volume = cap_area_m2_ * b.height_m / std::cos(b.tilt_rad);
-  s.void_ratio_global = volume / solid_volume_m3_ - 1.0;
+  s.void_ratio_global = b.volume_m3 / solid_volume_m3_ - 1.0;
   s.kinetic_energy_J = dem::energies(sim).kinetic_J;
+  if (stage == Stage::shear) {
+    const ShearState& st = shear_state_;
+    if (!shear_drained_) {
+      // Constant volume: what the caps lost of sigma'_zz0 is what pore water would carry.
+      s.delta_u_Pa = st.sigma_zz_0_Pa - b.sigma_zz_Pa;
+      s.r_u = st.sigma_zz_0_Pa > 0.0 ? s.delta_u_Pa / st.sigma_zz_0_Pa : 0.0;
+    }
+    s.cycles = st.cycles;
+    s.tau_target_Pa = st.tau_target_Pa;
+  }
   return s;
 }
 
@@ -93,7 +99,6 @@ void DssRun::check_health(Stage stage) const {
   const auto& walls = sim_->walls();
   const double z_bot = std::get<dem::PlaneWall>(walls[kBottomCap].shape).point_m.z;
   const double z_top = std::get<dem::PlaneWall>(walls[kTopCap].shape).point_m.z;
-  const auto& cyl = std::get<dem::CylinderWall>(walls[kLateral].shape);
   const char* fix = stage == Stage::shear ? "a smaller [shear] dt_s or a lower rate_per_s"
                                           : "a smaller dt_s or a lower platen/servo speed";
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -104,9 +109,9 @@ void DssRun::check_health(Stage stage) const {
           "instability); try {}", stage_name(stage), sim_->step_count(), p.id[i], fix));
     }
     const double r = p.radius_m[i];
-    const dem::Vec3 rel = x - cyl.center_m;
-    const double rho = dem::norm(rel - cyl.axis * dem::dot(rel, cyl.axis));
-    if (x.z < z_bot - r || x.z > z_top + r || rho > cyl.radius_m + r) {
+    // Past the lateral boundary by more than a radius (the cylinder: rho > R + r).
+    const bool outside = walls[kLateral].contact(x, r).gap_m < -2.0 * r;
+    if (x.z < z_bot - r || x.z > z_top + r || outside) {
       throw SimulationFailure(fmt::format(
           "{} stage, step {}: ball {} left the apparatus at ({:.4g}, {:.4g}, {:.4g}) mm (walls "
           "were passed through); try {}", stage_name(stage), sim_->step_count(), p.id[i],
@@ -303,75 +308,197 @@ void DssRun::consolidate() {
 void DssRun::shear() {
   const ShearSpec& sh = spec_.shear;
   const ConsolidationSpec& c = spec_.consolidation;
+  const bool cyclic = sh.mode == ShearMode::cyclic;
+  const CyclicSpec& cy = sh.cyclic;
+  shear_drained_ = sh.mode == ShearMode::drained || (cyclic && !cy.constant_volume);
+  if (spec_.specimen.lateral == LateralBoundary::rings) install_ring_stack(*sim_, spec_);
   set_stage_materials(spec_.contact.friction);
   set_wall_friction(*sim_, sh.cap_friction, sh.lateral_friction);
   sim_->set_time_step(sh.dt_s);
   const double dt = sh.dt_s;
   const double target = c.sigma_zz_Pa;
-  height_ref_m_ = read_boundary(*sim_, cap_area_m2_, radius_m_).height_m;
-
-  dem::CylinderWall& lateral = cylinder(*sim_);
-  lateral.spin_axis = {0.0, 1.0, 0.0};
-  lateral.spin_point_m = {};
-  lateral.spin_rate_rad_s = sh.rate_per_s;
-  const double theta_max = std::atan(sh.gamma_max);
+  ShearState& st = shear_state_;
+  st = ShearState{};
+  {
+    const BoundaryReadings b0 = read_boundary(*sim_, cap_area_m2_, radius_m_);
+    height_ref_m_ = b0.height_m;
+    st.sigma_zz_0_Pa = b0.sigma_zz_Pa;
+    st.height_0_m = b0.height_m;
+    // A ball-cap contact's shear spring and dashpot, for the cyclic stress controller.
+    const dem::PairConstants pc = sim_->materials().wall_pair(
+        0, spec_.walls.normal_stiffness_N_per_m, spec_.walls.shear_stiffness_N_per_m, sh.cap_friction);
+    wall_shear_to_normal_ = pc.ks / pc.kn;
+    wall_shear_dashpot_ = pc.dashpot_s * std::sqrt(sim_->particles().mass_kg[0]);
+  }
+  if (auto* lateral = std::get_if<dem::CylinderWall>(&sim_->walls()[kLateral].shape)) {
+    lateral->spin_axis = {0.0, 1.0, 0.0};
+    lateral->spin_point_m = {};
+  }
+  if (!shear_drained_ || cyclic || spec_.specimen.lateral == LateralBoundary::rings) {
+    std::string what = cyclic ? fmt::format("cyclic, {}-controlled ({} {}), {} {} Hz, up to {} cycles",
+                                            cy.control == CyclicControl::stress ? "stress" : "strain",
+                                            cy.control == CyclicControl::stress ? "CSR" : "gamma_a %",
+                                            cy.control == CyclicControl::stress ? cy.csr : 100.0 * cy.gamma_amplitude,
+                                            cy.waveform == Waveform::sine ? "sine" : "triangle",
+                                            cy.frequency_Hz, cy.cycles)
+                              : std::string(shear_mode_name(sh.mode));
+    observer_.on_message(fmt::format(
+        "shear: {}, {}; sigma'_zz0 {:.3f} kPa (caps), height {:.4f} mm; lateral boundary {}", what,
+        shear_drained_ ? "drained (servo on sigma_zz)" : "constant volume (caps fixed in z)",
+        st.sigma_zz_0_Pa / kPa, st.height_0_m * 1e3,
+        spec_.specimen.lateral == LateralBoundary::rings
+            ? fmt::format("{} rings", std::get<dem::RingStackWall>(sim_->walls()[kLateral].shape).count)
+            : std::string("tilting cylinder")));
+  }
 
   std::vector<double> snapshots;
-  for (double g : spec_.output.snapshot_gamma) if (g > 0.0) snapshots.push_back(g);
+  for (double g : spec_.output.snapshot_gamma) if (g > 0.0 && !cyclic) snapshots.push_back(g);
   std::sort(snapshots.begin(), snapshots.end());
-  std::size_t next_snapshot = 0;
-  double next_sample = sh.sample_every_gamma;
+  st.next_sample_gamma = sh.sample_every_gamma;
   record(take_sample(Stage::shear));
+  const std::int64_t steps_per_sample =
+      std::max<std::int64_t>(1, std::llround(1.0 / (cy.frequency_Hz * cy.samples_per_cycle * dt)));
 
-  std::int64_t steps = 0;
   for (;;) {
     const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
-    if (b.tilt_rad >= theta_max) break;
-    // Servo: each cap on its own stress, at most the shear stage's servo speed.
-    const auto& walls = sim_->walls();
-    const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
-                                     c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
-    const double v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_,
-                                     dt, c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
-    // Caps follow the tilted wall in x: x_cap = tan(theta) z_cap, reached exactly after this step.
-    const double tan_next = std::tan(b.tilt_rad + sh.rate_per_s * dt);
+    if (shear_done(b)) break;
+    // Vertical: drained, the servo holds each cap on its own stress, at most the shear stage's
+    // servo speed; constant volume, the caps stay where consolidation left them.
+    double v_top = 0.0, v_bot = 0.0;
+    if (shear_drained_) {
+      const auto& walls = sim_->walls();
+      v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
+                          c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
+      v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_, dt,
+                          c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_);
+    }
+    // Caps follow the lateral boundary in x: x_cap = tan(theta) z_cap, reached exactly after this step.
+    const double tilt_rate = shear_tilt_rate(b);
+    const double tan_next = std::tan(b.tilt_rad + tilt_rate * dt);
     dem::PlaneWall& top = plane(*sim_, kTopCap);
     dem::PlaneWall& bottom = plane(*sim_, kBottomCap);
     const double z_top_next = top.point_m.z + v_top * dt;
     const double z_bot_next = bottom.point_m.z - v_bot * dt;
     top.velocity_m_s = {(tan_next * z_top_next - top.point_m.x) / dt, 0.0, v_top};
     bottom.velocity_m_s = {(tan_next * z_bot_next - bottom.point_m.x) / dt, 0.0, -v_bot};
+    drive_lateral(*sim_, tilt_rate, tan_next, dt, -v_bot, v_top);
     sim_->step();
-    ++steps;
+    ++st.steps;
+    st.elapsed_s = static_cast<double>(st.steps) * dt;
 
-    const double gamma = std::tan(b.tilt_rad + sh.rate_per_s * dt);
-    if (gamma >= next_sample || gamma >= sh.gamma_max) {
-      next_sample += sh.sample_every_gamma;
-      check_health(Stage::shear);
-      const Sample s = take_sample(Stage::shear);
-      const double error = std::abs(s.sigma_zz_Pa - target);
-      servo_max_error_Pa_ = std::max(servo_max_error_Pa_, error);
-      if (error > sh.sigma_tolerance_Pa) ++servo_outside_;
-      record(s);
+    const double gamma = tan_next;
+    if (cyclic) {
+      st.cycles = cy.frequency_Hz * st.elapsed_s;
+      if (st.steps % steps_per_sample == 0) shear_sample(gamma);
+    } else if (gamma >= st.next_sample_gamma || gamma >= sh.gamma_max) {
+      st.next_sample_gamma += sh.sample_every_gamma;
+      shear_sample(gamma);
     }
-    while (next_snapshot < snapshots.size() && gamma >= snapshots[next_snapshot]) {
-      observer_.on_snapshot(*sim_, snapshots[next_snapshot]);
-      ++next_snapshot;
+    while (st.next_snapshot < static_cast<std::int64_t>(snapshots.size()) &&
+           gamma >= snapshots[st.next_snapshot]) {
+      observer_.on_snapshot(*sim_, snapshots[st.next_snapshot]);
+      ++st.next_snapshot;
     }
-    if (steps % kProgressEvery == 0) {
-      progress(Stage::shear, gamma / sh.gamma_max,
-               fmt::format("gamma {:.2f} %, tau/sigma {:.3f}", 100.0 * gamma,
-                           b.sigma_zz_Pa > 0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0));
+    if (st.steps % kProgressEvery == 0) {
+      if (cyclic) {
+        progress(Stage::shear, st.cycles / static_cast<double>(cy.cycles),
+                 fmt::format("cycle {:.2f}, gamma {:.3f} %, r_u {:.3f}", st.cycles, 100.0 * gamma,
+                             samples_.empty() ? 0.0 : samples_.back().r_u));
+      } else {
+        progress(Stage::shear, gamma / sh.gamma_max,
+                 fmt::format("gamma {:.2f} %, tau/sigma {:.3f}", 100.0 * gamma,
+                             b.sigma_zz_Pa > 0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0));
+      }
     }
   }
-  lateral.spin_rate_rad_s = 0.0;
+  stop_lateral(*sim_);
   plane(*sim_, kTopCap).velocity_m_s = {};
   plane(*sim_, kBottomCap).velocity_m_s = {};
-  observer_.on_message(fmt::format(
-      "shear: reached gamma {:.3f} % in {} steps; servo: largest |sigma_zz - target| at a sample "
-      "{:.3f} kPa, {} samples outside the {:.2f} kPa tolerance",
-      100.0 * std::tan(read_boundary(*sim_, cap_area_m2_, radius_m_).tilt_rad), steps,
-      servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
+  const BoundaryReadings end = read_boundary(*sim_, cap_area_m2_, radius_m_);
+  if (cyclic) {
+    observer_.on_message(fmt::format(
+        "shear: {:.3f} cycles in {} steps; {}; largest |gamma| {:.3f} %, largest r_u {:.3f}{}{}",
+        st.cycles, st.steps,
+        st.liquefied ? fmt::format("liquefied at cycle {:.2f}", st.cycles_at_liquefaction)
+                     : std::string("no liquefaction by the case's criterion"),
+        100.0 * st.gamma_sa_max, st.r_u_max,
+        cy.control == CyclicControl::stress
+            ? fmt::format("; controller: largest |tau - target| at a sample {:.3f} kPa", st.tau_error_max_Pa / kPa)
+            : std::string(),
+        st.stopped_at_gamma_limit ? fmt::format("; stopped: |gamma| reached gamma_max_pct {}", 100.0 * sh.gamma_max)
+                                  : std::string()));
+  } else {
+    observer_.on_message(fmt::format("shear: reached gamma {:.3f} % in {} steps", 100.0 * std::tan(end.tilt_rad), st.steps));
+  }
+  if (shear_drained_) {
+    observer_.on_message(fmt::format(
+        "shear: servo: largest |sigma_zz - target| at a sample {:.3f} kPa, {} samples outside the "
+        "{:.2f} kPa tolerance", servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
+  } else {
+    observer_.on_message(fmt::format(
+        "shear: constant volume: largest |h - h0| at a sample {:.3g} mm; sigma'_zz {:.3f} kPa at the end, "
+        "r_u {:.4f}", st.height_change_max_m * 1e3, end.sigma_zz_Pa / kPa,
+        st.sigma_zz_0_Pa > 0.0 ? (st.sigma_zz_0_Pa - end.sigma_zz_Pa) / st.sigma_zz_0_Pa : 0.0));
+  }
+}
+
+bool DssRun::shear_done(const BoundaryReadings& b) {
+  const ShearSpec& sh = spec_.shear;
+  if (sh.mode != ShearMode::cyclic) return b.tilt_rad >= std::atan(sh.gamma_max);
+  const CyclicSpec& cy = sh.cyclic;
+  ShearState& st = shear_state_;
+  if (cy.frequency_Hz * static_cast<double>(st.steps) * sh.dt_s >= static_cast<double>(cy.cycles)) return true;
+  if (st.liquefied && cy.stop_at_liquefaction) return true;
+  if (std::abs(std::tan(b.tilt_rad)) >= sh.gamma_max) {
+    st.stopped_at_gamma_limit = true;
+    return true;
+  }
+  return false;
+}
+
+double DssRun::shear_tilt_rate(const BoundaryReadings& b) {
+  const ShearSpec& sh = spec_.shear;
+  if (sh.mode != ShearMode::cyclic) return sh.rate_per_s;
+  const CyclicSpec& cy = sh.cyclic;
+  ShearState& st = shear_state_;
+  const double dt = sh.dt_s;
+  const double gamma = std::tan(b.tilt_rad);
+  double gamma_next = 0.0;
+  if (cy.control == CyclicControl::strain) {
+    gamma_next = strain_target(cy, static_cast<double>(st.steps + 1) * dt);
+    st.gamma_rate_per_s = (gamma_next - gamma) / dt;
+  } else {
+    const auto& walls = sim_->walls();
+    const dem::WallLoad& lt = walls[kTopCap].load;
+    const dem::WallLoad& lb = walls[kBottomCap].load;
+    st.tau_target_Pa = stress_target(cy, st.sigma_zz_0_Pa, static_cast<double>(st.steps) * dt);
+    st.gamma_rate_per_s = stress_control_rate(
+        b.tau_xz_Pa, st.tau_target_Pa, cap_area_m2_, b.height_m, dt,
+        0.5 * (lt.stiffness_sum_N_per_m + lb.stiffness_sum_N_per_m) * wall_shear_to_normal_,
+        (lt.contacts + lb.contacts) / 2, wall_shear_dashpot_, cy.controller_alpha, cy.max_rate_per_s);
+    gamma_next = gamma + st.gamma_rate_per_s * dt;
+  }
+  return (std::atan(gamma_next) - b.tilt_rad) / dt;
+}
+
+void DssRun::shear_sample(double gamma) {
+  const ShearSpec& sh = spec_.shear;
+  ShearState& st = shear_state_;
+  check_health(Stage::shear);
+  const Sample s = take_sample(Stage::shear);
+  if (shear_drained_) {
+    const double error = std::abs(s.sigma_zz_Pa - spec_.consolidation.sigma_zz_Pa);
+    servo_max_error_Pa_ = std::max(servo_max_error_Pa_, error);
+    if (error > sh.sigma_tolerance_Pa) ++servo_outside_;
+  }
+  st.height_change_max_m = std::max(st.height_change_max_m, std::abs(s.height_m - st.height_0_m));
+  if (sh.mode == ShearMode::cyclic) {
+    note_cyclic_sample(sh.cyclic, gamma, s.r_u, st.cycles, st);
+    if (sh.cyclic.control == CyclicControl::stress) {
+      st.tau_error_max_Pa = std::max(st.tau_error_max_Pa, std::abs(s.tau_xz_Pa - s.tau_target_Pa));
+    }
+  }
+  record(s);
 }
 
 }  // namespace dss

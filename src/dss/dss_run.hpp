@@ -1,6 +1,7 @@
 // DssRun: the direct simple shear test of the paper, stage by stage, on the engine:
 // generate (radius expansion) -> consolidate (platens, then servo to equilibrium) -> shear
-// (drained: lateral wall tilts about y, caps follow in x, servo holds sigma_zz).
+// (the lateral boundary shears, the caps follow in x; drained: the servo holds sigma_zz;
+// constant volume: the caps are fixed in z; cyclic: the shear follows a waveform).
 // It reports through a RunObserver; it writes no files itself.
 #pragma once
 
@@ -9,8 +10,10 @@
 #include <vector>
 
 #include "dem/simulation.hpp"
+#include "dss/apparatus.hpp"
 #include "dss/case_spec.hpp"
 #include "dss/sample.hpp"
+#include "dss/shear_state.hpp"
 
 namespace dss {
 
@@ -71,6 +74,8 @@ class DssRun {
   const dem::Simulation& simulation() const { return *sim_; }
   double servo_max_error_Pa() const { return servo_max_error_Pa_; }
   std::int64_t servo_samples_outside_tolerance() const { return servo_outside_; }
+  // The shear stage's references, cycle counters and records (constant volume, cyclic).
+  const ShearState& shear_state() const { return shear_state_; }
 
  private:
   Sample take_sample(Stage stage);
@@ -78,6 +83,9 @@ class DssRun {
   void check_health(Stage stage) const;
   void progress(Stage stage, double fraction, const std::string& detail);
   void set_stage_materials(double ball_friction);
+  bool shear_done(const BoundaryReadings& b);
+  double shear_tilt_rate(const BoundaryReadings& b);
+  void shear_sample(double gamma);
 
   CaseSpec spec_;
   RunObserver& observer_;
@@ -93,6 +101,10 @@ class DssRun {
   double servo_max_error_Pa_ = 0.0;
   std::int64_t servo_outside_ = 0;
   int progress_counter_ = 0;
+  ShearState shear_state_;
+  bool shear_drained_ = true;      // the servo holds sigma_zz during shear (else the caps are fixed in z)
+  double wall_shear_dashpot_ = 0.0;  // shear dashpot of one ball-cap contact, N s/m
+  double wall_shear_to_normal_ = 1.0;  // a ball-cap contact's k_s / k_n
 };
 
 }  // namespace dss

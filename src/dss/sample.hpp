@@ -35,6 +35,11 @@ struct Sample {
   double height_m = 0.0;
   double void_ratio_global = 0.0;
   double kinetic_energy_J = 0.0;
+  // Constant-volume and cyclic shearing (0 in other stages and where they do not apply):
+  double delta_u_Pa = 0.0;     // equivalent excess pore pressure sigma'_zz0 - sigma'_zz (caps)
+  double r_u = 0.0;            // delta_u / sigma'_zz0
+  double cycles = 0.0;         // cyclic: cycles applied, f t
+  double tau_target_Pa = 0.0;  // stress-controlled cyclic: the controller's target
 };
 
 // The CSV header and one row, units as in DESIGN.md's output contract.

@@ -20,6 +20,10 @@ void read_specimen(TableReader t, dss::SpecimenSpec& s) {
   s.n_balls = t.integer("n_balls", 10000, 1, 50'000'000);
   s.specific_gravity = t.number("specific_gravity", 2.67, Bounds::positive());
   s.seed = static_cast<std::uint64_t>(t.integer("seed", 1, 0, INT64_MAX));
+  s.lateral = t.string("lateral", "cylinder", {"cylinder", "rings"}) == "rings"
+                  ? dss::LateralBoundary::rings
+                  : dss::LateralBoundary::cylinder;
+  s.ring_height_m = mm * t.number("ring_height_mm", 2.0, Bounds::positive());
   t.finish();
 }
 
@@ -70,8 +74,10 @@ void read_consolidation(TableReader t, dss::ConsolidationSpec& c) {
 }
 
 void read_shear(TableReader t, dss::ShearSpec& s) {
-  t.string("mode", "drained", {"drained"});
-  s.mode = dss::ShearMode::drained;
+  const std::string mode = t.string("mode", "drained", {"drained", "constant_volume", "cyclic"});
+  s.mode = mode == "cyclic"            ? dss::ShearMode::cyclic
+           : mode == "constant_volume" ? dss::ShearMode::constant_volume
+                                       : dss::ShearMode::drained;
   s.rate_per_s = t.number("rate_per_s", 2.5, Bounds::positive());
   s.dt_s = t.number("dt_s", 0.5e-6, Bounds::positive());
   s.gamma_max = pct * t.number("gamma_max_pct", 10.0, {0.0, 100.0, false, false});
@@ -80,6 +86,30 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
   s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
   s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
+  t.finish();
+}
+
+void read_cyclic(TableReader t, dss::CyclicSpec& c) {
+  c.control = t.string("control", "stress", {"stress", "strain"}) == "strain" ? dss::CyclicControl::strain
+                                                                            : dss::CyclicControl::stress;
+  c.constant_volume = t.string("drainage", "constant_volume", {"constant_volume", "drained"}) == "constant_volume";
+  c.csr = t.number("csr", 0.1, {0.0, 2.0, true, false});
+  c.gamma_amplitude = pct * t.number("gamma_amplitude_pct", 0.5, {0.0, 50.0, true, false});
+  c.waveform = t.string("waveform", "sine", {"sine", "triangle"}) == "triangle" ? dss::Waveform::triangle
+                                                                             : dss::Waveform::sine;
+  c.frequency_Hz = t.number("frequency_Hz", 50.0, Bounds::positive());
+  c.cycles = t.integer("cycles", 20, 1, 1'000'000);
+  c.samples_per_cycle = t.integer("samples_per_cycle", 100, 8, 100'000);
+  c.liquefaction_gamma_sa = pct * t.number("liquefaction_gamma_sa_pct", 3.75, Bounds::positive());
+  c.liquefaction_r_u = t.number("liquefaction_r_u", 0.95, {0.0, 1.0, true, false});
+  const std::string criterion = t.string("liquefaction_criterion", "either", {"either", "both", "gamma", "r_u"});
+  c.criterion = criterion == "both"    ? dss::LiquefactionCriterion::both
+                : criterion == "gamma" ? dss::LiquefactionCriterion::gamma
+                : criterion == "r_u"   ? dss::LiquefactionCriterion::r_u
+                                       : dss::LiquefactionCriterion::either;
+  c.stop_at_liquefaction = t.boolean("stop_at_liquefaction", true);
+  c.controller_alpha = t.number("controller_alpha", 0.5, {0.0, 1.0, true, false});
+  c.max_rate_per_s = t.number("max_rate_per_s", 10.0, Bounds::positive());
   t.finish();
 }
 
@@ -100,6 +130,7 @@ dss::CaseSpec read_case(const std::string& path) {
   read_walls(top.table("walls"), spec.walls);
   read_consolidation(top.table("consolidation"), spec.consolidation);
   read_shear(top.table("shear"), spec.shear);
+  read_cyclic(top.table("cyclic"), spec.shear.cyclic);
   {
     TableReader t = top.table("measurement");
     spec.measurement.sphere_radius_m = mm * t.number("sphere_radius_mm", 8.0, Bounds::positive());
@@ -142,6 +173,22 @@ void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
         "{}: [measurement] sphere_radius_mm: found {} mm, expected at most {} mm so that the "
         "sphere stays a ball radius inside the specimen (half height {} mm)", path, ms / mm,
         (std::min(0.5 * sp.height_m, 0.5 * sp.diameter_m) - r) / mm, 0.5 * sp.height_m / mm));
+  }
+  if (spec.shear.mode == dss::ShearMode::cyclic) {
+    const dss::CyclicSpec& c = spec.shear.cyclic;
+    const double steps_per_cycle = 1.0 / (c.frequency_Hz * spec.shear.dt_s);
+    if (steps_per_cycle < static_cast<double>(c.samples_per_cycle)) {
+      throw InputError(fmt::format(
+          "{}: [cyclic] samples_per_cycle: found {}, expected at most the {:.0f} steps of a cycle "
+          "(1 / (frequency_Hz {} x [shear] dt_s {:.4g})); use fewer samples or a lower frequency",
+          path, c.samples_per_cycle, std::floor(steps_per_cycle), c.frequency_Hz, spec.shear.dt_s));
+    }
+    if (c.control == dss::CyclicControl::strain && c.gamma_amplitude >= spec.shear.gamma_max) {
+      throw InputError(fmt::format(
+          "{}: [cyclic] gamma_amplitude_pct: found {}, expected less than [shear] gamma_max_pct {} "
+          "(a cyclic run stops when |gamma| reaches gamma_max_pct)", path, c.gamma_amplitude / pct,
+          spec.shear.gamma_max / pct));
+    }
   }
   struct Stage {
     const char* section;
@@ -186,9 +233,10 @@ std::string case_to_toml(const dss::CaseSpec& c) {
   out += fmt::format("id = \"{}\"\n\n", c.id);
   out += fmt::format(
       "[specimen]\ndiameter_mm = {}\nheight_mm = {}\nball_diameter_mm = {}\nn_balls = {}\n"
-      "specific_gravity = {}\nseed = {}\n\n",
+      "specific_gravity = {}\nseed = {}\nlateral = \"{}\"\nring_height_mm = {}\n\n",
       sp.diameter_m / mm, sp.height_m / mm, sp.ball_diameter_m / mm, sp.n_balls,
-      sp.specific_gravity, sp.seed);
+      sp.specific_gravity, sp.seed, sp.lateral == dss::LateralBoundary::rings ? "rings" : "cylinder",
+      sp.ring_height_m / mm);
   out += fmt::format(
       "[generation]\nradius_multiplier = {}\nfriction = {}\ngrowth_steps = {}\n"
       "settle_speed_mm_per_s = {}\nsettle_max_steps = {}\ndt_s = {}\nsample_every_steps = {}\n\n",
@@ -213,11 +261,24 @@ std::string case_to_toml(const dss::CaseSpec& c) {
       co.servo_max_speed_m_s / mm, co.sigma_tolerance_Pa / kPa, co.unbalanced_ratio_tolerance,
       co.equilibrium_max_steps, co.sample_every_steps);
   out += fmt::format(
-      "[shear]\nmode = \"drained\"\nrate_per_s = {}\ndt_s = {}\ngamma_max_pct = {}\ncap_friction = {}\n"
+      "[shear]\nmode = \"{}\"\nrate_per_s = {}\ndt_s = {}\ngamma_max_pct = {}\ncap_friction = {}\n"
       "lateral_friction = {}\nsigma_tolerance_kPa = {}\nservo_max_speed_mm_per_s = {}\n"
       "sample_every_gamma_pct = {}\n\n",
-      sh.rate_per_s, sh.dt_s, sh.gamma_max / pct, sh.cap_friction, sh.lateral_friction,
+      dss::shear_mode_name(sh.mode), sh.rate_per_s, sh.dt_s, sh.gamma_max / pct, sh.cap_friction, sh.lateral_friction,
       sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.sample_every_gamma / pct);
+  const dss::CyclicSpec& cy = sh.cyclic;
+  const char* criteria[] = {"either", "both", "gamma", "r_u"};
+  out += fmt::format(
+      "[cyclic]\ncontrol = \"{}\"\ndrainage = \"{}\"\ncsr = {}\ngamma_amplitude_pct = {}\n"
+      "waveform = \"{}\"\nfrequency_Hz = {}\ncycles = {}\nsamples_per_cycle = {}\n"
+      "liquefaction_gamma_sa_pct = {}\nliquefaction_r_u = {}\nliquefaction_criterion = \"{}\"\n"
+      "stop_at_liquefaction = {}\ncontroller_alpha = {}\nmax_rate_per_s = {}\n\n",
+      cy.control == dss::CyclicControl::strain ? "strain" : "stress",
+      cy.constant_volume ? "constant_volume" : "drained", cy.csr, cy.gamma_amplitude / pct,
+      cy.waveform == dss::Waveform::triangle ? "triangle" : "sine", cy.frequency_Hz, cy.cycles,
+      cy.samples_per_cycle, cy.liquefaction_gamma_sa / pct, cy.liquefaction_r_u,
+      criteria[static_cast<int>(cy.criterion)], cy.stop_at_liquefaction, cy.controller_alpha,
+      cy.max_rate_per_s);
   out += fmt::format("[measurement]\nsphere_radius_mm = {}\n\n", c.measurement.sphere_radius_m / mm);
   out += fmt::format("[output]\nsnapshot_gamma_pct = [{}]\nvtk = {}\n", snapshots, c.output.vtk);
   return out;

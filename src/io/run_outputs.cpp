@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dss/summary.hpp"
+#include "io/mode_summary.hpp"
 
 namespace io {
 
@@ -72,6 +73,7 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   j["shear_servo_max_error_kPa"] = run.servo_max_error_Pa() * 1e-3;
   j["shear_servo_samples_outside_tolerance"] = run.servo_samples_outside_tolerance();
   j["gamma_max_pct"] = 100.0 * run.spec().shear.gamma_max;
+  add_mode_keys(run, j);
   return j;
 }
 

@@ -263,6 +263,28 @@ std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box&
     piece.polys.add({a, b, c, d});
     return 1;
   }
+  if (const auto* stack = std::get_if<dem::RingStackWall>(&wall.shape)) {
+    // One band of facets per ring, each at its own x offset.
+    for (int ring = 0; ring < stack->count; ++ring) {
+      const double z_lo = stack->z_bottom_m + ring * stack->ring_height_m();
+      const double z_hi = z_lo + stack->ring_height_m();
+      const dem::Vec3 c{stack->center_m.x + stack->ring_offset_x_m(ring), stack->center_m.y, 0.0};
+      const std::int64_t first = static_cast<std::int64_t>(piece.point_count());
+      for (int k = 0; k < kCylinderSegments; ++k) {
+        const double phi = 2.0 * std::numbers::pi * k / kCylinderSegments;
+        const dem::Vec3 radial{stack->radius_m * std::cos(phi), stack->radius_m * std::sin(phi), 0.0};
+        add_point(c + radial + dem::Vec3{0.0, 0.0, z_lo});
+        add_point(c + radial + dem::Vec3{0.0, 0.0, z_hi});
+      }
+      for (int k = 0; k < kCylinderSegments; ++k) {
+        const std::int64_t lo0 = first + 2 * k, hi0 = lo0 + 1;
+        const std::int64_t lo1 = first + 2 * ((k + 1) % kCylinderSegments), hi1 = lo1 + 1;
+        piece.polys.add({lo0, lo1, hi1});
+        piece.polys.add({lo0, hi1, hi0});
+      }
+    }
+    return 2 * kCylinderSegments * static_cast<std::size_t>(stack->count);
+  }
   const auto& cyl = std::get<dem::CylinderWall>(wall.shape);
   // The band spans the balls' extent along the axis (clipped to a ring's own length).
   double s_lo = -cyl.radius_m, s_hi = cyl.radius_m;

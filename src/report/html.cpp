@@ -162,6 +162,32 @@ std::string shear_table(const std::vector<RunData>& runs) {
   return s + "</tbody></table></div>\n";
 }
 
+// Constant-volume and cyclic runs: the pore-pressure and liquefaction numbers (docs/MODES.md).
+std::string modes_table(const std::vector<RunData>& runs) {
+  std::string s =
+      "<div class=\"scroll\"><table class=\"modes\">\n<thead><tr><th class=\"id\">Simulation ID</th>"
+      "<th>mode</th><th>σ'<sub>zz0</sub> (kPa)</th><th>r<sub>u</sub> max</th><th>r<sub>u</sub> at the end</th>"
+      "<th>CSR</th><th>cycles run</th><th>cycles to liquefaction</th><th>max |γ| (%)</th></tr></thead>\n<tbody>\n";
+  bool any = false;
+  for (const RunData& r : runs) {
+    if (r.shear_mode == "drained") continue;
+    any = true;
+    s += fmt::format("<tr><td class=\"id\">{}</td><td class=\"id\">{}</td>", html_escape(r.label),
+                     html_escape(r.shear_mode));
+    s += cell(r.summary_number("sigma_zz_0_kPa"), 2);
+    s += cell(r.summary_number("r_u_max"), 3);
+    s += cell(r.summary_number("r_u_final"), 3);
+    s += cell(r.summary_number("csr"), 3);
+    s += cell(r.summary_number("cycles_run"), 2);
+    s += cell(r.summary_number("cycles_to_liquefaction"), 2);
+    s += cell(r.summary_number("gamma_sa_max_pct"), 3);
+    s += "</tr>\n";
+  }
+  if (!any) return "";
+  return "<p>Constant-volume and cyclic shearing (r<sub>u</sub> = Δu/σ'<sub>zz0</sub>, the equivalent excess "
+         "pore pressure ratio; empty cells do not apply):</p>\n" + s + "</tbody></table></div>\n";
+}
+
 std::string paper_table2() {
   std::string s =
       "<details><summary>The paper's Table 2 (all its simulations)</summary>\n<table>\n"
@@ -265,6 +291,7 @@ void write_report_html(const PageInputs& page, const std::string& path) {
   h += paper_table2();
   h += "<p>During shear:</p>\n";
   h += shear_table(page.runs);
+  h += modes_table(page.runs);
 
   h += "<h2 id=\"lab\">Lab tests</h2>\n<p>The paper's Table 1 (drained monotonic DSS tests on 2 mm glass "
        "beads), and the lab files given with <code>--lab</code>. Files with curve points are overlaid on the "

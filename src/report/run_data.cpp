@@ -71,6 +71,13 @@ void read_history(RunData& run, const std::string& path) {
     }
     col[k] = static_cast<std::size_t>(it - header.begin());
   }
+  // Columns of the constant-volume and cyclic modes, absent from older histories.
+  constexpr std::array<const char*, 3> kModeColumns = {"delta_u_kPa", "r_u", "cycles"};
+  std::array<std::ptrdiff_t, kModeColumns.size()> mode_col{};
+  for (std::size_t k = 0; k < kModeColumns.size(); ++k) {
+    const auto it = std::find(header.begin(), header.end(), kModeColumns[k]);
+    mode_col[k] = it == header.end() ? -1 : it - header.begin();
+  }
   for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
     if (line.find_first_not_of(" \r") == std::string::npos) continue;
     const std::vector<std::string> cells = split_csv(line);
@@ -85,7 +92,12 @@ void read_history(RunData& run, const std::string& path) {
     for (std::size_t k = 1; k < kHistoryColumns.size(); ++k) {
       v[k - 1] = history_number(cells[col[k]], path, line_no, kHistoryColumns[k]);
     }
-    run.shear.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
+    ShearSample row{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    double* mode_value[] = {&row.delta_u_kPa, &row.r_u, &row.cycles};
+    for (std::size_t k = 0; k < kModeColumns.size(); ++k) {
+      if (mode_col[k] >= 0) *mode_value[k] = history_number(cells[mode_col[k]], path, line_no, kModeColumns[k]);
+    }
+    run.shear.push_back(row);
   }
   if (run.shear.empty()) run.notes.push_back("history.csv has no shear-stage rows: no curves drawn");
 }
@@ -120,6 +132,7 @@ void read_case(RunData& run, const std::string& path) {
     if (auto id = t["id"].value<std::string>()) run.case_id = *id;
     run.stiffness_N_per_m = t["contact"]["stiffness_N_per_m"].value<double>();
     run.friction = t["contact"]["friction"].value<double>();
+    if (auto mode = t["shear"]["mode"].value<std::string>()) run.shear_mode = *mode;
   } catch (const toml::parse_error& e) {
     run.notes.push_back(fmt::format("case.toml could not be parsed ({}): K and F unknown",
                                     e.description()));
@@ -164,6 +177,9 @@ RunData read_run(const std::string& dir) {
   read_summary(run, (root / "summary.json").string());
   if (run.summary && run.summary->contains("case_id") && (*run.summary)["case_id"].is_string()) {
     run.case_id = (*run.summary)["case_id"].get<std::string>();
+  }
+  if (run.summary && run.summary->contains("shear_mode") && (*run.summary)["shear_mode"].is_string()) {
+    run.shear_mode = (*run.summary)["shear_mode"].get<std::string>();
   }
   if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().filename().string();
   if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().parent_path().filename().string();

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,10 @@ namespace report {
 // One shear-stage row of history.csv; NaN where the file holds nan or inf.
 struct ShearSample {
   double gamma_pct, tau_xz_kPa, sigma_zz_kPa, stress_ratio, eps_v_pct, k_ms, k_wall;
+  // Constant-volume and cyclic columns; NaN in a history written before they existed.
+  double delta_u_kPa = std::numeric_limits<double>::quiet_NaN();
+  double r_u = std::numeric_limits<double>::quiet_NaN();
+  double cycles = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ForceChainSnapshot {
@@ -29,6 +34,7 @@ struct RunData {
   std::string case_id;       // from summary.json, else case.toml's id, else the folder's name
   std::string label;         // legend text; unique within a report
   std::vector<ShearSample> shear;
+  std::string shear_mode = "drained";  // summary.json's shear_mode, else case.toml's [shear] mode
   std::size_t history_rows = 0;  // all stages
   std::optional<nlohmann::json> summary;
   std::string case_toml;     // the resolved case file's text, empty when absent

@@ -165,4 +165,80 @@ TEST(Wall, DisplacementBound) {
   EXPECT_NEAR(cyl.displacement_bound(0.1, {0.0, 0.03, 0.0}, 0.01), 0.0085, kTol);
 }
 
+
+// A stack of 4 rings of radius 35 mm over z in [-10, 10] mm: each ring 5 mm high.
+dem::RingStackWall four_rings(double shear) {
+  dem::RingStackWall s;
+  s.radius_m = 0.035;
+  s.z_bottom_m = -0.010;
+  s.z_top_m = 0.010;
+  s.count = 4;
+  s.shear = shear;
+  return s;
+}
+
+TEST(RingStackWall, AlignedStackIsTheSmoothCylinder) {
+  const dem::RingStackWall stack = four_rings(0.0);
+  dem::CylinderWall cyl;
+  cyl.radius_m = 0.035;
+  // Anywhere, joints included (z = 0 and +-5 mm), the nearest ring solid is the inner face: one
+  // contact, the cylinder's gap and normal, never a second one at the joint's corner.
+  for (double z : {-0.0099, -0.005, -0.0049, 0.0, 0.0001, 0.0051, 0.0099}) {
+    const Vec3 x{0.0339 * std::cos(0.3), 0.0339 * std::sin(0.3), z};
+    const dem::WallContact a = stack.contact(x, 0.001), b = cyl.contact(x, 0.001);
+    EXPECT_NEAR(a.gap_m, b.gap_m, 1e-15) << z;
+    expect_vec(a.normal, b.normal, 1e-15);
+  }
+}
+
+TEST(RingStackWall, RingsOffsetWithTheirHeight) {
+  // shear 0.1: ring k (mid-heights -7.5, -2.5, 2.5, 7.5 mm) is centred at x = 0.1 z_k.
+  const dem::RingStackWall stack = four_rings(0.1);
+  EXPECT_NEAR(stack.ring_offset_x_m(0), -0.00075, kTol);
+  EXPECT_NEAR(stack.ring_offset_x_m(3), 0.00075, kTol);
+  // A ball in the middle of ring 2 (z = 2.5 mm) at x = 0.033 (y = 0): its ring's centre is at
+  // x = 0.00025, so the face is 0.035 - 0.03275 = 2.25 mm away; gap 1.25 mm for r = 1 mm.
+  const dem::WallContact c = stack.contact({0.033, 0.0, 0.0025}, 0.001);
+  EXPECT_NEAR(c.gap_m, 0.00125, 1e-14);
+  expect_vec(c.normal, {1.0, 0.0, 0.0}, 1e-14);
+}
+
+TEST(RingStackWall, CornerOfAProtrudingRing) {
+  // shear 0.4: ring 1 (z in [-5, 0] mm) is centred at x = -1 mm, ring 2 (z in [0, 5]) at +1 mm.
+  // On the +x side ring 1's face (x = 34 mm) stands 2 mm inside ring 2's (36 mm). A ball of
+  // radius 1 mm at x = 33.5 mm, z = 0.5 mm (in ring 2's band, 2.5 mm from its face) is 0.5 mm
+  // from ring 1's face radially and 0.5 mm above its top: the corner, sqrt(0.5) mm away, is nearest.
+  const dem::RingStackWall stack = four_rings(0.4);
+  const dem::WallContact c = stack.contact({0.0335, 0.0, 0.0005}, 0.001);
+  EXPECT_NEAR(c.gap_m, std::sqrt(2.0) * 0.0005 - 0.001, 1e-14);
+  expect_vec(c.normal, {std::sqrt(0.5), 0.0, -std::sqrt(0.5)}, 1e-12);
+  // On the -x side ring 1 is recessed: the mirrored ball meets ring 2's face (x = -34 mm) only.
+  const dem::WallContact f = stack.contact({-0.0335, 0.0, 0.0005}, 0.001);
+  EXPECT_NEAR(f.gap_m, 0.0005 - 0.001, 1e-14);
+  expect_vec(f.normal, {-1.0, 0.0, 0.0}, 1e-14);
+}
+
+TEST(RingStackWall, LedgeStraightBelowAndVelocity) {
+  // shear 0.4 again: a ball at x = 34.5 mm, z = 0.8 mm is in ring 2's band (face 1.5 mm away) and
+  // horizontally beyond ring 1's face (34 mm), so ring 1's top (z = 0) is straight below it.
+  dem::RingStackWall stack = four_rings(0.4);
+  stack.shear_rate_per_s = 2.0;
+  stack.z_bottom_velocity_m_s = -0.001;
+  stack.z_top_velocity_m_s = 0.001;
+  const dem::WallContact c = stack.contact({0.0345, 0.0, 0.0008}, 0.001);
+  EXPECT_NEAR(c.gap_m, 0.0008 - 0.001, 1e-14);
+  expect_vec(c.normal, {0.0, 0.0, -1.0});
+  // Ring 1 (mid-height -2.5 mm, 1.5 of 4 rings up) moves vertically at -0.001 + 0.375 * 0.002 =
+  // -0.00025 m/s and in x at 2 * (-0.0025) + 0.4 * (-0.00025) = -0.0051 m/s.
+  expect_vec(c.wall_velocity_m_s, {-0.0051, 0.0, -0.00025}, 1e-15);
+  // advance(): the ends and the shear move on.
+  stack.advance(0.01);
+  EXPECT_NEAR(stack.z_bottom_m, -0.01001, kTol);
+  EXPECT_NEAR(stack.z_top_m, 0.01001, kTol);
+  EXPECT_NEAR(stack.shear, 0.42, 1e-15);
+  // Displacement bound: |2| * 0.01001 + 1.42 * 0.001 per second.
+  const dem::Wall w{"rings", stack, 1e5, 1e5, 0.0, {}};
+  EXPECT_NEAR(w.displacement_bound(0.1, {}, 1.0), (2.0 * 0.01001 + 1.42 * 0.001) * 0.1, 1e-15);
+}
+
 }  // namespace

@@ -1,0 +1,14 @@
+// summary.json keys of the shear modes beyond the drained monotonic test: the lateral boundary,
+// the constant-volume pore-pressure record and the cyclic test's liquefaction and cycle table.
+// Keys are only added, never renamed (DESIGN.md's output contract); docs/MODES.md lists them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "dss/dss_run.hpp"
+
+namespace io {
+
+void add_mode_keys(const dss::DssRun& run, nlohmann::json& summary);
+
+}  // namespace io
