@@ -108,6 +108,10 @@ struct ShearSpec {
   double servo_max_speed_m_s = 0.050;
   double sample_every_gamma = 2.5e-4; // history row every 0.025 % of strain
   CyclicSpec cyclic;                  // used when mode is cyclic
+  // Constant volume with the tilted cylinder: false, the caps stay fixed in z (constant height,
+  // ASTM D6528), though the cylinder then holds pi R^2 h / cos(theta), more as it tilts; true, the
+  // caps close symmetrically to h_0 cos(theta), which holds that volume. (Rings: h is the volume.)
+  bool cylinder_holds_volume = false;
 };
 
 struct MeasurementSpec {

@@ -344,13 +344,18 @@ void DssRun::shear() {
                               : std::string(shear_mode_name(sh.mode));
     observer_.on_message(fmt::format(
         "shear: {}, {}; sigma'_zz0 {:.3f} kPa (caps), height {:.4f} mm; lateral boundary {}", what,
-        shear_drained_ ? "drained (servo on sigma_zz)" : "constant volume (caps fixed in z)",
+        shear_drained_ ? "drained (servo on sigma_zz)"
+        : (sh.cylinder_holds_volume && spec_.specimen.lateral == LateralBoundary::cylinder)
+            ? "constant volume (caps close to h0 cos(theta), holding the tilted cylinder's volume)"
+            : "constant volume (caps fixed in z)",
         st.sigma_zz_0_Pa / kPa, st.height_0_m * 1e3,
         spec_.specimen.lateral == LateralBoundary::rings
             ? fmt::format("{} rings", std::get<dem::RingStackWall>(sim_->walls()[kLateral].shape).count)
             : std::string("tilting cylinder")));
   }
 
+  const bool hold_cylinder_volume = !shear_drained_ && sh.cylinder_holds_volume &&
+                                    spec_.specimen.lateral == LateralBoundary::cylinder;
   std::vector<double> snapshots;
   for (double g : spec_.output.snapshot_gamma) if (g > 0.0 && !cyclic) snapshots.push_back(g);
   std::sort(snapshots.begin(), snapshots.end());
@@ -375,6 +380,12 @@ void DssRun::shear() {
     // Caps follow the lateral boundary in x: x_cap = tan(theta) z_cap, reached exactly after this step.
     const double tilt_rate = shear_tilt_rate(b);
     const double tan_next = std::tan(b.tilt_rad + tilt_rate * dt);
+    if (hold_cylinder_volume) {
+      // Both caps close by half the height change that keeps pi R^2 h / cos(theta) at its start.
+      const double close = 0.5 * (st.height_0_m * std::cos(b.tilt_rad + tilt_rate * dt) - b.height_m) / dt;
+      v_top = close;
+      v_bot = close;
+    }
     dem::PlaneWall& top = plane(*sim_, kTopCap);
     dem::PlaneWall& bottom = plane(*sim_, kBottomCap);
     const double z_top_next = top.point_m.z + v_top * dt;

@@ -86,6 +86,8 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
   s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
   s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
+  s.cylinder_holds_volume =
+      t.string("constant_volume_caps", "fixed", {"fixed", "hold_volume"}) == "hold_volume";
   t.finish();
 }
 
@@ -263,9 +265,10 @@ std::string case_to_toml(const dss::CaseSpec& c) {
   out += fmt::format(
       "[shear]\nmode = \"{}\"\nrate_per_s = {}\ndt_s = {}\ngamma_max_pct = {}\ncap_friction = {}\n"
       "lateral_friction = {}\nsigma_tolerance_kPa = {}\nservo_max_speed_mm_per_s = {}\n"
-      "sample_every_gamma_pct = {}\n\n",
+      "sample_every_gamma_pct = {}\nconstant_volume_caps = \"{}\"\n\n",
       dss::shear_mode_name(sh.mode), sh.rate_per_s, sh.dt_s, sh.gamma_max / pct, sh.cap_friction, sh.lateral_friction,
-      sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.sample_every_gamma / pct);
+      sh.sigma_tolerance_Pa / kPa, sh.servo_max_speed_m_s / mm, sh.sample_every_gamma / pct,
+      sh.cylinder_holds_volume ? "hold_volume" : "fixed");
   const dss::CyclicSpec& cy = sh.cyclic;
   const char* criteria[] = {"either", "both", "gamma", "r_u"};
   out += fmt::format(

@@ -115,6 +115,27 @@ TEST(ModesRun, ConstantVolumeHoldsHeightAndAccountsPorePressure) {
   EXPECT_GT(c["void_ratio_global"].back(), e0 + 5e-5);
 }
 
+TEST(ModesRun, CylinderCanHoldTheVolumeInsteadOfTheHeight) {
+  // constant_volume_caps = "hold_volume": the caps close to h_0 cos(theta), so that the tilted
+  // cylinder's pi R^2 h / cos(theta) stays at its start.
+  const std::string dir = testing::TempDir() + "/modes_cv_hold";
+  const std::string file = edited_case("K5e5-F0.2-100-CV-M", {{"lateral_friction", "0.0\nconstant_volume_caps = \"hold_volume\""}});
+  ASSERT_EQ(run("run " + file + " --gamma-max 2" + kSmall + dir), 0);
+  const nlohmann::json s = summary(dir);
+  EXPECT_EQ(s["status"], "complete");
+  auto c = shear_rows(dir);
+  ASSERT_GE(c["gamma_pct"].size(), 60u);
+  const double h0 = c["height_mm"].front();
+  for (std::size_t i = 0; i < c["gamma_pct"].size(); ++i) {
+    const double g = c["gamma_pct"][i] / 100.0;
+    EXPECT_NEAR(c["height_mm"][i], h0 / std::sqrt(1.0 + g * g), 1e-6) << "h = h0 cos(theta)";
+    EXPECT_NEAR(c["void_ratio_global"][i], c["void_ratio_global"].front(), 2e-6);
+    EXPECT_NEAR(c["delta_u_kPa"][i], s["sigma_zz_0_kPa"].get<double>() - c["sigma_zz_kPa"][i], 2e-3);
+  }
+  // The height change, h0 (1 - cos theta) at 2 %: 0.02 % of h0.
+  EXPECT_NEAR(s["shear_height_change_max_mm"].get<double>(), h0 * (1.0 - 1.0 / std::sqrt(1.0004)), 1e-5);
+}
+
 TEST(ModesRun, RingStackKeepsTheSectionAndTheConsolidatedSpecimen) {
   const std::string rings = testing::TempDir() + "/modes_rings";
   const std::string rings_cv = testing::TempDir() + "/modes_rings_cv";
@@ -242,6 +263,20 @@ TEST(ModesRun, StrainControlFollowsTheWaveform) {
       EXPECT_TRUE(std::filesystem::exists(dir + "/figures/" + std::string(f) + ".png")) << f;
     }
   }
+}
+
+TEST(ModesRun, CyclicControlIsTheSameAtOneAndTwoThreads) {
+  // The controller reads the caps' loads, which the engine sums in an order independent of the
+  // thread count: the stress-controlled constant-volume cycle, rings included, is bitwise the same.
+  const std::string file = edited_case("K5e5-F0.2-100-CV-C", {{"cycles", "1"}, {"seed", "1\nlateral = \"rings\""}});
+  const std::string a = testing::TempDir() + "/modes_cvc_t1", b = testing::TempDir() + "/modes_cvc_t2";
+  const std::string args = "run " + file + " --scale 0.3 --force --quiet ";
+  ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
+  ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
+  EXPECT_EQ(summary(a)["lateral_boundary"], "rings");
+  const std::string ha = slurp(a + "/history.csv"), hb = slurp(b + "/history.csv");
+  EXPECT_GT(ha.size(), 10000u);
+  EXPECT_EQ(ha, hb);
 }
 
 }  // namespace
