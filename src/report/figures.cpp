@@ -264,7 +264,7 @@ FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<io::L
       }
     }
     if (plots.empty()) {
-      body += "set label 1 'no shear-stage data' at graph 0.5, 0.5 center\nset xrange [0:10]\nset yrange [0:1]\n"
+      body += "set label 1 'no monotonic shear-stage data (cyclic runs: see the cyclic figures)' at graph 0.5, 0.5 center\nset xrange [0:10]\nset yrange [0:1]\n"
               "plot NaN notitle\n";
     } else {
       body += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\n";
