@@ -438,14 +438,20 @@ void DssRun::shear() {
             : std::string(),
         st.stopped_at_gamma_limit ? fmt::format("; stopped: |gamma| reached gamma_max_pct {}", 100.0 * sh.gamma_max)
                                   : std::string()));
+  } else if (shear_drained_) {
+    observer_.on_message(fmt::format(
+        "shear: reached gamma {:.3f} % in {} steps; servo: largest |sigma_zz - target| at a sample "
+        "{:.3f} kPa, {} samples outside the {:.2f} kPa tolerance",
+        100.0 * std::tan(end.tilt_rad), st.steps, servo_max_error_Pa_ / kPa, servo_outside_,
+        sh.sigma_tolerance_Pa / kPa));
   } else {
     observer_.on_message(fmt::format("shear: reached gamma {:.3f} % in {} steps", 100.0 * std::tan(end.tilt_rad), st.steps));
   }
-  if (shear_drained_) {
+  if (cyclic && shear_drained_) {
     observer_.on_message(fmt::format(
         "shear: servo: largest |sigma_zz - target| at a sample {:.3f} kPa, {} samples outside the "
         "{:.2f} kPa tolerance", servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
-  } else {
+  } else if (!shear_drained_) {
     observer_.on_message(fmt::format(
         "shear: constant volume: largest |h - h0| at a sample {:.3g} mm; sigma'_zz {:.3f} kPa at the end, "
         "r_u {:.4f}", st.height_change_max_m * 1e3, end.sigma_zz_Pa / kPa,
