@@ -36,8 +36,10 @@ std::string slurp(const std::string& path) {
 
 nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/summary.json")); }
 
-// A shipped case with some "key = value" lines replaced (the first line that starts with the key).
+// A shipped case with some "key = value" lines replaced (the first line that starts with the key),
+// written under a name of its own per test (tests run side by side).
 std::string edited_case(const std::string& name, const std::map<std::string, std::string>& edits) {
+  const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
   std::stringstream in(slurp(kCases + name + ".toml"));
   std::string out, line;
   std::map<std::string, bool> done;
@@ -51,7 +53,7 @@ std::string edited_case(const std::string& name, const std::map<std::string, std
     out += line + "\n";
   }
   for (const auto& [key, value] : edits) EXPECT_TRUE(done[key]) << key << " not in " << name;
-  const std::string path = testing::TempDir() + "/" + name + "-edited.toml";
+  const std::string path = testing::TempDir() + "/" + name + "-" + test + ".toml";
   std::ofstream(path) << out;
   return path;
 }
