@@ -9,11 +9,21 @@
 
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
+#include <unistd.h>
+
+// A temporary folder of this test process's own: several builds' suites may run at once on one
+// machine, and fixed names under the shared temporary folder would collide.
+inline std::string process_temp_dir() {
+  const std::string dir = testing::TempDir() + "/dssdem-test-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 
 namespace {
 
 std::string write_case(const std::string& name, const std::string& text) {
-  const std::string dir = testing::TempDir() + "/dss_case_config";
+  const std::string dir = process_temp_dir() + "/dss_case_config";
   std::filesystem::create_directories(dir);
   const std::string path = dir + "/" + name;
   std::ofstream(path) << text;
