@@ -19,6 +19,27 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# NLopt (Debian's libnlopt-dev) for calibrate's derivative-free optimisers: its CMake package
+# where installed, else its pkg-config file.
+find_package(NLopt CONFIG QUIET)
+if(TARGET NLopt::nlopt)
+  set(DSSDEM_NLOPT_TARGET NLopt::nlopt)
+else()
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+  set(DSSDEM_NLOPT_TARGET PkgConfig::NLOPT)
+endif()
+# MPI (Debian's libopenmpi-dev) lets sweep and calibrate spread their runs over the ranks of
+# `mpirun` or `srun`; without it they run locally only (and say so if a launcher starts them).
+option(DSSDEM_MPI "Build with MPI for sweep and calibrate across machines" ON)
+set(DSSDEM_WITH_MPI OFF)
+if(DSSDEM_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(DSSDEM_WITH_MPI ON)
+  else()
+    message(STATUS "dssdem: MPI not found: sweep and calibrate run locally only (tools/bootstrap installs libopenmpi-dev)")
+  endif()
+endif()
 
 add_library(dssdem_warnings INTERFACE)
 target_compile_options(dssdem_warnings INTERFACE -Wall -Wextra)

@@ -53,6 +53,26 @@ add_library(dssdem_report
 target_link_libraries(dssdem_report PUBLIC dssdem_io PRIVATE dssdem_warnings)
 target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
 
+# study/: studies of many runs (calibration against lab tests; the run pool of sweep and
+# calibrate, local or over MPI ranks).
+add_library(dssdem_study
+  study/child_runs.cpp
+  study/mpi_session.cpp
+  study/run_pool.cpp
+  study/case_variant.cpp
+  study/calibration_spec.cpp
+  study/misfit.cpp
+  study/evaluation_table.cpp
+  study/optimiser.cpp
+  study/calibration.cpp
+  study/calibration_report.cpp
+)
+target_link_libraries(dssdem_study PUBLIC dssdem_report PRIVATE ${DSSDEM_NLOPT_TARGET} dssdem_warnings)
+if(DSSDEM_WITH_MPI)
+  target_link_libraries(dssdem_study PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(dssdem_study PRIVATE DSSDEM_HAVE_MPI=1)
+endif()
+
 add_library(dssdem_cli
   cli/progress.cpp
   cli/scene_command.cpp
@@ -60,9 +80,10 @@ add_library(dssdem_cli
   cli/report_command.cpp
   cli/run_command.cpp
   cli/sweep_command.cpp
+  cli/calibrate_command.cpp
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
-target_link_libraries(dssdem_cli PUBLIC dssdem_report)
+target_link_libraries(dssdem_cli PUBLIC dssdem_report dssdem_study)
 target_compile_definitions(dssdem_cli PRIVATE DSSDEM_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(dssdem cli/main.cpp)

@@ -33,7 +33,7 @@ dss::CaseSpec load_case(const RunOptions& o) {
     const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
                          0.5 * spec.specimen.ball_diameter_m;
     if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
-      fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
+      if (o.notes) fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
                  *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
       spec.measurement.sphere_radius_m = limit;
     }

@@ -15,6 +15,7 @@ struct RunOptions {
   std::optional<double> gamma_max_pct;
   bool force = false;
   bool quiet = false;               // no progress line (sweep children)
+  bool notes = true;                // say what load_case adjusted (off for calibrate's checks)
 };
 
 // Reads the case and applies the command-line overrides (throws io::InputError).

@@ -1,19 +1,13 @@
 // `dssdem sweep CASES... [--out DIR]`: runs several cases, each as its own `dssdem run` process
 // (so a failing case cannot take the others down), as many at once as the cores allow, and
-// gathers their summaries into DIR/sweep.csv.
-#include <fcntl.h>
+// gathers their summaries into DIR/sweep.csv. Under `mpirun -np N` (or srun) the cases are spread
+// over the ranks and gathered on rank 0 (study/run_pool.hpp).
 #include <fmt/format.h>
-#include <omp.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/run_command.hpp"
@@ -22,8 +16,9 @@
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 #include "io/run_outputs.hpp"
-
-extern char** environ;
+#include "study/child_runs.hpp"
+#include "study/mpi_session.hpp"
+#include "study/run_pool.hpp"
 
 namespace cli {
 
@@ -94,6 +89,11 @@ std::string csv_cell(const nlohmann::json& v) {
 }
 
 int run_sweep(const SweepOptions& o) {
+  // Under mpirun or srun, ranks other than 0 only run what rank 0 hands them.
+  const std::unique_ptr<study::MpiSession> mpi = study::MpiSession::start_if_launched();
+  const study::PoolOptions pool_options{o.jobs, o.threads_per_case};
+  if (mpi && mpi->rank() != 0) return study::serve_runs(*mpi, pool_options);
+  study::RunPool pool(pool_options, mpi.get());
   const std::vector<std::string> cases = collect_cases(o.inputs);
   // Check every case before running any, so a typo in the last one is found at once.
   std::vector<std::string> ids;
@@ -109,45 +109,26 @@ int run_sweep(const SweepOptions& o) {
     ids.push_back(id);
   }
   io::prepare_output_dir(o.out_dir, o.force);
-  const int cores = omp_get_num_procs();
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, cores / o.threads_per_case);
-  fmt::print(stderr, "sweep: {} cases, {} at a time with {} thread(s) each; results in {}\n",
-             cases.size(), jobs, o.threads_per_case, o.out_dir);
-
-  std::map<pid_t, std::size_t> running;
-  std::vector<int> exit_code(cases.size(), -1);
-  std::size_t next = 0;
-  auto launch = [&](std::size_t k) {
-    std::vector<std::string> args = {"/proc/self/exe", "run", cases[k], "--out",
-                                     o.out_dir + "/" + ids[k], "--threads",
-                                     std::to_string(o.threads_per_case), "--quiet", "--force"};
-    if (o.scale) args.insert(args.end(), {"--scale", fmt::format("{}", *o.scale)});
-    if (o.gamma_max_pct) args.insert(args.end(), {"--gamma-max", fmt::format("{}", *o.gamma_max_pct)});
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    const std::string out = o.out_dir + "/" + ids[k] + ".out";
-    posix_spawn_file_actions_addopen(&actions, 2, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 2, 1);
-    pid_t pid = 0;
-    const int err = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (err != 0) throw std::runtime_error(fmt::format("cannot start a run for {}: {}", cases[k], strerror(err)));
-    running[pid] = k;
-    fmt::print(stderr, "sweep: started {} (output in {})\n", ids[k], out);
-  };
-  while (next < cases.size() || !running.empty()) {
-    while (next < cases.size() && static_cast<int>(running.size()) < jobs) launch(next++);
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) break;
-    const std::size_t k = running[pid];
-    running.erase(pid);
-    exit_code[k] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    fmt::print(stderr, "sweep: {} finished with exit code {}\n", ids[k], exit_code[k]);
+  std::vector<study::RunRequest> requests;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    study::RunRequest r;
+    r.label = ids[k];
+    r.case_file = cases[k];
+    r.case_text = study::read_text_file(cases[k]);
+    r.out_dir = o.out_dir + "/" + ids[k];
+    if (o.scale) r.run_args.insert(r.run_args.end(), {"--scale", fmt::format("{}", *o.scale)});
+    if (o.gamma_max_pct) r.run_args.insert(r.run_args.end(), {"--gamma-max", fmt::format("{}", *o.gamma_max_pct)});
+    requests.push_back(std::move(r));
   }
+  fmt::print(stderr, "sweep: {} cases, {}; results in {}\n", cases.size(), pool.describe(), o.out_dir);
+  std::vector<int> exit_code(cases.size(), -1);
+  const std::vector<study::RunOutcome> outcomes =
+      pool.run(requests, [&](std::size_t k, const study::RunOutcome& r) {
+        fmt::print(stderr, "sweep: {} finished with exit code {}{} (output in {}.out)\n", ids[k],
+                   r.exit_code, mpi ? fmt::format(" on rank {}", r.rank) : std::string(),
+                   requests[k].out_dir);
+      });
+  for (std::size_t k = 0; k < cases.size(); ++k) exit_code[k] = outcomes[k].exit_code;
 
   std::vector<nlohmann::json> summaries;
   for (std::size_t k = 0; k < cases.size(); ++k) {
@@ -164,6 +145,7 @@ int run_sweep(const SweepOptions& o) {
     s["case_id"] = ids[k];
     s["case_file"] = cases[k];
     s["exit_code"] = exit_code[k];
+    s["rank"] = outcomes[k].rank;
     summaries.push_back(s);
   }
   const std::vector<std::string> cols = sweep_columns(summaries);

@@ -179,6 +179,23 @@ std::vector<double> TableReader::numbers(const std::string& key,
   return out;
 }
 
+std::vector<std::string> TableReader::strings(const std::string& key,
+                                             const std::vector<std::string>& fallback) {
+  const toml::node* node = lookup(key);
+  if (!node) return fallback;
+  if (const auto* s = node->as_string()) return {s->get()};
+  const auto* a = node->as_array();
+  const char* expected = "a string or an array of strings";
+  if (!a) fail(key, describe_node(*node), expected);
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const auto* s = a->get(k)->as_string();
+    if (!s) fail(key, describe_node(*node), expected);
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 TableReader TableReader::table(const std::string& key) {
   static const toml::table empty;
   const toml::node* node = lookup(key);

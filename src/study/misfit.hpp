@@ -1,0 +1,30 @@
+// The misfit of one run against one lab test (docs/CALIBRATION.md, "Misfit"): the run's stress
+// ratio and volumetric strain, interpolated linearly in strain at each lab reading, and its void
+// ratio at the end of consolidation.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "io/lab_data.hpp"
+#include "report/run_data.hpp"
+#include "study/calibration_spec.hpp"
+
+namespace study {
+
+struct RunMisfit {
+  std::size_t stress_ratio_points = 0;  // lab readings compared
+  std::size_t eps_v_points = 0;
+  double stress_ratio_rms = 0.0;        // RMS difference, dimensionless (0 when no points)
+  double eps_v_rms_pct = 0.0;           // RMS difference, % (0 when no points)
+  double e_c_run = 0.0;                 // the run's void ratio at the end of consolidation
+  double value = 0.0;                   // J (calibration_spec.hpp)
+};
+
+// `shear` is the run's shear stage in increasing strain; `e_c_run` its e_c (global or sphere, as
+// the spec says). Readings below misfit.gamma_min_pct, or beyond the run's last strain, are left
+// out, as are readings whose value is not measured.
+RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSample>& shear,
+                     double e_c_run, const MisfitSpec& misfit);
+
+}  // namespace study

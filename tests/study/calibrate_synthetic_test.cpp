@@ -1,0 +1,118 @@
+// The honest check of `dssdem calibrate`: a synthetic "lab" test made by dssdem itself with known
+// K and F, then a calibration from elsewhere in the box that must find them again.
+//
+// Two synthetic tests (100 and 200 kPa) come from the small base case synthetic-base.toml at
+// --scale 0.35 (429 balls) sheared to 2 %, with K = 200 kN/m (balls and walls) and F = 0.3. The
+// calibration fits K (log scale, 80 - 500 kN/m: above ~540 kN/m the case's 1e-6 s consolidation
+// step would exceed the critical one) and F (0.1 - 0.6) from K = 400 kN/m,
+// F = 0.45 with LN_BOBYQA and a budget of 16 evaluations, its runs at the same seed as the
+// synthetic tests: the random specimen is then the same function of K and F in both, and the
+// misfit is exactly 0 at the true values. (With other seeds the specimen's scatter at this size,
+// e.g. e_c_global 0.80-0.81 between seeds, would hide part of the signal.) Tolerances, set before
+// the first run: K within 10 %, F within 0.02.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "report/run_data.hpp"
+
+namespace {
+
+const std::string kBin = DSSDEM_BINARY;
+const std::string kSource = DSSDEM_SOURCE_DIR;
+constexpr double kTrueK_N_per_m = 2.0e5;
+constexpr double kTrueF = 0.3;
+
+int run(const std::string& args, const std::string& log) {
+  const int status = std::system((kBin + " " + args + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// The base case at one consolidation stress.
+std::string case_at(double sigma_kPa, const std::string& id) {
+  std::string text = slurp(kSource + "/tests/study/synthetic-base.toml");
+  const std::string from = "sigma_zz_kPa = 100.0";
+  text.replace(text.find(from), from.size(), "sigma_zz_kPa = " + std::to_string(sigma_kPa));
+  text.replace(text.find("id = \"synthetic\""), 16, "id = \"" + id + "\"");
+  return text;
+}
+
+// A run's shear stage as a lab file: one reading every 0.1 % of strain (every 4th sample), its
+// e_c the specimen's global void ratio, as a lab measures it.
+void write_lab_file(const std::string& run_dir, const std::string& test_id, double sigma_kPa,
+                    const std::string& path) {
+  const report::RunData d = report::read_run(run_dir);
+  std::ostringstream s;
+  s.precision(17);
+  s << "# test_id = " << test_id << "\n# e_c = " << d.summary_number("e_c_global").value()
+    << "\n# sigma_zz_c_kPa = " << sigma_kPa << "\n# source = synthetic: dssdem run " << run_dir << "\n"
+    << "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n";
+  for (std::size_t k = 0; k < d.shear.size(); k += 4) {
+    const report::ShearSample& p = d.shear[k];
+    s << p.gamma_pct << "," << p.tau_xz_kPa << "," << p.sigma_zz_kPa << "," << p.eps_v_pct << "\n";
+  }
+  write(path, s.str());
+}
+
+TEST(CalibrateSynthetic, RecoversKnownStiffnessAndFriction) {
+  const std::string dir = testing::TempDir() + "/calibrate_synthetic";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // The synthetic lab tests, both at once through a local sweep.
+  write(dir + "/syn-100.toml", case_at(100.0, "SYN-100"));
+  write(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
+  ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 2 --out " +
+                dir + "/truth", dir + "/truth.log"), 0) << slurp(dir + "/truth.log");
+  write_lab_file(dir + "/truth/SYN-100", "SYN-100", 100.0, dir + "/SYN-100.csv");
+  write_lab_file(dir + "/truth/SYN-200", "SYN-200", 200.0, dir + "/SYN-200.csv");
+
+  write(dir + "/spec.toml", "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\n"
+        "scale = 0.35\ngamma_max_pct = 2.0\nseeds = [1]\n\n"
+        "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n"
+        "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]\n"
+        "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n\n"
+        "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n\n"
+        "[optimiser]\nalgorithm = \"LN_BOBYQA\"\nmax_evaluations = 16\ninitial_step = 0.25\nx_tolerance = 0.005\n");
+  const std::string out = dir + "/fit";
+  ASSERT_EQ(run("calibrate " + dir + "/spec.toml --jobs 2 --out " + out, dir + "/fit.log"), 0) << slurp(dir + "/fit.log");
+
+  const nlohmann::json c = nlohmann::json::parse(slurp(out + "/calibration.json"));
+  const double K = c["best_parameters"]["K_N_per_m"].get<double>();
+  const double F = c["best_parameters"]["F"].get<double>();
+  EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << slurp(dir + "/fit.log");
+  EXPECT_NEAR(F, kTrueF, 0.02) << "F found " << F;
+  EXPECT_LE(c["evaluations_in_table"].get<int>(), 16);
+  EXPECT_TRUE(std::filesystem::exists(out + "/best.toml"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/report/report.html"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/report/calibration_progress.png"));
+  // best.toml is a valid case with the best values in it.
+  EXPECT_EQ(run("check " + out + "/best.toml", dir + "/check.log"), 0) << slurp(dir + "/check.log");
+
+  // A rerun resumes from the table: the optimiser replays the same points and runs nothing.
+  const std::string table = slurp(out + "/evaluations.csv");
+  ASSERT_EQ(run("calibrate " + dir + "/spec.toml --jobs 2 --out " + out, dir + "/resume.log"), 0) << slurp(dir + "/resume.log");
+  const nlohmann::json r = nlohmann::json::parse(slurp(out + "/calibration.json"));
+  EXPECT_EQ(r["evaluations_run_this_time"].get<int>(), 0);
+  EXPECT_EQ(r["evaluations_asked_this_time"], c["evaluations_asked_this_time"]);
+  EXPECT_EQ(r["best_parameters"], c["best_parameters"]);
+  EXPECT_EQ(slurp(out + "/evaluations.csv"), table);
+}
+
+}  // namespace
