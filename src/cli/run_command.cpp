@@ -169,7 +169,8 @@ int check_case(const RunOptions& o) {
   const dss::CaseSpec spec = load_case(o);
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
-  const dem::CriticalTimeStep crit_gen = dss::critical_time_step(spec, r / dss::radius_multiplier(spec));
+  const dem::CriticalTimeStep crit_gen =
+      dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
   fmt::print("  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
              "multiplier {:.4f}\n", spec.specimen.n_balls, dss::fill_fraction(spec.specimen),

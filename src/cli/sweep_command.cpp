@@ -174,7 +174,7 @@ Verb add_sweep_verb(CLI::App& app, CommonOptions&) {
   cmd->add_option("--out", o->out_dir, "Results folder (one subfolder per case, plus sweep.csv)");
   cmd->add_option("--scale", o->scale, "Scale every case (see run --scale)");
   cmd->add_option("--gamma-max", o->gamma_max_pct, "Final shear strain of every case, %");
-  cmd->add_option("--jobs", o->jobs, "Cases run at once (default: cores / threads per case)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", o->jobs, "Cases run at once on each rank (default: its cores / threads per case)")->check(CLI::PositiveNumber);
   cmd->add_option("--threads-per-case", o->threads_per_case, "Threads of each run (default 1)")->check(CLI::PositiveNumber);
   cmd->add_flag("--force", o->force, "Write over an existing results folder");
   return {cmd, [o] { return run_sweep(*o); }};

@@ -25,6 +25,10 @@ struct SpecimenSpec {
 struct GenerationSpec {
   double radius_multiplier = 0.0;  // 0: chosen so that the placement solid fraction is 0.25
   double friction = 0.0;           // ball-ball friction while growing and settling
+  // Ball stiffness (normal and shear) while growing and settling; 0: the contact's. A fixed value
+  // makes the specimen the same whatever [contact] stiffness follows (calibration compares runs
+  // on one specimen).
+  double stiffness_N_per_m = 0.0;
   std::int64_t growth_steps = 40000;
   double settle_speed_m_s = 1.0e-4;
   std::int64_t settle_max_steps = 100000;

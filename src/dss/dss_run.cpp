@@ -134,9 +134,10 @@ void DssRun::generate() {
   dem::SimulationSettings settings;
   settings.dt_s = spec_.generation.dt_s;
   settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
-  sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(spec_, spec_.generation.friction),
+  const CaseSpec generation_spec = generation_stage_spec(spec_);
+  sim_ = std::make_unique<dem::Simulation>(std::move(balls), ball_materials(generation_spec, spec_.generation.friction),
                                            make_apparatus(spec_), settings);
-  const dem::CriticalTimeStep crit = critical_time_step(spec_, r0);
+  const dem::CriticalTimeStep crit = critical_time_step(generation_spec, r0);
   observer_.on_message(fmt::format(
       "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
       "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",

@@ -38,6 +38,15 @@ dem::MaterialTable ball_materials(const CaseSpec& spec, double friction) {
   return dem::MaterialTable({m}, spec.contact.damping);
 }
 
+CaseSpec generation_stage_spec(const CaseSpec& spec) {
+  CaseSpec g = spec;
+  if (spec.generation.stiffness_N_per_m > 0.0) {
+    g.contact.normal_stiffness_N_per_m = spec.generation.stiffness_N_per_m;
+    g.contact.shear_stiffness_N_per_m = spec.generation.stiffness_N_per_m;
+  }
+  return g;
+}
+
 dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m) {
   dem::Particles one;
   one.add(0, {}, ball_radius_m, spec.specimen.density_kg_m3(), 0);

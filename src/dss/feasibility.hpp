@@ -25,6 +25,10 @@ double radius_multiplier(const CaseSpec& spec);
 
 dem::MaterialTable ball_materials(const CaseSpec& spec, double friction);
 
+// The case as the generation stage sees it: [generation] stiffness_N_per_m, where given, in
+// place of the contact stiffness.
+CaseSpec generation_stage_spec(const CaseSpec& spec);
+
 // Critical time step for balls of the given radius against each other and the case's walls, in
 // an assembly (dem::assembly_time_step with the design coordination): a DSS specimen is dense.
 dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m);

@@ -30,6 +30,7 @@ void read_generation(TableReader t, dss::GenerationSpec& g) {
                      fmt::format(": found {}, expected 0 (automatic) or a number >= 1", g.radius_multiplier));
   }
   g.friction = t.number("friction", 0.0, Bounds::non_negative());
+  g.stiffness_N_per_m = t.number("stiffness_N_per_m", 0.0, Bounds::non_negative());
   g.growth_steps = t.integer("growth_steps", 40000, 1, INT64_MAX);
   g.settle_speed_m_s = mm * t.number("settle_speed_mm_per_s", 0.1, Bounds::positive());
   g.settle_max_steps = t.integer("settle_max_steps", 100000, 0, INT64_MAX);
@@ -154,7 +155,8 @@ void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
       {"shear", spec.shear.dt_s, r},
   };
   for (const Stage& s : stages) {
-    const dem::CriticalTimeStep crit = dss::critical_time_step(spec, s.ball_radius_m);
+    const dem::CriticalTimeStep crit = dss::critical_time_step(
+        s.section == std::string("generation") ? dss::generation_stage_spec(spec) : spec, s.ball_radius_m);
     if (s.dt > crit.dt_s) {
       throw InputError(fmt::format(
           "{}: [{}] dt_s: found {:.4g} s, expected at most the critical time step {:.4g} s (set "
@@ -190,9 +192,9 @@ std::string case_to_toml(const dss::CaseSpec& c) {
       sp.diameter_m / mm, sp.height_m / mm, sp.ball_diameter_m / mm, sp.n_balls,
       sp.specific_gravity, sp.seed);
   out += fmt::format(
-      "[generation]\nradius_multiplier = {}\nfriction = {}\ngrowth_steps = {}\n"
+      "[generation]\nradius_multiplier = {}\nfriction = {}\nstiffness_N_per_m = {}\ngrowth_steps = {}\n"
       "settle_speed_mm_per_s = {}\nsettle_max_steps = {}\ndt_s = {}\nsample_every_steps = {}\n\n",
-      g.radius_multiplier, g.friction, g.growth_steps, g.settle_speed_m_s / mm, g.settle_max_steps,
+      g.radius_multiplier, g.friction, g.stiffness_N_per_m, g.growth_steps, g.settle_speed_m_s / mm, g.settle_max_steps,
       g.dt_s, g.sample_every_steps);
   out += fmt::format(
       "[contact]\nstiffness_N_per_m = {}\nshear_stiffness_N_per_m = {}\nfriction = {}\n"
