@@ -81,6 +81,7 @@ add_library(dssdem_cli
   cli/run_command.cpp
   cli/sweep_command.cpp
   cli/calibrate_command.cpp
+  cli/lab_from_run_command.cpp
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
 target_link_libraries(dssdem_cli PUBLIC dssdem_report dssdem_study)

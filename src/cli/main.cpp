@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       cli::add_check_verb(app, common),
       cli::add_sweep_verb(app, common),
       cli::add_calibrate_verb(app, common),
+      cli::add_lab_from_run_verb(app, common),
   };
 
   try {

@@ -33,5 +33,6 @@ Verb add_run_verb(CLI::App& app, CommonOptions& common);
 Verb add_check_verb(CLI::App& app, CommonOptions& common);
 Verb add_sweep_verb(CLI::App& app, CommonOptions& common);
 Verb add_calibrate_verb(CLI::App& app, CommonOptions& common);
+Verb add_lab_from_run_verb(CLI::App& app, CommonOptions& common);
 
 }  // namespace cli

@@ -32,7 +32,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Unit-box coordinate <-> parameter value (linear, or linear in the logarithm).
 double to_value(const Parameter& p, double u) {
-  u = std::clamp(u, 0.0, 1.0);
+  // The ends exactly (exp(log(min)) need not be min).
+  if (u <= 0.0) return p.min;
+  if (u >= 1.0) return p.max;
   if (p.log_scale) return std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)));
   return p.min + u * (p.max - p.min);
 }

@@ -19,7 +19,6 @@
 #include <sstream>
 #include <string>
 
-#include "report/run_data.hpp"
 
 namespace {
 
@@ -54,23 +53,6 @@ std::string case_at(double sigma_kPa, const std::string& id) {
   return text;
 }
 
-// A run's shear stage as a lab file: one reading every 0.1 % of strain (every 4th sample), its
-// e_c the specimen's global void ratio, as a lab measures it.
-void write_lab_file(const std::string& run_dir, const std::string& test_id, double sigma_kPa,
-                    const std::string& path) {
-  const report::RunData d = report::read_run(run_dir);
-  std::ostringstream s;
-  s.precision(17);
-  s << "# test_id = " << test_id << "\n# e_c = " << d.summary_number("e_c_global").value()
-    << "\n# sigma_zz_c_kPa = " << sigma_kPa << "\n# source = synthetic: dssdem run " << run_dir << "\n"
-    << "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n";
-  for (std::size_t k = 0; k < d.shear.size(); k += 4) {
-    const report::ShearSample& p = d.shear[k];
-    s << p.gamma_pct << "," << p.tau_xz_kPa << "," << p.sigma_zz_kPa << "," << p.eps_v_pct << "\n";
-  }
-  write(path, s.str());
-}
-
 TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
   const std::string dir = testing::TempDir() + "/calibrate_synthetic";
   std::filesystem::remove_all(dir);
@@ -80,8 +62,11 @@ TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
   write(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
   ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 4 --out " +
                 dir + "/truth", dir + "/truth.log"), 0) << slurp(dir + "/truth.log");
-  write_lab_file(dir + "/truth/SYN-100", "SYN-100", 100.0, dir + "/SYN-100.csv");
-  write_lab_file(dir + "/truth/SYN-200", "SYN-200", 200.0, dir + "/SYN-200.csv");
+  // Their shear stages as lab files: a reading every 0.1 % of strain, e_c the whole specimen's.
+  for (const std::string id : {"SYN-100", "SYN-200"}) {
+    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.1 --out " + dir + "/" + id + ".csv",
+                  dir + "/lab.log"), 0) << slurp(dir + "/lab.log");
+  }
 
   // One calibration per parameter, the other held at its true value.
   const std::string common = "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\n"

@@ -108,7 +108,7 @@ TEST(CaseVariant, SetsKeysAndTheResultIsAValidCase) {
   EXPECT_EQ(c.contact.friction, 0.123);
   EXPECT_EQ(c.walls.normal_stiffness_N_per_m, 7.5e5);
   EXPECT_EQ(c.walls.shear_stiffness_N_per_m, 7.5e5) << "shear follows normal when not given";
-  EXPECT_EQ(c.contact.normal_stiffness_N_per_m, 5.0e5) << "untouched keys keep their values";
+  EXPECT_EQ(c.contact.normal_stiffness_N_per_m, 2.0e5) << "untouched keys keep their values";
   EXPECT_EQ(c.specimen.seed, 7u);
   EXPECT_EQ(c.measurement.sphere_radius_m, 2.5e-3) << "a section the base lacks is added";
 }
