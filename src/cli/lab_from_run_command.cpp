@@ -49,16 +49,18 @@ int run_lab_from_run(const LabFromRunOptions& o) {
       "# source = synthetic: the shear stage of the dssdem run in {} (e_c: the whole specimen's)\n"
       "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n",
       o.test_id.empty() ? d.case_id : o.test_id, exact(*e_c), exact(sigma_kPa), o.run_dir);
-  double next = d.shear.front().gamma_pct;
+  // One reading at (or just past) each multiple of every_pct from the first sample, on a fixed
+  // grid so that the samples' rounding in strain does not drift the readings; and the last sample.
+  const double first = d.shear.front().gamma_pct;
+  double next = first;
   std::size_t rows = 0;
   for (std::size_t k = 0; k < d.shear.size(); ++k) {
     const report::ShearSample& s = d.shear[k];
     const bool last = k + 1 == d.shear.size();
-    // One reading per interval (the tolerance absorbs the samples' rounding in strain).
-    if (s.gamma_pct + 1e-6 < next && !last) continue;
+    if (s.gamma_pct < next - 0.01 * o.every_pct && !last) continue;
     if (!std::isfinite(s.gamma_pct) || !std::isfinite(s.tau_xz_kPa)) continue;
     text += fmt::format("{},{},{},{}\n", exact(s.gamma_pct), exact(s.tau_xz_kPa), exact(s.sigma_zz_kPa), exact(s.eps_v_pct));
-    next = s.gamma_pct + o.every_pct;
+    next = first + (std::floor((s.gamma_pct - first) / o.every_pct + 0.5) + 1.0) * o.every_pct;
     ++rows;
   }
   io::write_file_atomically(o.out_file, text);
