@@ -33,7 +33,7 @@ dss::CaseSpec load_case(const RunOptions& o) {
     const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
                          0.5 * spec.specimen.ball_diameter_m;
     if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
-      fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
+      if (o.notes) fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
                  *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
       spec.measurement.sphere_radius_m = limit;
     }
@@ -172,7 +172,8 @@ int check_case(const RunOptions& o) {
   const dss::CaseSpec spec = load_case(o);
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
-  const dem::CriticalTimeStep crit_gen = dss::critical_time_step(spec, r / dss::radius_multiplier(spec));
+  const dem::CriticalTimeStep crit_gen =
+      dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
   fmt::print("  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
              "multiplier {:.4f}\n", spec.specimen.n_balls, dss::fill_fraction(spec.specimen),

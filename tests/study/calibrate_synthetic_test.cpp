@@ -1,0 +1,124 @@
+// The honest check of `dssdem calibrate`: synthetic "lab" tests made by dssdem itself with known
+// K and F, then calibrations from elsewhere in the box that must find them again.
+//
+// Two synthetic tests (100 and 200 kPa) come from the small base case synthetic-base.toml at
+// --scale 0.35 (429 balls) sheared to 4 %, with K = 200 kN/m and F = 0.3 (its generation at a
+// fixed stiffness, so every run starts from the same specimen). Then F is fitted with K known
+// (from F = 0.45, range 0.1 - 0.6) and K with F known (log scale, 80 - 500 kN/m, from 400 kN/m;
+// above ~540 kN/m the 1e-6 s consolidation step would exceed the critical one), each with
+// LN_NELDERMEAD and 10 evaluations, at the same seed as the synthetic tests, so the misfit is 0 at
+// the truth (to the rounding of history.csv, ~1e-10). Tolerances, set before the first run: K
+// within 10 %, F within 0.02. A joint fit of both (LN_BOBYQA, 16 evaluations) did NOT meet them:
+// it stopped in the K-F valley at K +19 %, F -0.017 (misfit 0.018), see docs/CALIBRATION.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include <filesystem>
+
+// A temporary folder of this test process's own: several builds' suites may run at once on one
+// machine, and fixed names under the shared temporary folder would collide.
+inline std::string process_temp_dir() {
+  const std::string dir = testing::TempDir() + "/dssdem-test-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+
+
+namespace {
+
+const std::string kBin = DSSDEM_BINARY;
+const std::string kSource = DSSDEM_SOURCE_DIR;
+constexpr double kTrueK_N_per_m = 2.0e5;
+constexpr double kTrueF = 0.3;
+
+int run(const std::string& args, const std::string& log) {
+  const int status = std::system((kBin + " " + args + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// The base case at one consolidation stress.
+std::string case_at(double sigma_kPa, const std::string& id) {
+  std::string text = slurp(kSource + "/tests/study/synthetic-base.toml");
+  const std::string from = "sigma_zz_kPa = 100.0";
+  text.replace(text.find(from), from.size(), "sigma_zz_kPa = " + std::to_string(sigma_kPa));
+  text.replace(text.find("id = \"synthetic\""), 16, "id = \"" + id + "\"");
+  return text;
+}
+
+TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
+  const std::string dir = process_temp_dir() + "/calibrate_synthetic";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // The synthetic lab tests, both at once through a local sweep.
+  write(dir + "/syn-100.toml", case_at(100.0, "SYN-100"));
+  write(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
+  ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 4 --out " +
+                dir + "/truth", dir + "/truth.log"), 0) << slurp(dir + "/truth.log");
+  // Their shear stages as lab files: a reading every 0.1 % of strain, e_c the whole specimen's.
+  for (const std::string id : {"SYN-100", "SYN-200"}) {
+    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.1 --out " + dir + "/" + id + ".csv",
+                  dir + "/lab.log"), 0) << slurp(dir + "/lab.log");
+  }
+
+  // One calibration per parameter, the other held at its true value.
+  const std::string common = "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\n"
+      "scale = 0.35\ngamma_max_pct = 4.0\nseeds = [1]\n\n"
+      "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n"
+      "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 10\ninitial_step = 0.25\nx_tolerance = 0.005\n\n";
+  write(dir + "/fit-F.toml", common +
+        "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n");
+  write(dir + "/fit-K.toml", common +
+        "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
+        "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n");
+  for (const std::string name : {"fit-F", "fit-K"}) {
+    const std::string out = dir + "/" + name;
+    ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0) << slurp(out + ".log");
+    const nlohmann::json c = nlohmann::json::parse(slurp(out + "/calibration.json"));
+    if (name == "fit-F") {
+      const double F = c["best_parameters"]["F"].get<double>();
+      EXPECT_NEAR(F, kTrueF, 0.02) << "F found " << F << "; log:\n" << slurp(out + ".log");
+    } else {
+      const double K = c["best_parameters"]["K_N_per_m"].get<double>();
+      EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << slurp(out + ".log");
+    }
+    EXPECT_LE(c["evaluations_in_table"].get<int>(), 10);
+    EXPECT_TRUE(std::filesystem::exists(out + "/best.toml"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/report/report.html"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/report/calibration_progress.png"));
+    // best.toml is a valid case.
+    EXPECT_EQ(run("check " + out + "/best.toml", out + "-check.log"), 0) << slurp(out + "-check.log");
+  }
+
+  // A rerun resumes from the table: the optimiser replays the same points and runs nothing.
+  const std::string out = dir + "/fit-F";
+  const nlohmann::json c = nlohmann::json::parse(slurp(out + "/calibration.json"));
+  const std::string table = slurp(out + "/evaluations.csv");
+  ASSERT_EQ(run("calibrate " + dir + "/fit-F.toml --jobs 2 --out " + out, dir + "/resume.log"), 0) << slurp(dir + "/resume.log");
+  const nlohmann::json r = nlohmann::json::parse(slurp(out + "/calibration.json"));
+  EXPECT_EQ(r["evaluations_run_this_time"].get<int>(), 0);
+  EXPECT_EQ(r["evaluations_asked_this_time"], c["evaluations_asked_this_time"]);
+  EXPECT_EQ(r["best_parameters"], c["best_parameters"]);
+  EXPECT_EQ(slurp(out + "/evaluations.csv"), table);
+}
+
+}  // namespace
