@@ -21,6 +21,8 @@ add_library(dssdem_dss
   dss/specimen.cpp
   dss/measurement_sphere.cpp
   dss/apparatus.cpp
+  dss/cyclic.cpp
+  dss/cycle_table.cpp
   dss/sample.cpp
   dss/summary.cpp
   dss/dss_run.cpp
@@ -40,6 +42,7 @@ add_library(dssdem_io
   io/binary_io.cpp
   io/checkpoint_codec.cpp
   io/checkpoint_store.cpp
+  io/mode_summary.cpp
 )
 target_link_libraries(dssdem_io PUBLIC dssdem_dss PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)
@@ -56,6 +59,26 @@ add_library(dssdem_report
 target_link_libraries(dssdem_report PUBLIC dssdem_io PRIVATE dssdem_warnings)
 target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
 
+# study/: studies of many runs (calibration against lab tests; the run pool of sweep and
+# calibrate, local or over MPI ranks).
+add_library(dssdem_study
+  study/child_runs.cpp
+  study/mpi_session.cpp
+  study/run_pool.cpp
+  study/case_variant.cpp
+  study/calibration_spec.cpp
+  study/misfit.cpp
+  study/evaluation_table.cpp
+  study/optimiser.cpp
+  study/calibration.cpp
+  study/calibration_report.cpp
+)
+target_link_libraries(dssdem_study PUBLIC dssdem_report PRIVATE ${DSSDEM_NLOPT_TARGET} dssdem_warnings)
+if(DSSDEM_WITH_MPI)
+  target_link_libraries(dssdem_study PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(dssdem_study PRIVATE DSSDEM_HAVE_MPI=1)
+endif()
+
 add_library(dssdem_cli
   cli/progress.cpp
   cli/interrupt.cpp
@@ -64,9 +87,11 @@ add_library(dssdem_cli
   cli/report_command.cpp
   cli/run_command.cpp
   cli/sweep_command.cpp
+  cli/calibrate_command.cpp
+  cli/lab_from_run_command.cpp
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
-target_link_libraries(dssdem_cli PUBLIC dssdem_report)
+target_link_libraries(dssdem_cli PUBLIC dssdem_report dssdem_study)
 target_compile_definitions(dssdem_cli PRIVATE DSSDEM_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(dssdem cli/main.cpp)

@@ -35,7 +35,7 @@ dss::CaseSpec load_case(const RunOptions& o) {
     const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
                          0.5 * spec.specimen.ball_diameter_m;
     if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
-      fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
+      if (o.notes) fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
                  *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
       spec.measurement.sphere_radius_m = limit;
     }
@@ -79,7 +79,7 @@ class FolderObserver : public dss::RunObserver {
                  const dss::CaseSpec& spec, const io::ResultsState* resumed = nullptr)
       : dir_(dir), history_(open_history(dir, resumed)), log_(dir + "/log.txt", resumed != nullptr),
         quiet_(quiet), vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"),
-        start_(std::chrono::steady_clock::now()), spec_(spec),
+        start_(std::chrono::steady_clock::now()), stage_start_(start_), spec_(spec),
         checkpoint_every_s_(checkpoint_every_s), last_checkpoint_(start_) {
     if (resumed) {
       series_.load_existing();
@@ -145,13 +145,15 @@ class FolderObserver : public dss::RunObserver {
   }
 
   void on_progress(const dss::RunProgress& p) override {
-    if (quiet_ || !progress_.due()) return;
+    // A stage's clock starts at its first report, not at the first one shown, so that its rate
+    // and ETA count all of it.
     const auto now = std::chrono::steady_clock::now();
     if (p.stage != stage_) {
       stage_ = p.stage;
       stage_start_ = now;
       stage_start_step_ = p.step;
     }
+    if (quiet_ || !progress_.due()) return;
     const double stage_elapsed = std::chrono::duration<double>(now - stage_start_).count();
     const double rate = stage_elapsed > 0 ? (p.step - stage_start_step_) / stage_elapsed : 0.0;
     const double eta = p.fraction > 0.01 ? stage_elapsed * (1.0 - p.fraction) / p.fraction : NAN;
@@ -275,7 +277,8 @@ int check_case(const RunOptions& o) {
   const dss::CaseSpec spec = load_case(o);
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
-  const dem::CriticalTimeStep crit_gen = dss::critical_time_step(spec, r / dss::radius_multiplier(spec));
+  const dem::CriticalTimeStep crit_gen =
+      dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
   fmt::print("  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
              "multiplier {:.4f}\n", spec.specimen.n_balls, dss::fill_fraction(spec.specimen),

@@ -15,6 +15,7 @@ struct RunOptions {
   std::optional<double> gamma_max_pct;
   bool force = false;
   bool quiet = false;               // no progress line (sweep children)
+  bool notes = true;                // say what load_case adjusted (off for calibrate's checks)
   double checkpoint_every_s = 300;  // wall seconds between checkpoints (0: stage ends only)
 };
 

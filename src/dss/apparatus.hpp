@@ -23,10 +23,24 @@ struct BoundaryReadings {
   double sigma_zz_Pa = 0.0;        // mean of the two caps
   double tau_xz_Pa = 0.0;          // cap shear force over the cap area, mean of both caps
   double lateral_pressure_Pa = 0.0;  // mean normal pressure on the lateral wall
-  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y
+  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y (rings: atan of their shear)
+  double volume_m3 = 0.0;          // between the caps inside the lateral boundary
 };
 
 BoundaryReadings read_boundary(const dem::Simulation& sim, double cap_area_m2, double radius_m);
+
+// Replaces the lateral cylinder by a stack of rings over the caps' current span, aligned (the
+// same smooth cylinder until it shears), about ring_height_m high each.
+void install_ring_stack(dem::Simulation& sim, const CaseSpec& spec);
+
+// Moves the lateral boundary for one step so that its shear strain is gamma_next after it: the
+// cylinder turns at tilt_rate_rad_s about y; a ring stack shears at (gamma_next - gamma)/dt and
+// its ends follow the caps' vertical speeds.
+void drive_lateral(dem::Simulation& sim, double tilt_rate_rad_s, double gamma_next, double dt_s,
+                   double v_bottom_z_m_s, double v_top_z_m_s);
+
+// Stops the lateral boundary (no turning, no shearing, ends at rest).
+void stop_lateral(dem::Simulation& sim);
 
 // Sets the friction of the caps and of the lateral wall.
 void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral_friction);
@@ -40,5 +54,19 @@ void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral
 double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa, double area_m2,
                    double dt_s, double alpha, double max_speed_m_s,
                    double dashpot_per_contact_N_s_per_m);
+
+// The servo with an integral term, for a cap that must keep moving to hold its stress (a sheared
+// specimen contracting or dilating at a steady rate). The proportional servo alone then lags by
+// the error that makes its speed: at full size, a contraction of ~3 mm/s per cap left the caps
+// 2.5 kPa under their target. The integral term accumulates G e dt / integral_time and carries
+// that speed instead; it is clamped to +-max_speed (no wind-up while the speed is capped) and
+// left unchanged while the cap touches nothing. integral_time_s = 0 gives servo_speed().
+struct CapServo {
+  double integral_m_s = 0.0;  // the integral term's speed, m/s (state between steps)
+};
+
+double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa, double area_m2,
+                   double dt_s, double alpha, double max_speed_m_s,
+                   double dashpot_per_contact_N_s_per_m, double integral_time_s, CapServo& state);
 
 }  // namespace dss

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dss/sample.hpp"
+#include "dss/shear_state.hpp"
 
 namespace dss {
 
@@ -44,10 +45,8 @@ struct RunPosition {
   // consolidate: the servo phase's last unbalanced force ratio and whether it reached equilibrium
   double unbalanced_ratio = 1.0;
   bool equilibrium = false;
-  // shear: the strain of the next history row, the next snapshot, consecutive samples with the
-  // servo far from its target
-  double next_sample_gamma = 0.0;
-  std::uint64_t next_snapshot = 0;
+  // shear: consecutive samples with the servo far from its target (the rest of the shear stage's
+  // state is ShearState)
   std::int64_t servo_lost_samples = 0;
 };
 
@@ -63,6 +62,7 @@ struct RunState {
   double wall_dashpot = 0.0;
   double servo_max_error_Pa = 0.0;
   std::int64_t servo_outside = 0;
+  ShearState shear;
 };
 
 }  // namespace dss

@@ -24,7 +24,7 @@
 namespace io {
 
 // Bumped whenever the payload's layout changes; a reader refuses other versions.
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 // Checkpoints kept in DIR/checkpoint (the newest ones): one spare if the newest is damaged.
 inline constexpr int kKeptCheckpoints = 2;
 

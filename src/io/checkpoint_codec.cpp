@@ -5,6 +5,8 @@
 // that no indeterminate byte reaches the file.
 #include <fmt/format.h>
 
+#include <variant>
+
 #include "io/binary_io.hpp"
 #include "io/checkpoint.hpp"
 
@@ -22,9 +24,10 @@ void expect_mark(ByteReader& r, std::uint32_t m, const char* what) {
 }
 
 // --- the case -------------------------------------------------------------------------------
-static_assert(sizeof(dss::SpecimenSpec) == 48 && sizeof(dss::GenerationSpec) == 56 &&
+static_assert(sizeof(dss::SpecimenSpec) == 64 && sizeof(dss::GenerationSpec) == 64 &&
                   sizeof(dss::ContactSpec) == 48 && sizeof(dss::WallSpec) == 16 &&
-                  sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 72 &&
+                  sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 184 &&
+                  sizeof(dss::CyclicSpec) == 96 &&
                   sizeof(dss::MeasurementSpec) == 8,
               "a case field was added: encode it in encode_spec / decode_spec");
 
@@ -33,9 +36,9 @@ void spec_fields(Stream& s, Spec& c) {
   // One list for both directions: Stream is ByteWriter (Spec const) or ByteReader.
   auto& sp = c.specimen;
   s.value(sp.diameter_m), s.value(sp.height_m), s.value(sp.ball_diameter_m), s.value(sp.n_balls);
-  s.value(sp.specific_gravity), s.value(sp.seed);
+  s.value(sp.specific_gravity), s.value(sp.seed), s.value(sp.lateral), s.value(sp.ring_height_m);
   auto& g = c.generation;
-  s.value(g.radius_multiplier), s.value(g.friction), s.value(g.growth_steps);
+  s.value(g.radius_multiplier), s.value(g.friction), s.value(g.stiffness_N_per_m), s.value(g.growth_steps);
   s.value(g.settle_speed_m_s), s.value(g.settle_max_steps), s.value(g.dt_s), s.value(g.sample_every_steps);
   auto& ct = c.contact;
   s.value(ct.normal_stiffness_N_per_m), s.value(ct.shear_stiffness_N_per_m), s.value(ct.friction);
@@ -48,7 +51,13 @@ void spec_fields(Stream& s, Spec& c) {
   auto& sh = c.shear;
   s.value(sh.mode), s.value(sh.rate_per_s), s.value(sh.dt_s), s.value(sh.gamma_max);
   s.value(sh.cap_friction), s.value(sh.lateral_friction), s.value(sh.sigma_tolerance_Pa);
-  s.value(sh.servo_max_speed_m_s), s.value(sh.sample_every_gamma);
+  s.value(sh.servo_max_speed_m_s), s.value(sh.servo_integral_time_s), s.value(sh.sample_every_gamma);
+  auto& cy = sh.cyclic;
+  s.value(cy.control), s.value(cy.constant_volume), s.value(cy.csr), s.value(cy.gamma_amplitude);
+  s.value(cy.waveform), s.value(cy.frequency_Hz), s.value(cy.cycles), s.value(cy.samples_per_cycle);
+  s.value(cy.liquefaction_gamma_sa), s.value(cy.liquefaction_r_u), s.value(cy.criterion);
+  s.value(cy.stop_at_liquefaction), s.value(cy.controller_alpha), s.value(cy.max_rate_per_s);
+  s.value(sh.cylinder_holds_volume);
   s.value(c.measurement.sphere_radius_m);
   s.values(c.output.snapshot_gamma);
   s.value(c.output.vtk);
@@ -58,8 +67,17 @@ void spec_fields(Stream& s, Spec& c) {
 // --- the engine -----------------------------------------------------------------------------
 static_assert(sizeof(dem::Material) == 32 && sizeof(dem::Damping) == 24 &&
                   sizeof(dem::PlaneWall) == 72 && sizeof(dem::CylinderWall) == 144 &&
+                  sizeof(dem::RingStackWall) == 88 && std::variant_size_v<dem::WallShape> == 3 &&
                   sizeof(dem::SimulationSettings) == 40 && sizeof(dem::NeighborListCounters) == 40,
               "an engine field was added: encode it in the checkpoint codec");
+
+// Field by field: the int count leaves padding.
+template <class Stream, class W>
+void ring_fields(Stream& s, W& x) {
+  s.value(x.center_m), s.value(x.radius_m), s.value(x.z_bottom_m), s.value(x.z_top_m);
+  s.value(x.count), s.value(x.shear), s.value(x.shear_rate_per_s);
+  s.value(x.z_bottom_velocity_m_s), s.value(x.z_top_velocity_m_s);
+}
 
 void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
   const dem::Particles& p = sim.particles();
@@ -80,6 +98,7 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
     w.value<std::uint32_t>(static_cast<std::uint32_t>(wall.shape.index()));
     if (const auto* plane = std::get_if<dem::PlaneWall>(&wall.shape)) w.value(*plane);
     if (const auto* cyl = std::get_if<dem::CylinderWall>(&wall.shape)) w.value(*cyl);
+    if (const auto* rings = std::get_if<dem::RingStackWall>(&wall.shape)) ring_fields(w, *rings);
     w.value(wall.normal_stiffness_N_per_m), w.value(wall.shear_stiffness_N_per_m), w.value(wall.friction);
     w.value(wall.load.force_N), w.value(wall.load.normal_force_sum_N);
     w.value(wall.load.stiffness_sum_N_per_m), w.value(wall.load.contacts);
@@ -132,6 +151,13 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
       wall.shape = r.value<dem::PlaneWall>();
     } else if (kind == 1) {
       wall.shape = r.value<dem::CylinderWall>();
+    } else if (kind == 2) {
+      dem::RingStackWall rings;
+      ring_fields(r, rings);
+      if (rings.count < 1 || rings.count > 100000 || !(rings.z_top_m > rings.z_bottom_m)) {
+        throw CorruptData("a ring stack without rings");
+      }
+      wall.shape = rings;
     } else {
       throw CorruptData("a wall of unknown shape");
     }
@@ -190,8 +216,9 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
 }
 
 // --- the run --------------------------------------------------------------------------------
-static_assert(sizeof(dss::Sample) == 184 && sizeof(dss::RunPosition) == 88 &&
-                  sizeof(dss::ConsolidationResult) == 72 && sizeof(dss::RunState) == 248,
+static_assert(sizeof(dss::Sample) == 216 && sizeof(dss::RunPosition) == 72 &&
+                  sizeof(dss::ShearState) == 176 && sizeof(dss::CapServo) == 8 &&
+                  sizeof(dss::ConsolidationResult) == 72 && sizeof(dss::RunState) == 408,
               "a run state field was added: encode it in run_fields / sample_fields");
 
 template <class Stream, class S>
@@ -202,7 +229,8 @@ void sample_fields(Stream& s, S& x) {
   s.value(x.tau_xz_ms_Pa), s.value(x.sigma_xx_ms_Pa), s.value(x.sigma_yy_ms_Pa);
   s.value(x.sigma_zz_ms_Pa), s.value(x.sigma_top_Pa), s.value(x.sigma_bottom_Pa);
   s.value(x.lateral_pressure_Pa), s.value(x.height_m), s.value(x.void_ratio_global);
-  s.value(x.kinetic_energy_J);
+  s.value(x.kinetic_energy_J), s.value(x.delta_u_Pa), s.value(x.r_u), s.value(x.cycles);
+  s.value(x.tau_target_Pa);
 }
 
 template <class Stream, class R>
@@ -210,8 +238,7 @@ void run_fields(Stream& s, R& st) {
   auto& p = st.position;
   s.value(p.stage), s.value(p.phase), s.value(p.phase_steps), s.value(p.finished);
   s.value(p.placement_radius_m), s.value(p.radius_now_m), s.value(p.mean_speed_m_s);
-  s.value(p.unbalanced_ratio), s.value(p.equilibrium), s.value(p.next_sample_gamma);
-  s.value(p.next_snapshot), s.value(p.servo_lost_samples);
+  s.value(p.unbalanced_ratio), s.value(p.equilibrium), s.value(p.servo_lost_samples);
   auto& c = st.consolidation;
   s.value(c.e_c), s.value(c.e_c_global), s.value(c.sigma_zz_c_Pa), s.value(c.sigma_zz_caps_Pa);
   s.value(c.k0), s.value(c.k0_wall), s.value(c.height_m), s.value(c.unbalanced_ratio);
@@ -219,6 +246,15 @@ void run_fields(Stream& s, R& st) {
   s.value(st.cap_area_m2), s.value(st.radius_m), s.value(st.initial_height_m), s.value(st.height_ref_m);
   s.value(st.solid_volume_m3), s.value(st.wall_dashpot), s.value(st.servo_max_error_Pa);
   s.value(st.servo_outside);
+  auto& h = st.shear;
+  s.value(h.sigma_zz_0_Pa), s.value(h.height_0_m), s.value(h.steps), s.value(h.elapsed_s);
+  s.value(h.next_sample_gamma), s.value(h.next_snapshot), s.value(h.cycles), s.value(h.tau_target_Pa);
+  s.value(h.gamma_rate_per_s), s.value(h.gamma_sa_max), s.value(h.r_u_max);
+  s.value(h.gamma_criterion_met), s.value(h.cycles_at_gamma_criterion), s.value(h.r_u_criterion_met);
+  s.value(h.cycles_at_r_u_criterion), s.value(h.liquefied), s.value(h.cycles_at_liquefaction);
+  s.value(h.tau_error_max_Pa), s.value(h.height_change_max_m);
+  s.value(h.servo_top.integral_m_s), s.value(h.servo_bottom.integral_m_s);
+  s.value(h.stopped_at_gamma_limit);
 }
 
 }  // namespace

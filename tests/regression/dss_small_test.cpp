@@ -17,6 +17,16 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <unistd.h>
+
+// A temporary folder of this test process's own: several builds' suites may run at once on one
+// machine, and fixed names under the shared temporary folder would collide.
+inline std::string process_temp_dir() {
+  const std::string dir = testing::TempDir() + "/dssdem-test-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 
 namespace {
 
@@ -38,7 +48,7 @@ std::string slurp(const std::string& path) {
 nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/summary.json")); }
 
 TEST(RegressionDss, HalfScaleReferenceCase) {
-  const std::string dir = testing::TempDir() + "/regression_half";
+  const std::string dir = process_temp_dir() + "/regression_half";
   ASSERT_EQ(run("run " + kCase + " --scale 0.5 --gamma-max 1 --threads 2 --force --quiet --out " + dir), 0);
   const nlohmann::json s = summary(dir);
   EXPECT_EQ(s["status"], "complete");
@@ -88,7 +98,7 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
 TEST(RegressionDss, SameResultsAtOneAndTwoThreads) {
   // The engine sums forces in an order independent of the thread count, so the whole test,
   // servo included, gives the same history to the last digit.
-  const std::string a = testing::TempDir() + "/regression_t1", b = testing::TempDir() + "/regression_t2";
+  const std::string a = process_temp_dir() + "/regression_t1", b = process_temp_dir() + "/regression_t2";
   const std::string args = "run " + kCase + " --scale 0.35 --gamma-max 0.2 --force --quiet ";
   ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
   ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);

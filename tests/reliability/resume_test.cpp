@@ -16,6 +16,9 @@ namespace {
 using namespace reliability;
 
 const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_case.toml";
+// Stress-controlled cyclic shear at constant volume in a ring stack: the shear stage's cycle
+// counters, records and controller target (ShearState) and the rings' wall all in the checkpoint.
+const std::string kCyclicCase = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_cyclic_case.toml";
 
 // The keys of summary.json that measure the machine, not the physics: a resumed run's wall time
 // (summed over its sessions) differs from an uninterrupted one's.
@@ -44,6 +47,22 @@ std::vector<std::int64_t> mid_stage_steps(const fs::path& history) {
   return out;
 }
 
+// The steps of the shear rows of a history.csv at the given fractions of the stage's rows.
+std::vector<std::int64_t> shear_steps(const fs::path& history, std::initializer_list<double> fractions) {
+  std::vector<std::int64_t> steps;
+  std::stringstream in(slurp(history));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    if (line.substr(0, a) == "shear") steps.push_back(std::stoll(line.substr(a + 1, b - a - 1)));
+  }
+  std::vector<std::int64_t> out;
+  if (steps.empty()) return out;
+  for (double f : fractions) out.push_back(steps[static_cast<std::size_t>(f * static_cast<double>(steps.size() - 1))]);
+  return out;
+}
+
 class Resume : public testing::Test {
  protected:
   // Each test its own folder and reference run: ctest runs the tests as separate processes,
@@ -53,10 +72,11 @@ class Resume : public testing::Test {
            testing::UnitTest::GetInstance()->current_test_info()->name();
   }
   fs::path reference() const { return work() / "reference"; }
+  virtual std::string case_file() const { return kCase; }
   void SetUp() override {
     fs::remove_all(work());
     fs::create_directories(work());
-    ASSERT_EQ(run({"run", kCase, "--out", reference().string(), "--threads", "1", "--quiet",
+    ASSERT_EQ(run({"run", case_file(), "--out", reference().string(), "--threads", "1", "--quiet",
                    "--checkpoint-every", "0"}, work() / "reference.log"), 0)
         << slurp(work() / "reference.log");
   }
@@ -96,6 +116,47 @@ TEST_F(Resume, KilledInEachStageResumesToTheSameBits) {
     resumes += text.compare(p, 7, "resume ") == 0 && text.find("history.csv cut", p) != std::string::npos;
   }
   EXPECT_GE(resumes, 3u) << text;
+}
+
+// Killed twice in shear at every resume: the kills land between checkpoints of the
+// shear stage, whose state (ShearState: counters, records, the caps' servo integrals in drained
+// shear, the cyclic controller's target) must come back whole for the bits to match.
+void kill_in_shear_and_resume(const fs::path& work, const std::string& case_file,
+                              const std::vector<std::int64_t>& kills) {
+  const fs::path dir = work / "killed_in_shear";
+  const fs::path log = work / "killed_in_shear.log";
+  std::vector<std::string> args = {"run", case_file, "--out", dir.string(), "--threads", "1",
+                                   "--quiet", "--checkpoint-every", "0.01"};
+  for (std::int64_t step : kills) {
+    const pid_t pid = start(args, log);
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(signal_at_checkpoint(pid, dir, step, SIGKILL), 128 + SIGKILL)
+        << "the run ended before a checkpoint at step " << step << ":\n" << slurp(log);
+    args = {"resume", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0.01"};
+  }
+  ASSERT_EQ(run(args, log), 0) << slurp(log);
+}
+
+TEST_F(Resume, KilledInDrainedShearResumesToTheSameBits) {
+  // The tiny case shears drained with the servo's integral term on (servo_integral_time_ms).
+  const std::vector<std::int64_t> kills = shear_steps(reference() / "history.csv", {0.3, 0.7});
+  ASSERT_EQ(kills.size(), 2u);
+  kill_in_shear_and_resume(work(), kCase, kills);
+  expect_same_results(work() / "killed_in_shear");
+}
+
+class ResumeCyclic : public Resume {
+ protected:
+  std::string case_file() const override { return kCyclicCase; }
+};
+
+TEST_F(ResumeCyclic, KilledInConstantVolumeCyclicShearResumesToTheSameBits) {
+  const nlohmann::json s = physics_keys(reference());
+  ASSERT_EQ(s["cyclic_drainage"], "constant_volume") << s.dump();
+  const std::vector<std::int64_t> kills = shear_steps(reference() / "history.csv", {0.3, 0.7});
+  ASSERT_EQ(kills.size(), 2u);
+  kill_in_shear_and_resume(work(), kCyclicCase, kills);
+  expect_same_results(work() / "killed_in_shear");
 }
 
 TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
