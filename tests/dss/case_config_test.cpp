@@ -9,16 +9,7 @@
 
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
-#include <unistd.h>
-
-// A temporary folder of this test process's own: several builds' suites may run at once on one
-// machine, and fixed names under the shared temporary folder would collide.
-inline std::string process_temp_dir() {
-  const std::string dir = testing::TempDir() + "/dssdem-test-" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
+#include "../support/process_temp_dir.hpp"
 
 namespace {
 
