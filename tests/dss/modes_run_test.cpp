@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -25,24 +26,16 @@ const std::string kBin = DSSDEM_BINARY;
 const std::string kCases = std::string(DSSDEM_SOURCE_DIR) + "/cases/modes/";
 
 int run(const std::string& args) {
-  const int status = std::system((kBin + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test_files::run_command(kBin + " " + args + " > /dev/null 2>&1");
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/summary.json")); }
+nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(test_files::read_text(dir + "/summary.json")); }
 
 // A shipped case with some "key = value" lines replaced (the first line that starts with the key),
 // written under a name of its own per test (tests run side by side).
 std::string edited_case(const std::string& name, const std::map<std::string, std::string>& edits) {
   const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
-  std::stringstream in(slurp(kCases + name + ".toml"));
+  std::stringstream in(test_files::read_text(kCases + name + ".toml"));
   std::string out, line;
   std::map<std::string, bool> done;
   while (std::getline(in, line)) {
@@ -278,7 +271,7 @@ TEST(ModesRun, CyclicControlIsTheSameAtOneAndTwoThreads) {
   ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
   ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
   EXPECT_EQ(summary(a)["lateral_boundary"], "rings");
-  const std::string ha = slurp(a + "/history.csv"), hb = slurp(b + "/history.csv");
+  const std::string ha = test_files::read_text(a + "/history.csv"), hb = test_files::read_text(b + "/history.csv");
   EXPECT_GT(ha.size(), 10000u);
   EXPECT_EQ(ha, hb);
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -26,18 +27,10 @@ const std::string kBin = DSSDEM_BINARY;
 const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/cases/paper/K5e5-F0.2-100-D-M.toml";
 
 int run(const std::string& args) {
-  const int status = std::system((kBin + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test_files::run_command(kBin + " " + args + " > /dev/null 2>&1");
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/summary.json")); }
+nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(test_files::read_text(dir + "/summary.json")); }
 
 TEST(RegressionDss, HalfScaleReferenceCase) {
   const std::string dir = process_temp_dir() + "/regression_half";
@@ -94,7 +87,7 @@ TEST(RegressionDss, SameResultsAtOneAndTwoThreads) {
   const std::string args = "run " + kCase + " --scale 0.35 --gamma-max 0.2 --force --quiet ";
   ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
   ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
-  const std::string ha = slurp(a + "/history.csv"), hb = slurp(b + "/history.csv");
+  const std::string ha = test_files::read_text(a + "/history.csv"), hb = test_files::read_text(b + "/history.csv");
   EXPECT_GT(ha.size(), 1000u);
   EXPECT_EQ(ha, hb);
   EXPECT_EQ(summary(a)["threads"], 1);

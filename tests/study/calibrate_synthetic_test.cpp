@@ -20,6 +20,7 @@
 #include <string>
 
 #include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -29,25 +30,12 @@ constexpr double kTrueK_N_per_m = 2.0e5;
 constexpr double kTrueF = 0.3;
 
 int run(const std::string& args, const std::string& log) {
-  const int status = std::system((kBin + " " + args + " > " + log + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
+  return test_files::run_command(kBin + " " + args + " > " + log + " 2>&1");
 }
 
 // The base case at one consolidation stress.
 std::string case_at(double sigma_kPa, const std::string& id) {
-  std::string text = slurp(kSource + "/tests/study/synthetic-base.toml");
+  std::string text = test_files::read_text(kSource + "/tests/study/synthetic-base.toml");
   const std::string from = "sigma_zz_kPa = 100.0";
   text.replace(text.find(from), from.size(), "sigma_zz_kPa = " + std::to_string(sigma_kPa));
   text.replace(text.find("id = \"synthetic\""), 16, "id = \"" + id + "\"");
@@ -59,14 +47,14 @@ TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   // The synthetic lab tests, both at once through a local sweep.
-  write(dir + "/syn-100.toml", case_at(100.0, "SYN-100"));
-  write(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
+  test_files::write_text(dir + "/syn-100.toml", case_at(100.0, "SYN-100"));
+  test_files::write_text(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
   ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 4 --out " +
-                dir + "/truth", dir + "/truth.log"), 0) << slurp(dir + "/truth.log");
+                dir + "/truth", dir + "/truth.log"), 0) << test_files::read_text(dir + "/truth.log");
   // Their shear stages as lab files: a reading every 0.1 % of strain, e_c the whole specimen's.
   for (const std::string id : {"SYN-100", "SYN-200"}) {
     ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.1 --out " + dir + "/" + id + ".csv",
-                  dir + "/lab.log"), 0) << slurp(dir + "/lab.log");
+                  dir + "/lab.log"), 0) << test_files::read_text(dir + "/lab.log");
   }
 
   // One calibration per parameter, the other held at its true value.
@@ -74,40 +62,40 @@ TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
       "scale = 0.35\ngamma_max_pct = 4.0\nseeds = [1]\n\n"
       "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n"
       "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 10\ninitial_step = 0.25\nx_tolerance = 0.005\n\n";
-  write(dir + "/fit-F.toml", common +
+  test_files::write_text(dir + "/fit-F.toml", common +
         "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n");
-  write(dir + "/fit-K.toml", common +
+  test_files::write_text(dir + "/fit-K.toml", common +
         "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
         "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n");
   for (const std::string name : {"fit-F", "fit-K"}) {
     const std::string out = dir + "/" + name;
-    ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0) << slurp(out + ".log");
-    const nlohmann::json c = nlohmann::json::parse(slurp(out + "/calibration.json"));
+    ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0) << test_files::read_text(out + ".log");
+    const nlohmann::json c = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
     if (name == "fit-F") {
       const double F = c["best_parameters"]["F"].get<double>();
-      EXPECT_NEAR(F, kTrueF, 0.02) << "F found " << F << "; log:\n" << slurp(out + ".log");
+      EXPECT_NEAR(F, kTrueF, 0.02) << "F found " << F << "; log:\n" << test_files::read_text(out + ".log");
     } else {
       const double K = c["best_parameters"]["K_N_per_m"].get<double>();
-      EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << slurp(out + ".log");
+      EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << test_files::read_text(out + ".log");
     }
     EXPECT_LE(c["evaluations_in_table"].get<int>(), 10);
     EXPECT_TRUE(std::filesystem::exists(out + "/best.toml"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/report.html"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/calibration_progress.png"));
     // best.toml is a valid case.
-    EXPECT_EQ(run("check " + out + "/best.toml", out + "-check.log"), 0) << slurp(out + "-check.log");
+    EXPECT_EQ(run("check " + out + "/best.toml", out + "-check.log"), 0) << test_files::read_text(out + "-check.log");
   }
 
   // A rerun resumes from the table: the optimiser replays the same points and runs nothing.
   const std::string out = dir + "/fit-F";
-  const nlohmann::json c = nlohmann::json::parse(slurp(out + "/calibration.json"));
-  const std::string table = slurp(out + "/evaluations.csv");
-  ASSERT_EQ(run("calibrate " + dir + "/fit-F.toml --jobs 2 --out " + out, dir + "/resume.log"), 0) << slurp(dir + "/resume.log");
-  const nlohmann::json r = nlohmann::json::parse(slurp(out + "/calibration.json"));
+  const nlohmann::json c = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
+  const std::string table = test_files::read_text(out + "/evaluations.csv");
+  ASSERT_EQ(run("calibrate " + dir + "/fit-F.toml --jobs 2 --out " + out, dir + "/resume.log"), 0) << test_files::read_text(dir + "/resume.log");
+  const nlohmann::json r = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
   EXPECT_EQ(r["evaluations_run_this_time"].get<int>(), 0);
   EXPECT_EQ(r["evaluations_asked_this_time"], c["evaluations_asked_this_time"]);
   EXPECT_EQ(r["best_parameters"], c["best_parameters"]);
-  EXPECT_EQ(slurp(out + "/evaluations.csv"), table);
+  EXPECT_EQ(test_files::read_text(out + "/evaluations.csv"), table);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -22,20 +23,7 @@ const std::string kSource = DSSDEM_SOURCE_DIR;
 const std::string kMpirun = DSSDEM_MPIRUN;
 
 int shell(const std::string& command, const std::string& log) {
-  const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
+  return test_files::run_command(command + " > " + log + " 2>&1");
 }
 
 // OpenMPI refuses root without these; --oversubscribe lets 2 ranks share fewer cores.
@@ -59,7 +47,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 }
 
 std::string tiny_case(const std::string& id, double sigma_kPa) {
-  std::string text = slurp(kSource + "/tests/study/synthetic-base.toml");
+  std::string text = test_files::read_text(kSource + "/tests/study/synthetic-base.toml");
   text.replace(text.find("id = \"synthetic\""), 16, "id = \"" + id + "\"");
   const std::string from = "sigma_zz_kPa = 100.0";
   text.replace(text.find(from), from.size(), "sigma_zz_kPa = " + std::to_string(sigma_kPa));
@@ -82,13 +70,13 @@ TEST_F(MpiPath, SweepSpreadsCasesOverTwoRanksAndGathersThemOnRankZero) {
   const std::string dir = process_temp_dir() + "/mpi_sweep";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write(dir + "/A.toml", tiny_case("TINY-A", 100.0));
-  write(dir + "/B.toml", tiny_case("TINY-B", 150.0));
+  test_files::write_text(dir + "/A.toml", tiny_case("TINY-A", 100.0));
+  test_files::write_text(dir + "/B.toml", tiny_case("TINY-B", 150.0));
   const std::string args = " --scale 0.3 --gamma-max 0.2 ";
   ASSERT_EQ(shell(mpirun(2) + kBin + " sweep " + dir + "/A.toml " + dir + "/B.toml" + args + "--jobs 1 --out " +
-                  dir + "/mpi", dir + "/mpi.log"), 0) << slurp(dir + "/mpi.log");
+                  dir + "/mpi", dir + "/mpi.log"), 0) << test_files::read_text(dir + "/mpi.log");
   const auto rows = read_csv(dir + "/mpi/sweep.csv");
-  ASSERT_EQ(rows.size(), 3u) << slurp(dir + "/mpi/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u) << test_files::read_text(dir + "/mpi/sweep.csv");
   const auto& h = rows[0];
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
@@ -104,36 +92,36 @@ TEST_F(MpiPath, SweepSpreadsCasesOverTwoRanksAndGathersThemOnRankZero) {
 
   // A case run by rank 1 gives, on rank 0, the same history as a plain local run of it.
   ASSERT_EQ(shell(kBin + " run " + dir + "/B.toml" + args + "--threads 1 --quiet --out " + dir + "/local-B",
-                  dir + "/local.log"), 0) << slurp(dir + "/local.log");
-  const std::string local = slurp(dir + "/local-B/history.csv");
+                  dir + "/local.log"), 0) << test_files::read_text(dir + "/local.log");
+  const std::string local = test_files::read_text(dir + "/local-B/history.csv");
   EXPECT_GT(local.size(), 500u);
-  EXPECT_EQ(slurp(dir + "/mpi/TINY-B/history.csv"), local);
+  EXPECT_EQ(test_files::read_text(dir + "/mpi/TINY-B/history.csv"), local);
 }
 
 TEST_F(MpiPath, CalibrateEvaluatesABatchOverTwoRanks) {
   const std::string dir = process_temp_dir() + "/mpi_calibrate";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write(dir + "/base.toml", tiny_case("TINY", 100.0));
+  test_files::write_text(dir + "/base.toml", tiny_case("TINY", 100.0));
   const std::string args = " --scale 0.3 --gamma-max 0.2 ";
   ASSERT_EQ(shell(kBin + " run " + dir + "/base.toml" + args + "--threads 1 --quiet --out " + dir + "/truth",
-                  dir + "/truth.log"), 0) << slurp(dir + "/truth.log");
+                  dir + "/truth.log"), 0) << test_files::read_text(dir + "/truth.log");
   // A lab test with no readings: only its e_c counts, here the truth run's own.
-  const nlohmann::json s = nlohmann::json::parse(slurp(dir + "/truth/summary.json"));
+  const nlohmann::json s = nlohmann::json::parse(test_files::read_text(dir + "/truth/summary.json"));
   std::ostringstream lab;
   lab.precision(17);
   lab << "# test_id = TINY-LAB\n# e_c = " << s["e_c_global"].get<double>()
       << "\n# sigma_zz_c_kPa = 100\ngamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n";
-  write(dir + "/lab.csv", lab.str());
-  write(dir + "/spec.toml",
+  test_files::write_text(dir + "/lab.csv", lab.str());
+  test_files::write_text(dir + "/spec.toml",
         "[calibration]\nbase_case = \"base.toml\"\nscale = 0.3\ngamma_max_pct = 0.2\n"
         "[[lab]]\nfile = \"lab.csv\"\n"
         "[[parameter]]\nkeys = \"contact.friction\"\nmin = 0.1\nmax = 0.5\nstart = 0.3\n"
         "[optimiser]\nmax_evaluations = 2\ninitial_design_points = 2\n");
   ASSERT_EQ(shell(mpirun(2) + kBin + " calibrate " + dir + "/spec.toml --jobs 1 --out " + dir + "/fit",
-                  dir + "/fit.log"), 0) << slurp(dir + "/fit.log");
+                  dir + "/fit.log"), 0) << test_files::read_text(dir + "/fit.log");
   const auto rows = read_csv(dir + "/fit/evaluations.csv");
-  ASSERT_EQ(rows.size(), 3u) << slurp(dir + "/fit/evaluations.csv");
+  ASSERT_EQ(rows.size(), 3u) << test_files::read_text(dir + "/fit/evaluations.csv");
   // Columns: evaluation, phase, status, misfit, contact.friction, ...
   bool found_truth = false;
   for (std::size_t r = 1; r < rows.size(); ++r) {
@@ -146,7 +134,7 @@ TEST_F(MpiPath, CalibrateEvaluatesABatchOverTwoRanks) {
     }
   }
   EXPECT_TRUE(found_truth);
-  const std::string log = slurp(dir + "/fit.log");
+  const std::string log = test_files::read_text(dir + "/fit.log");
   EXPECT_NE(log.find("over 2 MPI ranks"), std::string::npos) << log;
 }
 
