@@ -16,6 +16,7 @@
 #include "study/evaluation_table.hpp"
 #include "study/misfit.hpp"
 #include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -27,18 +28,6 @@ std::string scratch(const std::string& name) {
   const std::string dir = process_temp_dir() + "/study_pieces";
   std::filesystem::create_directories(dir);
   return dir + "/" + name;
-}
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(Misfit, InterpolatesTheRunAtTheLabStrainsAndWeighsEachTerm) {
@@ -98,12 +87,12 @@ TEST(EvaluationTable, ReadsBackEveryValueBitForBit) {
 }
 
 TEST(CaseVariant, SetsKeysAndTheResultIsAValidCase) {
-  const std::string base = slurp(kSource + "/tests/study/synthetic-base.toml");
+  const std::string base = test_files::read_text(kSource + "/tests/study/synthetic-base.toml");
   const std::string text = study::edit_case(base, "base.toml",
       {{"contact.friction", 0.123}, {"walls.stiffness_N_per_m", 7.5e5}, {"id", std::string("X-1")},
        {"specimen.seed", std::int64_t{7}}, {"measurement.sphere_radius_mm", 2.5}});
   const std::string path = scratch("variant.toml");
-  write(path, text);
+  test_files::write_text(path, text);
   const dss::CaseSpec c = io::read_case(path);
   EXPECT_EQ(c.id, "X-1");
   EXPECT_EQ(c.contact.friction, 0.123);
@@ -117,7 +106,7 @@ TEST(CaseVariant, SetsKeysAndTheResultIsAValidCase) {
 int run(const std::string& args, std::string& output) {
   const std::string log = scratch("cli.log");
   const int status = std::system((kBin + " " + args + " > " + log + " 2>&1").c_str());
-  output = slurp(log);
+  output = test_files::read_text(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -130,26 +119,26 @@ std::string spec_with(const std::string& parameter, const std::string& extra = "
 TEST(CalibrateSpec, BadInputIsRefusedWithFileLineAndKey) {
   std::string out;
   const std::string spec = scratch("bad.toml");
-  write(spec, spec_with("keys = \"contact.friction\"\nmin = 0.5\nmax = 0.2\n"));
+  test_files::write_text(spec, spec_with("keys = \"contact.friction\"\nmin = 0.5\nmax = 0.2\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("bad.toml:9: [parameter[0]] max: found 0.2, expected a number above min = 0.5"), std::string::npos) << out;
 
-  write(spec, spec_with("keys = \"contact.frictoin\"\nmin = 0.1\nmax = 0.3\n"));
+  test_files::write_text(spec, spec_with("keys = \"contact.frictoin\"\nmin = 0.1\nmax = 0.3\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("frictoin"), std::string::npos) << out;
   EXPECT_NE(out.find("is refused"), std::string::npos) << out;
 
-  write(spec, spec_with("keys = \"consolidation.sigma_zz_kPa\"\nmin = 50\nmax = 100\n"));
+  test_files::write_text(spec, spec_with("keys = \"consolidation.sigma_zz_kPa\"\nmin = 50\nmax = 100\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("calibrate sets itself"), std::string::npos) << out;
 
   // A stiffness bound at which the case's time step is above the critical one.
-  write(spec, spec_with("keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]\nmin = 1e5\nmax = 1e8\nscale = \"log\"\n"));
+  test_files::write_text(spec, spec_with("keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]\nmin = 1e5\nmax = 1e8\nscale = \"log\"\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("with contact.stiffness_N_per_m = "), std::string::npos) << out;
   EXPECT_NE(out.find("critical time step"), std::string::npos) << out;
 
-  write(spec, spec_with("keys = \"contact.friction\"\nmin = 0.1\nmax = 0.3\n", "[optimiser]\nalgorithm = \"LN_PRAXIS\"\n"));
+  test_files::write_text(spec, spec_with("keys = \"contact.friction\"\nmin = 0.1\nmax = 0.3\n", "[optimiser]\nalgorithm = \"LN_PRAXIS\"\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("LN_BOBYQA"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(scratch("bad-out"))) << "nothing is written for bad input";
