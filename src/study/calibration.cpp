@@ -59,7 +59,9 @@ nlohmann::json fingerprint(const CalibrationSpec& s) {
           {"misfit", {exact_number(m.stress_ratio_weight), exact_number(m.stress_ratio_scale),
                       exact_number(m.eps_v_weight), exact_number(m.eps_v_scale_pct),
                       exact_number(m.e_c_weight), exact_number(m.e_c_scale), m.e_c_from,
-                      exact_number(m.gamma_min_pct), exact_number(m.failure_misfit)}}};
+                      exact_number(m.gamma_min_pct), exact_number(m.failure_misfit),
+                      exact_number(m.modulus_weight), exact_number(m.modulus_scale),
+                      exact_number(m.modulus_gamma_max_pct)}}};
 }
 
 class Calibrator {
@@ -157,7 +159,7 @@ class Calibrator {
     double weighted = 0.0, weights = 0.0;
     std::size_t run = 0;
     for (const LabEntry& lab : spec_.labs) {
-      double m = 0.0, rr = 0.0, rv = 0.0, ec = 0.0;
+      double m = 0.0, rr = 0.0, rv = 0.0, ec = 0.0, eg = 0.0;
       for (std::uint64_t seed : spec_.seeds) {
         const RunOutcome& o = outcomes[runs[run++]];
         r.wall_seconds = std::max(r.wall_seconds, o.wall_seconds);
@@ -174,13 +176,14 @@ class Calibrator {
           rr += rm.stress_ratio_rms;
           rv += rm.eps_v_rms_pct;
           ec += rm.e_c_run;
+          eg += rm.modulus_rel_error;
         } catch (const std::exception& e) {
           fmt::print(stderr, "calibrate: evaluation {}: {}\n", r.index, e.what());
           ok = false;
         }
       }
       const double n = static_cast<double>(spec_.seeds.size());
-      r.lab_terms.insert(r.lab_terms.end(), {m / n, rr / n, rv / n, ec / n});
+      r.lab_terms.insert(r.lab_terms.end(), {m / n, rr / n, rv / n, ec / n, eg / n});
       weighted += lab.weight * m / n;
       weights += lab.weight;
     }

@@ -11,6 +11,7 @@
 #include "report/gnuplot.hpp"
 #include "report/report.hpp"
 #include "study/case_variant.hpp"
+#include "study/evaluation_table.hpp"
 
 namespace study {
 
@@ -103,10 +104,11 @@ void write_calibration_outputs(const CalibrationSpec& spec, const std::string& o
   j["best_parameters"] = params;
   nlohmann::json labs = nlohmann::json::object();
   for (std::size_t l = 0; l < spec.labs.size(); ++l) {
-    labs[spec.labs[l].test.test_id] = {{"misfit", best.lab_terms[4 * l]},
-                                       {"stress_ratio_rms", best.lab_terms[4 * l + 1]},
-                                       {"eps_v_rms_pct", best.lab_terms[4 * l + 2]},
-                                       {"e_c_run", best.lab_terms[4 * l + 3]},
+    labs[spec.labs[l].test.test_id] = {{"misfit", best.lab_terms[kTermsPerLab * l]},
+                                       {"stress_ratio_rms", best.lab_terms[kTermsPerLab * l + 1]},
+                                       {"eps_v_rms_pct", best.lab_terms[kTermsPerLab * l + 2]},
+                                       {"e_c_run", best.lab_terms[kTermsPerLab * l + 3]},
+                                       {"modulus_rel_error", best.lab_terms[kTermsPerLab * l + 4]},
                                        {"e_c_lab", spec.labs[l].test.e_c}};
   }
   j["best_by_lab_test"] = labs;

@@ -137,6 +137,9 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   io::TableReader m = top.table("misfit");
   s.misfit.stress_ratio_weight = m.number("stress_ratio_weight", 1.0, io::Bounds::non_negative());
   s.misfit.stress_ratio_scale = m.number("stress_ratio_scale", 0.05, io::Bounds::positive());
+  s.misfit.modulus_weight = m.number("modulus_weight", 1.0, io::Bounds::non_negative());
+  s.misfit.modulus_scale = m.number("modulus_scale", 0.2, io::Bounds::positive());
+  s.misfit.modulus_gamma_max_pct = m.number("modulus_gamma_max_pct", 0.05, io::Bounds::positive());
   s.misfit.eps_v_weight = m.number("eps_v_weight", 1.0, io::Bounds::non_negative());
   s.misfit.eps_v_scale_pct = m.number("eps_v_scale_pct", 0.5, io::Bounds::positive());
   s.misfit.e_c_weight = m.number("e_c_weight", 1.0, io::Bounds::non_negative());

@@ -29,11 +29,19 @@ struct LabEntry {
 
 // Misfit of one run against one lab test (docs/CALIBRATION.md):
 //   J = w_R (RMS_R / s_R)^2 + w_v (RMS_v / s_v)^2 + w_e ((e_c,sim - e_c,lab) / s_e)^2
+//       + w_G (E_G / s_G)^2
 // with RMS_R and RMS_v the root-mean-square differences of stress ratio and volumetric strain at
-// the lab readings' strains; each scale is the error that counts as much as one unit of misfit.
+// the lab readings' strains, and E_G the relative error of the secant modulus at the lab's first
+// reading (its smallest strain above 0, up to modulus_gamma_max_pct); each scale is the error that
+// counts as much as one unit of misfit.
 struct MisfitSpec {
   double stress_ratio_weight = 1.0;
   double stress_ratio_scale = 0.05;
+  // The small-strain term: the curves past the first few tenths of a percent hardly tell a stiffer
+  // K from a lower F (docs/CALIBRATION.md, "Why a modulus term"), the initial slope does.
+  double modulus_weight = 1.0;
+  double modulus_scale = 0.2;            // relative error counting one unit
+  double modulus_gamma_max_pct = 0.05;   // no term when the first reading lies beyond this strain
   double eps_v_weight = 1.0;
   double eps_v_scale_pct = 0.5;
   double e_c_weight = 1.0;

@@ -17,8 +17,8 @@ namespace study {
 
 namespace {
 
-constexpr std::size_t kTermsPerLab = 4;
-constexpr const char* kLabTermNames[kTermsPerLab] = {"misfit", "stress_ratio_rms", "eps_v_rms_pct", "e_c"};
+constexpr const char* kLabTermNames[kTermsPerLab] = {"misfit", "stress_ratio_rms", "eps_v_rms_pct",
+                                                     "e_c", "modulus_rel_error"};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

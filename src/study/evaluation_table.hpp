@@ -2,20 +2,25 @@
 // each one ends, so that a rerun of the same spec reads it back and evaluates nothing twice.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace study {
 
+// Per lab test, each evaluation keeps: its misfit J, the stress-ratio RMS, the eps_v RMS (%), the
+// run's e_c and the modulus term's relative error (RunMisfit), in that order.
+inline constexpr std::size_t kTermsPerLab = 5;
+
 // One evaluation: the parameters' values, the misfit, and per lab test its terms (means over the
-// seeds): misfit, stress-ratio RMS, eps_v RMS (%), e_c of the run.
+// seeds; see kTermsPerLab).
 struct EvaluationRecord {
   int index = 0;                  // 1, 2, ... in the order the evaluations were asked for
   std::string phase;              // "start", "design" or the optimiser's name
   std::string status;             // "ok" or "failed" (some run did not complete)
   double misfit = 0.0;            // NaN when failed
   std::vector<double> x;          // by parameter
-  std::vector<double> lab_terms;  // 4 per lab test, in the spec's order
+  std::vector<double> lab_terms;  // kTermsPerLab per lab test, in the spec's order
   double wall_seconds = 0.0;      // the slowest of its runs
   std::string dir;                // its runs' folder, relative to the calibration folder
 };

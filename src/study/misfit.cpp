@@ -58,10 +58,24 @@ RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSamp
   if (r.stress_ratio_points) r.stress_ratio_rms = std::sqrt(sum_r / r.stress_ratio_points);
   if (r.eps_v_points) r.eps_v_rms_pct = std::sqrt(sum_v / r.eps_v_points);
   r.e_c_run = e_c_run;
+  // The first reading above zero strain, if it is small enough to stand for the initial slope.
+  const io::LabPoint* first = nullptr;
+  for (const io::LabPoint& p : lab.points) {
+    if (p.gamma_pct > 0.0 && (!first || p.gamma_pct < first->gamma_pct)) first = &p;
+  }
+  double eg = 0.0;
+  if (first && first->gamma_pct <= m.modulus_gamma_max_pct && lab.stress_ratio(*first) != 0.0) {
+    if (const auto ratio = at_strain(shear, first->gamma_pct, &report::ShearSample::stress_ratio)) {
+      r.modulus_gamma_pct = first->gamma_pct;
+      r.modulus_rel_error = *ratio / lab.stress_ratio(*first) - 1.0;
+      eg = r.modulus_rel_error / m.modulus_scale;
+    }
+  }
   const double er = r.stress_ratio_rms / m.stress_ratio_scale;
   const double ev = r.eps_v_rms_pct / m.eps_v_scale_pct;
   const double ee = (e_c_run - lab.e_c) / m.e_c_scale;
-  r.value = m.stress_ratio_weight * er * er + m.eps_v_weight * ev * ev + m.e_c_weight * ee * ee;
+  r.value = m.stress_ratio_weight * er * er + m.eps_v_weight * ev * ev + m.e_c_weight * ee * ee +
+            m.modulus_weight * eg * eg;
   return r;
 }
 

@@ -16,9 +16,6 @@ namespace {
 using namespace reliability;
 
 const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_case.toml";
-// Stress-controlled cyclic shear at constant volume in a ring stack: the shear stage's cycle
-// counters, records and controller target (ShearState) and the rings' wall all in the checkpoint.
-const std::string kCyclicCase = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_cyclic_case.toml";
 
 // The keys of summary.json that measure the machine, not the physics: a resumed run's wall time
 // (summed over its sessions) differs from an uninterrupted one's.
@@ -145,19 +142,36 @@ TEST_F(Resume, KilledInDrainedShearResumesToTheSameBits) {
   expect_same_results(work() / "killed_in_shear");
 }
 
-class ResumeCyclic : public Resume {
+// The other shear stages, each killed twice and resumed: a parameter names the tiny case.
+//  - tiny_cyclic_case: stress-controlled cyclic shear at constant volume in a ring stack (the
+//    cycle counters, records and controller target, and the rings' wall);
+//  - tiny_strain_cyclic_case: strain-controlled drained cyclic shear (the wave's phase and the
+//    caps' servo integrals);
+//  - tiny_rings_case: drained monotonic shear in a ring stack;
+//  - tiny_hold_volume_case: constant volume in the tilted cylinder, caps closing to h0 cos(theta).
+class ResumeInShear : public Resume, public testing::WithParamInterface<const char*> {
  protected:
-  std::string case_file() const override { return kCyclicCase; }
+  std::string case_file() const override {
+    return std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/" + GetParam() + ".toml";
+  }
 };
 
-TEST_F(ResumeCyclic, KilledInConstantVolumeCyclicShearResumesToTheSameBits) {
+TEST_P(ResumeInShear, KilledTwiceInShearResumesToTheSameBits) {
   const nlohmann::json s = physics_keys(reference());
-  ASSERT_EQ(s["cyclic_drainage"], "constant_volume") << s.dump();
+  ASSERT_EQ(s["status"], "complete") << s.dump();
   const std::vector<std::int64_t> kills = shear_steps(reference() / "history.csv", {0.3, 0.7});
   ASSERT_EQ(kills.size(), 2u);
-  kill_in_shear_and_resume(work(), kCyclicCase, kills);
+  ASSERT_LT(kills[0], kills[1]);
+  kill_in_shear_and_resume(work(), case_file(), kills);
   expect_same_results(work() / "killed_in_shear");
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, ResumeInShear,
+                         testing::Values("tiny_cyclic_case", "tiny_strain_cyclic_case",
+                                         "tiny_rings_case", "tiny_hold_volume_case"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
 
 TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
   const fs::path dir = work() / "interrupted";

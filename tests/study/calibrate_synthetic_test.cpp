@@ -3,13 +3,16 @@
 //
 // Two synthetic tests (100 and 200 kPa) come from the small base case synthetic-base.toml at
 // --scale 0.35 (429 balls) sheared to 4 %, with K = 200 kN/m and F = 0.3 (its generation at a
-// fixed stiffness, so every run starts from the same specimen). Then F is fitted with K known
-// (from F = 0.45, range 0.1 - 0.6) and K with F known (log scale, 80 - 500 kN/m, from 400 kN/m;
-// above ~540 kN/m the 1e-6 s consolidation step would exceed the critical one), each with
-// LN_NELDERMEAD and 10 evaluations, at the same seed as the synthetic tests, so the misfit is 0 at
-// the truth (to the rounding of history.csv, ~1e-10). Tolerances, set before the first run: K
-// within 10 %, F within 0.02. A joint fit of both (LN_BOBYQA, 16 evaluations) did NOT meet them:
-// it stopped in the K-F valley at K +19 %, F -0.017 (misfit 0.018), see docs/CALIBRATION.md.
+// fixed stiffness, so every run starts from the same specimen), read every 0.025 % of strain.
+// Then:
+//  - F alone, K known: LN_NELDERMEAD, 10 evaluations, from F = 0.45 (range 0.1 - 0.6);
+//  - K and F together: a design batch of 6 points, then LN_BOBYQA, 20 evaluations in all, from
+//    K = 400 kN/m, F = 0.45 (K on a log scale, 80 - 500 kN/m; above ~540 kN/m the 1e-6 s
+//    consolidation step would exceed the critical one).
+// Both at the same seed as the synthetic tests, so the misfit is 0 at the truth (to the rounding
+// of history.csv, ~1e-10). Tolerances, set before the first run: K within 10 %, F within 0.02.
+// The joint fit meets them only with the misfit's small-strain modulus term (docs/CALIBRATION.md,
+// "Why a modulus term"): without it, it stopped in the K-F valley at K +10 to +19 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "../support/process_temp_dir.hpp"
 #include "../unit/scratch_files.hpp"
@@ -42,7 +46,7 @@ std::string case_at(double sigma_kPa, const std::string& id) {
   return text;
 }
 
-TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
+TEST(CalibrateSynthetic, RecoversFrictionAloneAndStiffnessWithFriction) {
   const std::string dir = process_temp_dir() + "/calibrate_synthetic";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -51,34 +55,34 @@ TEST(CalibrateSynthetic, RecoversKnownFrictionAndKnownStiffness) {
   test_files::write_text(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
   ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 4 --out " +
                 dir + "/truth", dir + "/truth.log"), 0) << test_files::read_text(dir + "/truth.log");
-  // Their shear stages as lab files: a reading every 0.1 % of strain, e_c the whole specimen's.
+  // Their shear stages as lab files: a reading every 0.025 % of strain, e_c the whole specimen's.
   for (const std::string id : {"SYN-100", "SYN-200"}) {
-    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.1 --out " + dir + "/" + id + ".csv",
+    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.025 --out " + dir + "/" + id + ".csv",
                   dir + "/lab.log"), 0) << test_files::read_text(dir + "/lab.log");
   }
 
-  // One calibration per parameter, the other held at its true value.
+  // F alone with K known, then K and F together.
   const std::string common = "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\n"
       "scale = 0.35\ngamma_max_pct = 4.0\nseeds = [1]\n\n"
-      "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n"
-      "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 10\ninitial_step = 0.25\nx_tolerance = 0.005\n\n";
-  test_files::write_text(dir + "/fit-F.toml", common +
-        "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n");
-  test_files::write_text(dir + "/fit-K.toml", common +
-        "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
-        "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n");
-  for (const std::string name : {"fit-F", "fit-K"}) {
+      "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n";
+  const std::string friction = "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n\n";
+  const std::string stiffness = "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
+      "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n\n";
+  test_files::write_text(dir + "/fit-F.toml", common + friction +
+        "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 10\ninitial_step = 0.25\nx_tolerance = 0.005\n");
+  test_files::write_text(dir + "/fit-KF.toml", common + stiffness + friction +
+        "[optimiser]\nalgorithm = \"LN_BOBYQA\"\nmax_evaluations = 20\ninitial_design_points = 6\nx_tolerance = 0.005\n");
+  for (const auto& [name, budget] : {std::pair<std::string, int>{"fit-F", 10}, {"fit-KF", 20}}) {
     const std::string out = dir + "/" + name;
     ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0) << test_files::read_text(out + ".log");
     const nlohmann::json c = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
-    if (name == "fit-F") {
-      const double F = c["best_parameters"]["F"].get<double>();
-      EXPECT_NEAR(F, kTrueF, 0.02) << "F found " << F << "; log:\n" << test_files::read_text(out + ".log");
-    } else {
+    const double F = c["best_parameters"]["F"].get<double>();
+    EXPECT_NEAR(F, kTrueF, 0.02) << name << ": F found " << F << "; log:\n" << test_files::read_text(out + ".log");
+    if (name == "fit-KF") {
       const double K = c["best_parameters"]["K_N_per_m"].get<double>();
       EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << test_files::read_text(out + ".log");
     }
-    EXPECT_LE(c["evaluations_in_table"].get<int>(), 10);
+    EXPECT_LE(c["evaluations_in_table"].get<int>(), budget);
     EXPECT_TRUE(std::filesystem::exists(out + "/best.toml"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/report.html"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/calibration_progress.png"));

@@ -55,6 +55,35 @@ TEST(Misfit, InterpolatesTheRunAtTheLabStrainsAndWeighsEachTerm) {
   EXPECT_EQ(study::run_misfit(lab, run, 0.64, m).stress_ratio_points, 1u);
 }
 
+TEST(Misfit, TheModulusTermComparesTheSecantModulusAtTheFirstReading) {
+  // Run: stress ratio 2 gamma up to 0.05 %, then flatter; lab: 1.8 gamma at its first reading.
+  std::vector<report::ShearSample> run;
+  for (double g : {0.0, 0.05, 1.0}) run.push_back({g, 0.0, 100.0, g <= 0.05 ? 2.0 * g : 0.1, 0.0, kNaN, kNaN});
+  io::LabTest lab;
+  lab.e_c = 0.60;
+  lab.sigma_zz_c_kPa = 100.0;
+  lab.points = {{0.0, 0.0, 100.0, 0.0},     // zero strain: not the first reading
+                {1.0, 10.0, 100.0, 0.0},    // ratio 0.1, equal to the run's
+                {0.025, 4.5, 100.0, 0.0}};  // the first reading (out of order): 0.045 vs the run's 0.05
+  study::MisfitSpec m;
+  m.e_c_weight = 0.0;
+  const study::RunMisfit r = study::run_misfit(lab, run, 0.60, m);
+  EXPECT_DOUBLE_EQ(r.modulus_gamma_pct, 0.025);
+  EXPECT_NEAR(r.modulus_rel_error, 0.05 / 0.045 - 1.0, 1e-12);
+  // J = (RMS_R / 0.05)^2 + (E_G / 0.2)^2, RMS_R over the readings at 0, 0.025 and 1 %.
+  const double rms = std::sqrt((0.005 * 0.005) / 3.0);
+  EXPECT_NEAR(r.value, std::pow(rms / 0.05, 2) + std::pow((0.05 / 0.045 - 1.0) / 0.2, 2), 1e-9);
+  m.modulus_weight = 0.0;
+  EXPECT_NEAR(study::run_misfit(lab, run, 0.60, m).value, std::pow(rms / 0.05, 2), 1e-12);
+  // A first reading beyond modulus_gamma_max_pct (0.05 % by default) stands for no initial slope.
+  m.modulus_weight = 1.0;
+  lab.points[2].gamma_pct = 0.2;
+  lab.points[2].tau_xz_kPa = 10.0;
+  const study::RunMisfit far = study::run_misfit(lab, run, 0.60, m);
+  EXPECT_EQ(far.modulus_gamma_pct, 0.0);
+  EXPECT_EQ(far.modulus_rel_error, 0.0);
+}
+
 TEST(Misfit, ALabTestWithoutReadingsCountsOnlyItsVoidRatio) {
   std::vector<report::ShearSample> run = {{0.0, 0.0, 100.0, 0.0, 0.0, kNaN, kNaN}};
   io::LabTest lab;
@@ -68,8 +97,8 @@ TEST(EvaluationTable, ReadsBackEveryValueBitForBit) {
   const std::string path = scratch("table.csv");
   std::filesystem::remove(path);
   const study::EvaluationTable t(path, {"K_N_per_m", "F"}, {"LAB-1"});
-  study::EvaluationRecord a{1, "design", "ok", 0.1 + 0.2, {1.0 / 3.0, std::exp(1.0) * 1e5}, {1e-17, 0.1, 0.2, 0.7}, 12.5, "evaluations/e0001"};
-  study::EvaluationRecord b{2, "LN_BOBYQA", "failed", kNaN, {0.25, 7e5}, {kNaN, kNaN, kNaN, kNaN}, 3.0, "evaluations/e0002"};
+  study::EvaluationRecord a{1, "design", "ok", 0.1 + 0.2, {1.0 / 3.0, std::exp(1.0) * 1e5}, {1e-17, 0.1, 0.2, 0.7, -0.03125}, 12.5, "evaluations/e0001"};
+  study::EvaluationRecord b{2, "LN_BOBYQA", "failed", kNaN, {0.25, 7e5}, {kNaN, kNaN, kNaN, kNaN, kNaN}, 3.0, "evaluations/e0002"};
   t.append(a);
   t.append(b);
   const auto rows = t.load();
