@@ -3,7 +3,10 @@
 // cannot be written give a clear error (exit 2 before the run starts, 3 during it), never a crash.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 
 #include "process.hpp"
 
@@ -19,11 +22,13 @@ fs::path work() {
 }
 
 // The tiny case with one line replaced.
-std::string variant(const std::string& line, const std::string& replacement) {
+std::string variant(std::initializer_list<std::pair<std::string, std::string>> edits) {
   std::string text = slurp(kCase);
-  const auto p = text.find(line);
-  EXPECT_NE(p, std::string::npos) << line;
-  text.replace(p, line.size(), replacement);
+  for (const auto& [line, replacement] : edits) {
+    const auto p = text.find(line);
+    EXPECT_NE(p, std::string::npos) << line;
+    if (p != std::string::npos) text.replace(p, line.size(), replacement);
+  }
   const fs::path path = work() / "case.toml";
   std::ofstream(path) << text;
   return path.string();
@@ -45,10 +50,14 @@ class Faults : public testing::Test {
 };
 
 TEST_F(Faults, ServoThatCannotHoldItsTargetStopsTheRun) {
-  // Caps nearly fixed (0.001 mm/s) while the specimen is sheared fast: it dilates, sigma_zz
-  // climbs past 1.5 times the target and stays there.
-  const std::string c = variant("gamma_max_pct = 0.5",
-                                "gamma_max_pct = 10.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0");
+  // Caps nearly fixed (0.001 mm/s) while the specimen is sheared fast and far: its volume
+  // changes and sigma_zz leaves the band of +-50 % of the target for good. Which way it goes is
+  // chaotic in this 180-ball specimen (at F = 0.2 it rose to 165 kPa, or stayed within 41 kPa of
+  // the target after a change in the last bits of the contact law); at F = 0.5 it contracts and
+  // falls to about 20 kPa either way.
+  const std::string c = variant({{"gamma_max_pct = 0.5",
+                                  "gamma_max_pct = 10.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0"},
+                                 {"friction = 0.2", "friction = 0.5"}});
   const fs::path dir = work() / "out", log = work() / "log";
   ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
   const std::string out = slurp(log);
@@ -61,7 +70,7 @@ TEST_F(Faults, ServoThatCannotHoldItsTargetStopsTheRun) {
 }
 
 TEST_F(Faults, ContactsTooSoftForTheTargetStopTheRun) {
-  const std::string c = variant("sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0");
+  const std::string c = variant({{"sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0"}});
   const fs::path dir = work() / "out", log = work() / "log";
   ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
   const std::string out = slurp(log);
