@@ -193,7 +193,12 @@ TEST(ModesRun, SmallDrainedCyclesAreNearElastic) {
   // The second loop repeats the first: same secant modulus within 10 %.
   const double g1 = table[0]["secant_modulus_MPa"].get<double>(), g2 = table[1]["secant_modulus_MPa"].get<double>();
   EXPECT_NEAR(g2, g1, 0.1 * g1);
-  for (double r : shear_rows(dir)["r_u"]) EXPECT_EQ(r, 0.0) << "drained: no excess pore pressure";
+  // (The table is kept in a variable: a range-for over a member of a temporary would read it
+  // after its end, which AddressSanitizer caught.)
+  const auto rows = shear_rows(dir);
+  ASSERT_TRUE(rows.count("r_u"));
+  ASSERT_FALSE(rows.at("r_u").empty());
+  for (double r : rows.at("r_u")) EXPECT_EQ(r, 0.0) << "drained: no excess pore pressure";
 }
 
 TEST(ModesRun, ConstantVolumeStressCyclesBuildPorePressure) {

@@ -173,4 +173,40 @@ TEST(CalibrateSpec, BadInputIsRefusedWithFileLineAndKey) {
   EXPECT_FALSE(std::filesystem::exists(scratch("bad-out"))) << "nothing is written for bad input";
 }
 
+// The whole verb on the reliability tests' 180-ball case, small enough to run under the
+// sanitizers (where CalibrateSynthetic, 30 runs of 429 balls, is left out): a lab file from a run,
+// a design batch, the optimiser, the outputs, and a rerun that runs nothing.
+TEST(CalibrateRun, DesignThenOptimiserThenAResumeThatRunsNothing) {
+  const std::string dir = scratch("smoke");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string base = kSource + "/tests/reliability/tiny_case.toml";
+  std::string out;
+  ASSERT_EQ(run("run " + base + " --threads 1 --quiet --out " + dir + "/truth", out), 0) << out;
+  ASSERT_EQ(run("lab-from-run " + dir + "/truth --every-pct 0.025 --out " + dir + "/lab.csv", out), 0) << out;
+  test_files::write_text(dir + "/spec.toml",
+      "[calibration]\nbase_case = \"" + base + "\"\n[[lab]]\nfile = \"lab.csv\"\n"
+      "[[parameter]]\nname = \"F\"\nkeys = \"contact.friction\"\nmin = 0.1\nmax = 0.4\nstart = 0.3\n"
+      "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 4\ninitial_design_points = 2\n");
+  ASSERT_EQ(run("calibrate " + dir + "/spec.toml --jobs 2 --out " + dir + "/fit", out), 0) << out;
+  const std::string table = test_files::read_text(dir + "/fit/evaluations.csv");
+  std::size_t rows = 0, ok = 0;
+  std::istringstream lines(table);
+  for (std::string line; std::getline(lines, line);) {
+    ++rows;
+    ok += line.find(",ok,") != std::string::npos;
+  }
+  // The optimiser may ask again for a point of the design: that one is answered from the table.
+  EXPECT_GE(rows, 4u) << "a header and at least 3 evaluations:\n" << table;
+  EXPECT_EQ(ok, rows - 1) << table;
+  EXPECT_NE(table.find(",design,ok,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",LN_NELDERMEAD,ok,"), std::string::npos) << table;
+  EXPECT_NE(table.find("_modulus_rel_error,"), std::string::npos) << table;
+  for (const char* file : {"/fit/best.toml", "/fit/calibration.json", "/fit/report/report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + file)) << file;
+  }
+  ASSERT_EQ(run("calibrate " + dir + "/spec.toml --jobs 2 --out " + dir + "/fit", out), 0) << out;
+  EXPECT_EQ(test_files::read_text(dir + "/fit/evaluations.csv"), table) << "a rerun adds nothing";
+}
+
 }  // namespace

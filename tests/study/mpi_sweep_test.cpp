@@ -27,8 +27,14 @@ int shell(const std::string& command, const std::string& log) {
 }
 
 // OpenMPI refuses root without these; --oversubscribe lets 2 ranks share fewer cores.
+// Under the sanitizers (make test-sanitize), the ranks run without LeakSanitizer: Open MPI leaves
+// thousands of its own allocations at MPI_Finalize, mostly in plugins it has unloaded, which no
+// suppression can name. The ranks are still checked for every memory error, and the same sweep
+// and calibrate code is leak-checked in the tests that run it without mpirun. (A later option
+// wins, and the variable is ignored by a build without the sanitizers.)
 std::string mpirun(int ranks) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + kMpirun + " -np " +
+  return "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
+         "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + kMpirun + " -np " +
          std::to_string(ranks) + " --oversubscribe ";
 }
 
