@@ -64,10 +64,12 @@ RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSamp
     if (p.gamma_pct > 0.0 && (!first || p.gamma_pct < first->gamma_pct)) first = &p;
   }
   double eg = 0.0;
-  if (first && first->gamma_pct <= m.modulus_gamma_max_pct && lab.stress_ratio(*first) != 0.0) {
+  const double first_ratio = first ? lab.stress_ratio(*first) : 0.0;
+  if (first && first->gamma_pct <= m.modulus_gamma_max_pct && std::isfinite(first_ratio) &&
+      first_ratio != 0.0) {
     if (const auto ratio = at_strain(shear, first->gamma_pct, &report::ShearSample::stress_ratio)) {
       r.modulus_gamma_pct = first->gamma_pct;
-      r.modulus_rel_error = *ratio / lab.stress_ratio(*first) - 1.0;
+      r.modulus_rel_error = *ratio / first_ratio - 1.0;
       eg = r.modulus_rel_error / m.modulus_scale;
     }
   }
