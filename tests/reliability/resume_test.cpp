@@ -159,6 +159,16 @@ class ResumeInShear : public Resume, public testing::WithParamInterface<const ch
 TEST_P(ResumeInShear, KilledTwiceInShearResumesToTheSameBits) {
   const nlohmann::json s = physics_keys(reference());
   ASSERT_EQ(s["status"], "complete") << s.dump();
+  // Each case runs the stage it stands for.
+  const std::string name = GetParam();
+  const bool cyclic = name.find("cyclic") != std::string::npos;
+  EXPECT_EQ(s["shear_mode"], cyclic ? "cyclic" : name == "tiny_hold_volume_case" ? "constant_volume" : "drained")
+      << s.dump();
+  if (cyclic) {
+    const bool strain = name == "tiny_strain_cyclic_case";
+    EXPECT_EQ(s["cyclic_control"], strain ? "strain" : "stress") << s.dump();
+    EXPECT_EQ(s["cyclic_drainage"], strain ? "drained" : "constant_volume") << s.dump();
+  }
   const std::vector<std::int64_t> kills = shear_steps(reference() / "history.csv", {0.3, 0.7});
   ASSERT_EQ(kills.size(), 2u);
   ASSERT_LT(kills[0], kills[1]);
