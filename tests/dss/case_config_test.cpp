@@ -9,27 +9,12 @@
 
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
-#include "../support/process_temp_dir.hpp"
+#include "case_files.hpp"
 
 namespace {
 
-std::string write_case(const std::string& name, const std::string& text) {
-  const std::string dir = process_temp_dir() + "/dss_case_config";
-  std::filesystem::create_directories(dir);
-  const std::string path = dir + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-// The message of the InputError read_case throws for `text` ("" when it does not throw).
-std::string error_of(const std::string& text) {
-  try {
-    io::read_case(write_case("bad.toml", text));
-  } catch (const io::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using case_files::error_of;
+using case_files::write_case;
 
 const char* kMinimal = "id = \"T1\"\n[contact]\nshear_damping_ratio = 0.0\n";
 
