@@ -2,11 +2,12 @@
 // extensions), so that the contact law, written once as a template, runs on one contact
 // (double) or on kLanes contacts per instruction (Lanes). The compiler maps it onto the machine's
 // SIMD registers (one AVX-512 register, two AVX2 ones, ...). Only the helpers that differ
-// between the two cases live here: select, square root, broadcast.
+// between the two cases live here: select, magnitude, square root, broadcast.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 // Without AVX-512 the compiler notes that passing a 64-byte vector by value has its own calling
 // convention; every function here is inline in one translation unit's build flags, so no two
@@ -25,6 +26,13 @@ inline Lanes broadcast(double v) { return Lanes{} + v; }
 // c ? a : b, per lane.
 inline double select(bool c, double a, double b) { return c ? a : b; }
 inline Lanes select(LaneMask c, Lanes a, Lanes b) { return c ? a : b; }
+
+// |x|, per lane.
+inline double magnitude(double x) { return std::abs(x); }
+inline Lanes magnitude(Lanes x) {
+  return reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) &
+                                 ~(LaneMask{} + std::numeric_limits<std::int64_t>::min()));
+}
 
 // Correctly rounded square root, per lane (one SIMD instruction where the target has it).
 inline double root(double x) { return std::sqrt(x); }

@@ -24,8 +24,9 @@ struct SimulationSettings {
 // arm, the ball's radius minus half the overlap.
 struct alignas(64) PairShare {
   Vec3 force_N;   // on the owner i; the partner j gets the opposite
-  Vec3 moment_N;  // n x F, n the unit normal i -> j, F the force on i
-  double half_overlap_m = 0.0;  // 0 for an open pair
+  Vec3 moment_N;  // n x F, n the unit normal i -> j, F the force on i (0 for an open pair)
+  double owner_arm_m = 0.0;    // r_i - overlap / 2
+  double partner_arm_m = 0.0;  // r_j - overlap / 2
 };
 
 // A ball's state at the start of the force pass, as the pair kernel reads it: position and
@@ -36,10 +37,12 @@ struct alignas(32) BallState {
   double value[12];  // x y z r | vx vy vz 1/m | wx wy wz (pad)
 };
 
-// A ball's running sum of its pair forces during the force pass.
-struct BallSum {
+// A ball's running sum of its pair forces during the force pass: one cache line, so that the
+// pass adds a pair's force and torque to it with one SIMD instruction.
+struct alignas(64) BallSum {
   Vec3 force_N;
   Vec3 torque_N_m;
+  double unused[2] = {0.0, 0.0};
 };
 
 // One ball-wall candidate's result, read back by its ball (one cache line).
