@@ -398,7 +398,8 @@ struct alignas(64) WallChunk {
   double touching[kWallChunk];                            // 1 or 0
 };
 
-// The contact geometry of candidates [first, first + count) of a wall of shape `shape`.
+// The contact geometry of candidates [first, first + count) (count >= 1) of a wall of shape
+// `shape`.
 template <class Shape>
 [[gnu::noinline]] void wall_geometry(const Shape& shape, const Particles& p,
                                      const std::uint32_t* __restrict ball,
@@ -415,11 +416,17 @@ template <class Shape>
     out->vy[q] = c.wall_velocity_m_s.y;
     out->vz[q] = c.wall_velocity_m_s.z;
   }
+  // A short last group of lanes repeats the last candidate (see wall_lanes()).
+  for (std::int64_t q = count; q % kLanes != 0; ++q) {
+    double* fields[] = {out->gap, out->nx, out->ny, out->nz, out->vx, out->vy, out->vz};
+    for (double* f : fields) f[q] = f[count - 1];
+  }
 }
 
 // The contact law for the chunk's candidates, kLanes at a time (a short last step repeats its
 // last candidate in the spare lanes); a wall counts as infinitely heavy, so m* is the ball's
 // mass. Shear histories updated in place.
+template <bool kUniform>
 [[gnu::noinline]] void wall_lanes(const BallState* __restrict state, const Particles& p,
                                   const std::uint32_t* __restrict ball,
                                   const PairConstants* __restrict per_material, double dt,
@@ -430,19 +437,27 @@ template <class Shape>
     std::uint32_t idx[kLanes];
     LawConstants<Lanes> c;
     Lanes mass;
+    if constexpr (kUniform) {
+      const PairConstants& pc = per_material[0];
+      c = {broadcast(pc.kn), broadcast(pc.ks), broadcast(pc.mu), broadcast(pc.dashpot_n),
+           broadcast(pc.dashpot_s)};
+    }
     for (int l = 0; l < kLanes; ++l) {
       idx[l] = ball[first + q + std::min(l, valid - 1)];
-      const PairConstants& pc = per_material[p.material[idx[l]]];
-      c.kn[l] = pc.kn;
-      c.ks[l] = pc.ks;
-      c.mu[l] = pc.mu;
-      c.dashpot_n[l] = pc.dashpot_n;
-      c.dashpot_s[l] = pc.dashpot_s;
+      if constexpr (!kUniform) {
+        const PairConstants& pc = per_material[p.material[idx[l]]];
+        c.kn[l] = pc.kn;
+        c.ks[l] = pc.ks;
+        c.mu[l] = pc.mu;
+        c.dashpot_n[l] = pc.dashpot_n;
+        c.dashpot_s[l] = pc.dashpot_s;
+      }
       mass[l] = p.mass_kg[idx[l]];
     }
+    // wall_geometry() filled the spare lanes of a short last group.
     const auto lanes = [&](const double* a) {
       Lanes v;
-      for (int l = 0; l < kLanes; ++l) v[l] = a[q + std::min(l, valid - 1)];
+      __builtin_memcpy(&v, a + q, sizeof(Lanes));
       return v;
     };
     const Lanes gap = lanes(w->gap);
@@ -520,8 +535,9 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
 // (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the largest
 // squared displacement since the last build.
 [[gnu::noinline]] double finish_balls(Particles& p, const NeighborList& nl,
-                                      BallSum* __restrict sum, const LeapfrogSettings* move,
-                                      std::uint32_t begin, std::uint32_t end) {
+                                      BallSum* __restrict sum, BallState* __restrict state,
+                                      const LeapfrogSettings* move, std::uint32_t begin,
+                                      std::uint32_t end) {
   Vec3* __restrict force = p.force_N.data();
   Vec3* __restrict torque = p.torque_N_m.data();
   const Lanes zero{};
@@ -550,6 +566,15 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
     store_vec3s(&p.velocity_m_s[i].x, v);
     store_vec3s(&p.spin_rad_s[i].x, w);
     max_d2_lanes = select(max_d2_lanes < d2, d2, max_d2_lanes);
+    // The balls' records for the next pass (as snapshot_balls() would copy them).
+    Lanes radius, record[kLanes];
+    __builtin_memcpy(&radius, &p.radius_m[i], sizeof(Lanes));
+    const Lanes motion[8] = {x.x, x.y, x.z, radius, v.x, v.y, v.z, inv_mass};
+    pair_records(motion, record);
+    for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
+    const Lanes spin[8] = {w.x, w.y, w.z, zero, zero, zero, zero, zero};
+    pair_records(spin, record);
+    for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value + 8, &record[l], sizeof(Quad));
   }
   double max_d2 = 0.0;
   for (int l = 0; l < kLanes; ++l) max_d2 = std::max(max_d2, max_d2_lanes[l]);
@@ -562,6 +587,8 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
     for (std::uint32_t k = i; k < end; ++k) {
       max_d2 = std::max(max_d2, leapfrog_ball(p, k, *move, nl.position_at_build_m[k]));
     }
+    double lo = 0.0, hi = 0.0;  // the mass range is already known
+    snapshot_balls(p, state, i, end, lo, hi);
   }
   return max_d2;
 }
@@ -569,7 +596,7 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
 // Balls [begin, end) summed from the stored records, after the barrier: partner pairs in
 // reverse-list order, then own pairs in list order, then touching wall candidates in wall order
 // (the order a sum receives them in the sweep), then as finish_balls().
-double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum,
+double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum, BallState* state,
                             const PairShare* share, const WallShare* wall_share,
                             const LeapfrogSettings* move, std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t i = begin; i < end; ++i) {
@@ -590,7 +617,7 @@ double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum,
     }
     sum[i] = BallSum{f, t};
   }
-  return finish_balls(p, nl, sum, move, begin, end);
+  return finish_balls(p, nl, sum, state, move, begin, end);
 }
 
 // Block layout of the current neighbour list: block_reach[b] is one past the largest partner of
@@ -669,6 +696,11 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
   scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
 
+  // The records are still those the last pass left (each ball's state written as it moved),
+  // unless the balls were reordered or touched since.
+  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
+                               scratch.ball_state.size() == n;
+  scratch.state_current = false;
   scratch.ball_state.resize(n);
   BallState* state = scratch.ball_state.data();
 
@@ -676,15 +708,17 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   std::uint32_t* waiting = scratch.waiting.data();  // per thread: its first ball, its wait end
 
   double max_d2 = 0.0;
-  double inv_m_lo = std::numeric_limits<double>::infinity();
-  double inv_m_hi = -inv_m_lo;
+  double inv_m_lo = records_current ? scratch.inv_mass_lo : std::numeric_limits<double>::infinity();
+  double inv_m_hi = records_current ? scratch.inv_mass_hi : -inv_m_lo;
 #pragma omp parallel reduction(max : max_d2)
   {
     // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
+    if (!records_current) {
 #pragma omp for schedule(static) reduction(min : inv_m_lo) reduction(max : inv_m_hi)
-    for (std::size_t b = 0; b < blocks; ++b) {
-      snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock),
-                     inv_m_lo, inv_m_hi);
+      for (std::size_t b = 0; b < blocks; ++b) {
+        snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock),
+                       inv_m_lo, inv_m_hi);
+      }
     }
     // After the loop's barrier every thread sees the range.
     const bool uniform_mass = inv_m_lo == inv_m_hi;
@@ -735,15 +769,16 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
           std::visit([&](const auto& shape) {
             wall_geometry(shape, p, cand.ball.data(), wall_chunk, c0, count);
           }, walls[w].shape);
-          wall_lanes(state, p, cand.ball.data(), per_material, dt, cand.shear_N.data(), wall_chunk,
-                     c0, count);
+          (uniform ? wall_lanes<true> : wall_lanes<false>)(state, p, cand.ball.data(), per_material,
+                                                           dt, cand.shear_N.data(), wall_chunk, c0,
+                                                           count);
           take_wall_chunk(wall_chunk, cand.ball.data(), per_material, material, sum, w_share,
                           wait_end, c0, count, load);
         }
         scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
-        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, move, std::max(b0, wait_end), b1));
+        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, state, move, std::max(b0, wait_end), b1));
       }
     }
     waiting[2 * me] = first_ball;
@@ -760,13 +795,18 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       if (end > begin) {
         const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
         max_d2 = std::max(max_d2, finish_waiting_balls(
-            p, nl, sum, share, wall_share, move, base_ball + static_cast<std::uint32_t>(begin),
+            p, nl, sum, state, share, wall_share, move, base_ball + static_cast<std::uint32_t>(begin),
             base_ball + static_cast<std::uint32_t>(end)));
       }
       seen += waiting[2 * r + 1] - waiting[2 * r];
     }
   }
 
+  // Every ball has now written its record at t + dt (or, without move, the records still hold t).
+  scratch.state_current = true;
+  scratch.state_build = nl.rebuild_count();
+  scratch.inv_mass_lo = inv_m_lo;
+  scratch.inv_mass_hi = inv_m_hi;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
     for (std::size_t b = 0; b < blocks; ++b) {

@@ -63,6 +63,7 @@ void Simulation::step() {
 }
 
 void Simulation::scale_radii(double factor) {
+  scratch_.state_current = false;
   double growth = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const double r = particles_.radius_m[i];

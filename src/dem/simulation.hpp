@@ -71,6 +71,12 @@ struct ForceScratch {
   std::vector<std::uint32_t> waiting;  // per thread: the balls summed after the barrier
   std::size_t layout_build = static_cast<std::size_t>(-1);
   const std::uint32_t* layout_partner = nullptr;
+  // ball_state as the last pass left it: each ball's record written as it moved, so that the next
+  // pass need not copy them again. Valid only while nothing else touched the balls (Simulation
+  // clears it whenever it hands out the particles for writing) and the list was not rebuilt.
+  bool state_current = false;
+  std::size_t state_build = static_cast<std::size_t>(-1);
+  double inv_mass_lo = 0.0, inv_mass_hi = 0.0;  // range of 1/m over the balls, 1/kg
 };
 
 // Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.
@@ -95,7 +101,11 @@ class Simulation {
   // shear history moves on exactly as in a step, so call it only where a step would follow.
   void compute_forces();
 
-  Particles& particles() { return particles_; }
+  // Writable access: the force pass then copies the balls' state afresh (ForceScratch).
+  Particles& particles() {
+    scratch_.state_current = false;
+    return particles_;
+  }
   const Particles& particles() const { return particles_; }
   std::vector<Wall>& walls() { return walls_; }
   const std::vector<Wall>& walls() const { return walls_; }
