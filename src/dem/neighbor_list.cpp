@@ -9,15 +9,24 @@ namespace dem {
 
 namespace {
 
+// The cells are numbered with the box's longest axis slowest and its shortest fastest, so that a
+// ball's partners in the next slab of cells are as few balls further on in memory as the shape
+// allows: the force pass keeps those balls' sums and records in cache until they move, and the
+// balls two threads share are one slab. (In the DSS cylinder, 70 x 70 x 20 mm, a slab across
+// the height holds a third of the balls of a horizontal one.)
 struct Grid {
   Vec3 lo;
   double cell_m = 0.0;
-  int nx = 1, ny = 1, nz = 1;
+  int axis[3] = {0, 1, 2};  // the box's axes, fastest first
+  int nx = 1, ny = 1, nz = 1;  // cells along axis[0], axis[1], axis[2]
 
   int clamp(int v, int n) const { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
-  int ix(double x) const { return clamp(static_cast<int>((x - lo.x) / cell_m), nx); }
-  int iy(double y) const { return clamp(static_cast<int>((y - lo.y) / cell_m), ny); }
-  int iz(double z) const { return clamp(static_cast<int>((z - lo.z) / cell_m), nz); }
+  int cell(const Vec3& x, int k, int n) const {
+    return clamp(static_cast<int>((x[axis[k]] - lo[axis[k]]) / cell_m), n);
+  }
+  int ix(const Vec3& x) const { return cell(x, 0, nx); }
+  int iy(const Vec3& x) const { return cell(x, 1, ny); }
+  int iz(const Vec3& x) const { return cell(x, 2, nz); }
   std::uint32_t index(int x, int y, int z) const {
     return static_cast<std::uint32_t>((static_cast<std::int64_t>(z) * ny + y) * nx + x);
   }
@@ -43,15 +52,19 @@ Grid make_grid(const Particles& p, double skin_m, Vec3& centre, double& radius) 
   g.lo = lo;
   centre = (lo + hi) * 0.5;
   radius = 0.5 * norm(hi - lo) + r_max + skin_m;
+  const Vec3 extent = hi - lo;
+  // Shortest axis first, longest last (a stable order: ties keep x before y before z).
+  std::stable_sort(std::begin(g.axis), std::end(g.axis),
+                   [&](int a, int b) { return extent[a] < extent[b]; });
   g.cell_m = std::max(2.0 * r_max + skin_m, 1e-12);
   const double max_cells = std::max<double>(8.0 * static_cast<double>(p.size()), 1000.0);
   for (;;) {
-    const double ex = (hi.x - lo.x) / g.cell_m + 1.0, ey = (hi.y - lo.y) / g.cell_m + 1.0,
-                 ez = (hi.z - lo.z) / g.cell_m + 1.0;
-    if (ex * ey * ez <= max_cells) {
-      g.nx = static_cast<int>(ex);
-      g.ny = static_cast<int>(ey);
-      g.nz = static_cast<int>(ez);
+    const double e0 = extent[g.axis[0]] / g.cell_m + 1.0, e1 = extent[g.axis[1]] / g.cell_m + 1.0,
+                 e2 = extent[g.axis[2]] / g.cell_m + 1.0;
+    if (e0 * e1 * e2 <= max_cells) {
+      g.nx = static_cast<int>(e0);
+      g.ny = static_cast<int>(e1);
+      g.nz = static_cast<int>(e2);
       return g;
     }
     g.cell_m *= 2.0;
@@ -85,7 +98,7 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     cell_start_.assign(n_cells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& x = p.position_m[i];
-      cell_of_[i] = g.index(g.ix(x.x), g.iy(x.y), g.iz(x.z));
+      cell_of_[i] = g.index(g.ix(x), g.iy(x), g.iz(x));
       ++cell_start_[cell_of_[i] + 1];
     }
     for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -103,7 +116,7 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     const auto for_each_partner = [&](std::uint32_t i, auto&& take) {
       const Vec3 xi = x[i];
       const double ri = r[i];
-      const int cx = g.ix(xi.x), cy = g.iy(xi.y), cz = g.iz(xi.z);
+      const int cx = g.ix(xi), cy = g.iy(xi), cz = g.iz(xi);
       for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, g.nz - 1); ++z) {
         for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, g.ny - 1); ++y) {
           const std::uint32_t row = g.index(0, y, z);

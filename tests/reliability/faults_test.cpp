@@ -51,12 +51,13 @@ class Faults : public testing::Test {
 
 TEST_F(Faults, ServoThatCannotHoldItsTargetStopsTheRun) {
   // Caps nearly fixed (0.001 mm/s) while the specimen is sheared fast and far: its volume
-  // changes and sigma_zz leaves the band of +-50 % of the target for good. Which way it goes is
-  // chaotic in this 180-ball specimen (at F = 0.2 it rose to 165 kPa, or stayed within 41 kPa of
-  // the target after a change in the last bits of the contact law); at F = 0.5 it contracts and
-  // falls to about 20 kPa either way.
+  // changes and sigma_zz leaves the band of +-50 % of the target for good. How far and which way
+  // is chaotic in this 180-ball specimen: to 10 % strain it fell to 16 kPa, or stayed within
+  // 36 kPa of the target after the balls' memory order changed (F = 0.5; at F = 0.2 it rose to
+  // 165 kPa, or stayed within 41 kPa, after a change in the last bits of the contact law). To
+  // 20 % it left the band with both orders (at 8 % and at 14 % strain).
   const std::string c = variant({{"gamma_max_pct = 0.5",
-                                  "gamma_max_pct = 10.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0"},
+                                  "gamma_max_pct = 20.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0"},
                                  {"friction = 0.2", "friction = 0.5"}});
   const fs::path dir = work() / "out", log = work() / "log";
   ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
@@ -75,8 +76,10 @@ TEST_F(Faults, ContactsTooSoftForTheTargetStopTheRun) {
   ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("consolidate stage"), std::string::npos) << out;
-  EXPECT_NE(out.find("without reaching 100000 kPa"), std::string::npos) << out;
-  EXPECT_NE(out.find("try a higher [contact] stiffness_N_per_m"), std::string::npos) << out;
+  // Two checks can stop this run, and which comes first is chaotic: a contact overlapping by
+  // half a radius (a health check at a history row), or the caps closing to two ball diameters
+  // (every step). Both say the contacts are too soft; the next test pins the second.
+  EXPECT_NE(out.find("too soft"), std::string::npos) << out;
   EXPECT_GT(history_rows(dir, "consolidate"), 10);
   EXPECT_GE(newest_checkpoint_step(dir), 1);
   // Resuming a failed run repeats the failure, to the same step: the runs are deterministic.
@@ -88,6 +91,20 @@ TEST_F(Faults, ContactsTooSoftForTheTargetStopTheRun) {
   };
   EXPECT_FALSE(step_of(out).empty());
   EXPECT_EQ(step_of(out), step_of(again));
+}
+
+TEST_F(Faults, CapsThatCloseWithoutReachingTheTargetSayWhatToChange) {
+  // As above, with history rows (and so health checks) only every 30,000 steps: the caps reach two
+  // ball diameters at step 56,500, before the first row at which a contact has overlapped by
+  // half a radius (about step 53,000 on).
+  const std::string c = variant({{"sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0"},
+                                 {"sample_every_steps = 500\n\n[shear]",
+                                  "sample_every_steps = 30000\n\n[shear]"}});
+  const fs::path dir = work() / "out", log = work() / "log";
+  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
+  const std::string out = slurp(log);
+  EXPECT_NE(out.find("without reaching 100000 kPa"), std::string::npos) << out;
+  EXPECT_NE(out.find("try a higher [contact] stiffness_N_per_m"), std::string::npos) << out;
 }
 
 TEST_F(Faults, ResultsFolderThatCannotBeMadeIsBadInput) {
