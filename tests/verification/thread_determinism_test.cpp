@@ -22,7 +22,7 @@ using dem::Vec3;
 // Balls falling into a frictional cylinder onto a floor, with more balls than one wall block of the
 // force pass (256 candidates) and more than one pair-loop chunk per thread, so that both threads
 // hold pairs and wall candidates.
-dem::Simulation make_falling_column() {
+dem::Simulation make_falling_column(dem::Damping damping = dem::Damping{0.3, 0.2, 0.0}) {
   constexpr double density = 2670.0, stiffness = 1.0e4;
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> radius(0.8e-3, 1.0e-3), jitter(-0.05e-3, 0.05e-3),
@@ -44,7 +44,7 @@ dem::Simulation make_falling_column() {
       verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4),
       verification::z_cylinder_wall("lateral", {}, cylinder_radius, stiffness, 0.2)};
   dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
-                        dem::Damping{0.3, 0.2, 0.0});
+                        damping);
   dem::SimulationSettings s;
   s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
   s.gravity_m_s2 = {0.0, 0.0, -9.81};
@@ -88,10 +88,22 @@ std::string first_difference(const char* what, const std::vector<Vec3>& a,
 }
 
 // Two copies of the same run advanced side by side, one at 1 thread and one at 2, compared after
-// every step: the first step where they part is reported, with the ball and the values.
-TEST(ThreadDeterminism, OneAndTwoThreadsBitwiseEqualInProcess) {
+// every step: the first step where they part is reported, with the ball and the values. The
+// balls near the threads' boundary are moved one at a time or on SIMD lanes depending on where
+// the boundary falls, so this also checks that both forms of the leapfrog step round alike, with
+// viscous damping (the default) and with PFC's local damping.
+class ThreadDeterminismInProcess : public testing::TestWithParam<dem::Damping> {};
+
+INSTANTIATE_TEST_SUITE_P(Damping, ThreadDeterminismInProcess,
+                         testing::Values(dem::Damping{0.3, 0.2, 0.0}, dem::Damping{0.0, 0.0, 0.7}),
+                         [](const testing::TestParamInfo<dem::Damping>& info) {
+                           return info.param.local_alpha > 0.0 ? std::string("local")
+                                                               : std::string("viscous");
+                         });
+
+TEST_P(ThreadDeterminismInProcess, OneAndTwoThreadsBitwiseEqual) {
   constexpr std::int64_t steps = 1000;
-  dem::Simulation one = make_falling_column(), two = make_falling_column();
+  dem::Simulation one = make_falling_column(GetParam()), two = make_falling_column(GetParam());
   ASSERT_GT(one.particles().size(), 300u);
   for (std::int64_t s = 1; s <= steps; ++s) {
     {
