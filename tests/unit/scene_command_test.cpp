@@ -102,7 +102,7 @@ TEST(SceneCommand, SettlingColumnWritesTheOutputContract) {
   }
 
   // The example's claim (README.md): at the end the column is at rest on the floor (wall 0), which
-  // carries the whole weight through a frictionless cylinder. 1 %: the column is still settling.
+  // carries the whole weight through a frictionless cylinder (at rest from about 0.32 s of 0.38 s).
   double weight = 0.0;
   for (const io::BallRecord& b : balls) {
     weight += 4.0 / 3.0 * std::numbers::pi * std::pow(b.radius_m, 3) * cfg.material.density_kg_m3 *
