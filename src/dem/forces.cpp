@@ -2,15 +2,18 @@
 // through the one contact law (linear_contact_law.hpp); each ball then sums what its contacts
 // left for it and, in the time step, moves.
 //
-// Shape of the pass: one OpenMP parallel region per step. First every ball's state is copied
-// into one record per ball (BallState: the kernel then reads two cache lines per partner, not
-// five arrays). Then one sweep over fixed blocks of 128 balls, each thread taking a contiguous
-// run of blocks with about equal numbers of pairs. For each block:
+// Shape of the pass: one OpenMP parallel region per step. The kernel reads each ball's state
+// from one record per ball (BallState: two cache lines per partner, not five arrays); the
+// records are copied from the particles only when the last pass did not leave them current
+// (ForceScratch::state_current). Then one sweep over fixed blocks of 128 balls, each thread
+// taking a contiguous run of blocks with about equal numbers of pairs. For each block:
 //  1. its pairs (those its balls own), in fixed chunks of 128: the contact law on SIMD lanes,
-//     2 x 8 pairs at a time (new shear history, force, n x F, half overlap), then each pair's
-//     force and torques added to its two balls' running sums (the owner's kept in registers);
+//     2 x 8 pairs at a time (new shear history, force, n x F, both arms), then each pair added
+//     to its two balls' running sums, one SIMD multiply-add per ball (the owner's sum kept in a
+//     register while its pairs last);
 //  2. its wall candidates: the shape's contact geometry, the law on lanes, the sums;
-//  3. each of its balls stores its sum as force and torque and moves (leapfrog).
+//  3. each of its balls stores its sum as force and torque, moves (leapfrog, on lanes) and writes
+//     its record for the next pass.
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
 // sweep has passed it, every pair that reads it being done. The exception is the first balls of
@@ -20,9 +23,12 @@
 // sum, so there are no locks, atomics or per-thread copies of the forces.
 //
 // Determinism: both ways of summing perform the same operations in the same order, fixed by the
-// lists alone, and a pair's arithmetic depends only on its inputs; so 1 and N threads give
+// lists alone, with the same roundings (the SIMD sums are multiply-adds lane by lane, as the
+// scalar ones), and a pair's arithmetic depends only on its inputs; so 1 and N threads give
 // bitwise equal results. Every pair goes through the same SIMD instructions (a short group fills
-// its spare lanes with copies), and blocks and chunks are fixed, not per thread.
+// its spare lanes with copies), and blocks and chunks are fixed, not per thread. A ball moves on
+// lanes or alone depending on where a thread's range starts; both forms are one template
+// (leapfrog.hpp) and round alike (ThreadDeterminism checks it).
 #include <immintrin.h>
 #include <omp.h>
 
