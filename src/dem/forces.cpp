@@ -100,17 +100,15 @@ void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t
 
 using Quad = double __attribute__((vector_size(32)));
 
-// Four consecutive fields (from `field`) of the balls whose records start at state + at[0..7]
-// (offsets in doubles, so that each load is one instruction with no address arithmetic), one
-// lane per ball: loads the eight records' quads and transposes them (12 shuffles).
-constexpr std::uint32_t kStateDoubles = sizeof(BallState) / sizeof(double);
-inline void load_quads(const double* __restrict state, const std::uint32_t* at, int field,
+// Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
+// eight records' quads and transposes them (12 shuffles).
+inline void load_quads(const BallState* __restrict state, const std::uint32_t* idx, int field,
                        Lanes out[4]) {
   Lanes c[4];
   for (int h = 0; h < 4; ++h) {
     Quad lo, hi;
-    __builtin_memcpy(&lo, state + at[2 * h] + field, sizeof(Quad));
-    __builtin_memcpy(&hi, state + at[2 * h + 1] + field, sizeof(Quad));
+    __builtin_memcpy(&lo, state[idx[2 * h]].value + field, sizeof(Quad));
+    __builtin_memcpy(&hi, state[idx[2 * h + 1]].value + field, sizeof(Quad));
     c[h] = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
   }
   const Lanes t0 = __builtin_shuffle(c[0], c[1], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
@@ -193,35 +191,28 @@ template <bool kUniform, bool kUniformMass>
         pj[l] = partner[k];
       }
     }
-    // Where each ball's record starts, in doubles.
-    std::uint32_t oa[kGroup], pa[kGroup];
-    for (int l = 0; l < kGroup; ++l) {
-      oa[l] = oi[l] * kStateDoubles;
-      pa[l] = pj[l] * kStateDoubles;
-    }
-    const double* records = state->value;
     // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
     Lanes ia[4], ib[4], ja[4], jb[4];
-    load_quads(records, oa, 0, ia);
-    load_quads(records, oa + kLanes, 0, ib);
-    load_quads(records, pa, 0, ja);
-    load_quads(records, pa + kLanes, 0, jb);
+    load_quads(state, oi, 0, ia);
+    load_quads(state, oi + kLanes, 0, ib);
+    load_quads(state, pj, 0, ja);
+    load_quads(state, pj + kLanes, 0, jb);
     const Vector3<Lanes2> d{{ja[0] - ia[0], jb[0] - ib[0]},
                             {ja[1] - ia[1], jb[1] - ib[1]},
                             {ja[2] - ia[2], jb[2] - ib[2]}};
     const Lanes2 ri{ia[3], ib[3]}, rj{ja[3], jb[3]};
-    load_quads(records, oa, 4, ia);
-    load_quads(records, oa + kLanes, 4, ib);
-    load_quads(records, pa, 4, ja);
-    load_quads(records, pa + kLanes, 4, jb);
+    load_quads(state, oi, 4, ia);
+    load_quads(state, oi + kLanes, 4, ib);
+    load_quads(state, pj, 4, ja);
+    load_quads(state, pj + kLanes, 4, jb);
     const Vector3<Lanes2> dv{{ia[0] - ja[0], ib[0] - jb[0]},
                              {ia[1] - ja[1], ib[1] - jb[1]},
                              {ia[2] - ja[2], ib[2] - jb[2]}};
     [[maybe_unused]] const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
-    load_quads(records, oa, 8, ia);
-    load_quads(records, oa + kLanes, 8, ib);
-    load_quads(records, pa, 8, ja);
-    load_quads(records, pa + kLanes, 8, jb);
+    load_quads(state, oi, 8, ia);
+    load_quads(state, oi + kLanes, 8, ib);
+    load_quads(state, pj, 8, ja);
+    load_quads(state, pj + kLanes, 8, jb);
     const Vector3<Lanes2> wi{{ia[0], ib[0]}, {ia[1], ib[1]}, {ia[2], ib[2]}};
     const Vector3<Lanes2> wj{{ja[0], jb[0]}, {ja[1], jb[1]}, {ja[2], jb[2]}};
 
@@ -469,14 +460,12 @@ template <bool kUniform>
     const Lanes gap = lanes(w->gap);
     const Vector3<Lanes> n{lanes(w->nx), lanes(w->ny), lanes(w->nz)};
     const Vector3<Lanes> wall_v{lanes(w->vx), lanes(w->vy), lanes(w->vz)};
-    std::uint32_t at[kLanes];
-    for (int l = 0; l < kLanes; ++l) at[l] = idx[l] * kStateDoubles;
     Lanes a[4];
-    load_quads(state->value, at, 0, a);
+    load_quads(state, idx, 0, a);
     const Lanes r = a[3];
-    load_quads(state->value, at, 4, a);
+    load_quads(state, idx, 4, a);
     const Vector3<Lanes> v{a[0], a[1], a[2]};
-    load_quads(state->value, at, 8, a);
+    load_quads(state, idx, 8, a);
     const Vector3<Lanes> spin{a[0], a[1], a[2]};
 
     const LaneMask touching = gap < 0.0;
