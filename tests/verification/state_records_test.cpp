@@ -7,11 +7,9 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 #include <vector>
 
 #include "dem/simulation.hpp"
-#include "dem/time_step.hpp"
 #include "verification_support.hpp"
 
 namespace {
@@ -21,31 +19,7 @@ using dem::Vec3;
 // A few hundred balls falling into a frictional cylinder onto a floor, with damping and friction,
 // so that normal and shear dashpots, spins and walls all carry force.
 dem::Simulation make_column() {
-  constexpr double density = 2670.0, stiffness = 1.0e4;
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> radius(0.8e-3, 1.0e-3), jitter(-0.05e-3, 0.05e-3),
-      speed(-0.05, 0.05);
-  dem::Particles p;
-  const double spacing = 2.1e-3, cylinder_radius = 12.0e-3;
-  for (int layer = 0; layer < 4; ++layer) {
-    for (int i = -6; i < 6; ++i) {
-      for (int j = -6; j < 6; ++j) {
-        const double x = (i + 0.5) * spacing, y = (j + 0.5) * spacing;
-        if (std::hypot(x, y) > cylinder_radius - 1.2e-3) continue;
-        p.add(static_cast<std::int64_t>(p.size()), {x + jitter(rng), y + jitter(rng),
-              1.0e-3 + layer * spacing}, radius(rng), density, 0, {speed(rng), speed(rng), speed(rng)});
-      }
-    }
-  }
-  std::vector<dem::Wall> walls = {
-      verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4),
-      verification::z_cylinder_wall("lateral", {}, cylinder_radius, stiffness, 0.2)};
-  dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
-                        dem::Damping{0.3, 0.2, 0.0});
-  dem::SimulationSettings s;
-  s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
-  s.gravity_m_s2 = {0.0, 0.0, -9.81};
-  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+  return verification::falling_column(7, 6, 4, 12.0e-3, dem::Damping{0.3, 0.2, 0.0});
 }
 
 // Steps until the next step will not rebuild the list (so that the step's pass keeps the order).

@@ -6,12 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "dem/simulation.hpp"
-#include "dem/time_step.hpp"
 #include "io/scene_config.hpp"
 #include "verification_support.hpp"
 
@@ -23,32 +21,7 @@ using dem::Vec3;
 // force pass (256 candidates) and more than one pair-loop chunk per thread, so that both threads
 // hold pairs and wall candidates.
 dem::Simulation make_falling_column(dem::Damping damping = dem::Damping{0.3, 0.2, 0.0}) {
-  constexpr double density = 2670.0, stiffness = 1.0e4;
-  std::mt19937_64 rng(99);
-  std::uniform_real_distribution<double> radius(0.8e-3, 1.0e-3), jitter(-0.05e-3, 0.05e-3),
-      speed(-0.05, 0.05);
-  dem::Particles p;
-  const double spacing = 2.1e-3, cylinder_radius = 22.0e-3;
-  for (int layer = 0; layer < 3; ++layer) {
-    for (int i = -11; i < 11; ++i) {
-      for (int j = -11; j < 11; ++j) {
-        const double x = (i + 0.5) * spacing, y = (j + 0.5) * spacing;
-        if (std::hypot(x, y) > cylinder_radius - 1.2e-3) continue;
-        p.add(static_cast<std::int64_t>(p.size()) + 1000,
-              {x + jitter(rng), y + jitter(rng), 1.0e-3 + layer * spacing}, radius(rng), density, 0,
-              {speed(rng), speed(rng), speed(rng)});
-      }
-    }
-  }
-  std::vector<dem::Wall> walls = {
-      verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4),
-      verification::z_cylinder_wall("lateral", {}, cylinder_radius, stiffness, 0.2)};
-  dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
-                        damping);
-  dem::SimulationSettings s;
-  s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
-  s.gravity_m_s2 = {0.0, 0.0, -9.81};
-  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+  return verification::falling_column(99, 11, 3, 22.0e-3, damping);
 }
 
 // The state of every ball by tag (the order in memory is the neighbour list's business).

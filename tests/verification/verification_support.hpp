@@ -1,14 +1,22 @@
-// Small builders shared by the verification tests: one material, walls, the thread count, and
+// Small builders shared by the verification tests: one material, walls, a falling column, the
+// thread count, and
 // (from the unit tests' helpers) a scratch folder and a way to run the dssdem program. Every test
 // builds its engine state directly with the dem API.
 #pragma once
 
 #include <omp.h>
 
+#include <cmath>
+#include <cstdint>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../unit/scratch_files.hpp"
 #include "dem/material.hpp"
+#include "dem/simulation.hpp"
+#include "dem/time_step.hpp"
 #include "dem/walls.hpp"
 
 namespace verification {
@@ -63,5 +71,37 @@ using test_files::read_text;
 using test_files::run_command;
 using test_files::ScratchDir;
 using test_files::write_text;
+
+// Balls (radius 0.8-1.0 mm, random small velocities) on a square grid of `half_width` cells each
+// side of the axis and `layers` high, those inside a frictional cylinder of `cylinder_radius_m`,
+// falling under gravity onto a frictional floor: contacts between balls and with both walls,
+// normal and shear dashpots, spins. dt is a quarter of the critical step.
+inline dem::Simulation falling_column(std::uint64_t seed, int half_width, int layers,
+                                      double cylinder_radius_m, dem::Damping damping) {
+  constexpr double density = 2670.0, stiffness = 1.0e4, spacing = 2.1e-3;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> radius(0.8e-3, 1.0e-3), jitter(-0.05e-3, 0.05e-3),
+      speed(-0.05, 0.05);
+  dem::Particles p;
+  for (int layer = 0; layer < layers; ++layer) {
+    for (int i = -half_width; i < half_width; ++i) {
+      for (int j = -half_width; j < half_width; ++j) {
+        const double x = (i + 0.5) * spacing, y = (j + 0.5) * spacing;
+        if (std::hypot(x, y) > cylinder_radius_m - 1.2e-3) continue;
+        p.add(static_cast<std::int64_t>(p.size()) + 1000,
+              {x + jitter(rng), y + jitter(rng), 1.0e-3 + layer * spacing}, radius(rng), density, 0,
+              {speed(rng), speed(rng), speed(rng)});
+      }
+    }
+  }
+  std::vector<dem::Wall> walls = {
+      plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4),
+      z_cylinder_wall("lateral", {}, cylinder_radius_m, stiffness, 0.2)};
+  dem::MaterialTable mt({ball_material(density, stiffness, 0.5)}, damping);
+  dem::SimulationSettings s;
+  s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
+  s.gravity_m_s2 = {0.0, 0.0, -9.81};
+  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+}
 
 }  // namespace verification
