@@ -6,6 +6,7 @@ add_library(dssdem_dem
   dem/neighbor_list.cpp
   dem/simulation.cpp
   dem/forces.cpp
+  dem/thread_balance.cpp
   dem/integrator.cpp
   dem/time_step.cpp
   dem/diagnostics.cpp

@@ -6,7 +6,9 @@
 // from one record per ball (BallState: two cache lines per partner, not five arrays); the
 // records are copied from the particles only when the last pass did not leave them current
 // (ForceScratch::state_current). Then one sweep over fixed blocks of 128 balls, each thread
-// taking a contiguous run of blocks with about equal numbers of pairs. For each block:
+// taking a contiguous run of blocks with its share of the pairs (shares that follow the threads'
+// measured speeds, thread_balance.hpp, so that a slower or busier core gets fewer). For each
+// block:
 //  1. its pairs (those its balls own), in fixed chunks of 128: the contact law on SIMD lanes,
 //     2 x 8 pairs at a time (new shear history, force, n x F, both arms), then each pair added
 //     to its two balls' running sums, one SIMD multiply-add per ball (the owner's sum kept in a
@@ -25,10 +27,12 @@
 // Determinism: both ways of summing perform the same operations in the same order, fixed by the
 // lists alone, with the same roundings (the SIMD sums are multiply-adds lane by lane, as the
 // scalar ones), and a pair's arithmetic depends only on its inputs; so 1 and N threads give
-// bitwise equal results. Every pair goes through the same SIMD instructions (a short group fills
-// its spare lanes with copies), and blocks and chunks are fixed, not per thread. A ball moves on
-// lanes or alone depending on where a thread's range starts; both forms are one template
-// (leapfrog.hpp) and round alike (ThreadDeterminism checks it).
+// bitwise equal results, whatever the split between threads (which follows their timings, so
+// differs from run to run). Every pair goes through the same SIMD instructions (a short group
+// fills its spare lanes with copies), and blocks and chunks are fixed, not per thread. A ball
+// moves on lanes or alone depending on where a thread's range starts; both forms are one
+// template (leapfrog.hpp) and round alike (ThreadDeterminism checks it, also for splits moved
+// every step).
 #include <immintrin.h>
 #include <omp.h>
 
@@ -39,6 +43,7 @@
 #include "dem/leapfrog.hpp"
 #include "dem/linear_contact_law.hpp"
 #include "dem/simulation.hpp"
+#include "dem/thread_balance.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -702,6 +707,10 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   scratch.waiting.assign(2 * max_threads, 0);
   std::uint32_t* waiting = scratch.waiting.data();  // per thread: its first ball, its wait end
 
+  scratch.thread_seconds.assign(max_threads, 0.0);
+  scratch.thread_pairs.assign(max_threads, 0);
+  std::size_t threads_used = 1;
+
   double max_d2 = 0.0;
   double inv_m_lo = records_current ? scratch.inv_mass_lo : std::numeric_limits<double>::infinity();
   double inv_m_hi = records_current ? scratch.inv_mass_hi : -inv_m_lo;
@@ -720,11 +729,18 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     const double sqrt_m_eff = std::sqrt(1.0 / (inv_m_lo + inv_m_lo));
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
-    // Contiguous runs of blocks with about equal numbers of pairs (the pairs are the work).
+    // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
+    // work): equal shares, or those rebalance_shares() left.
+    const bool by_share = scratch.thread_share.size() == threads;
     const auto run_start = [&](std::size_t thread) {
       if (thread == 0) return std::size_t{0};
       if (thread >= threads) return blocks;
-      const std::uint64_t target = static_cast<std::uint64_t>(offset[n]) * thread / threads;
+      double before = static_cast<double>(thread) / static_cast<double>(threads);
+      if (by_share) {
+        before = 0.0;
+        for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
+      }
+      const auto target = static_cast<std::uint64_t>(static_cast<double>(offset[n]) * before);
       std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
@@ -743,6 +759,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     const std::uint32_t wait_end =
         me == 0 ? first_ball
                 : std::clamp(scratch.block_reach[b_begin], first_ball, end_ball);
+    const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
     for (std::size_t b = b_begin; b < b_end; ++b) {
       const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
       const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
@@ -776,6 +793,11 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         max_d2 = std::max(max_d2, finish_balls(p, nl, sum, state, move, std::max(b0, wait_end), b1));
       }
     }
+    if (threads > 1) {
+      scratch.thread_seconds[me] = omp_get_wtime() - sweep_start;
+      scratch.thread_pairs[me] = offset[end_ball] - offset[first_ball];
+    }
+    if (me == 0) threads_used = threads;
     waiting[2 * me] = first_ball;
     waiting[2 * me + 1] = wait_end;
 #pragma omp barrier
@@ -802,6 +824,10 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   scratch.state_build = nl.rebuild_count();
   scratch.inv_mass_lo = inv_m_lo;
   scratch.inv_mass_hi = inv_m_hi;
+  if (threads_used > 1 && !scratch.shares_fixed) {
+    rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads_used},
+                     {scratch.thread_seconds.data(), threads_used});
+  }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
     for (std::size_t b = 0; b < blocks; ++b) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace dem {
 
@@ -60,6 +61,19 @@ void Simulation::step() {
   }
   time_s_ += dt;
   ++step_;
+}
+
+void Simulation::set_thread_shares(std::vector<double> shares) {
+  double total = 0.0;
+  for (double s : shares) {
+    if (!(s > 0.0) || !std::isfinite(s)) {
+      throw std::invalid_argument("set_thread_shares: every share must be positive and finite");
+    }
+    total += s;
+  }
+  for (double& s : shares) s /= total;
+  scratch_.shares_fixed = !shares.empty();
+  scratch_.thread_share = std::move(shares);
 }
 
 void Simulation::scale_radii(double factor) {

@@ -77,6 +77,14 @@ struct ForceScratch {
   bool state_current = false;
   std::size_t state_build = static_cast<std::size_t>(-1);
   double inv_mass_lo = 0.0, inv_mass_hi = 0.0;  // range of 1/m over the balls, 1/kg
+  // Each thread's fraction of the sweep's pairs (empty: equal shares). After every pass with more
+  // than one thread it moves toward the threads' measured speeds (pairs per second of sweep), so
+  // that a thread on a slower or busier core is given fewer; unless `shares_fixed`, which keeps
+  // them as set. The results do not depend on the split (forces.cpp, Determinism).
+  std::vector<double> thread_share;
+  bool shares_fixed = false;
+  std::vector<double> thread_seconds;       // per thread: its sweep's wall time in the last pass, s
+  std::vector<std::uint32_t> thread_pairs;  // per thread: the pairs of its run in the last pass
 };
 
 // Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.
@@ -126,6 +134,11 @@ class Simulation {
 
   // Bytes held by the balls, the neighbour list and the force scratch (their capacities).
   std::size_t memory_bytes() const;
+
+  // Fixes each thread's fraction of the force pass's pairs (they must be positive; they are
+  // normalised to sum 1); empty: back to shares balanced by the threads' measured speeds, the
+  // default. For tests and experiments: the results are the same for any split.
+  void set_thread_shares(std::vector<double> shares);
 
   // Timing of step()'s parts (a clock read between passes; off by default).
   void set_profiling(bool on) { profiling_ = on; }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,40 @@ TEST_P(ThreadDeterminismInProcess, OneAndTwoThreadsBitwiseEqual) {
   }
   EXPECT_GT(one.neighbors().rebuild_count(), 2u) << "the run should rebuild and re-sort the list";
   EXPECT_EQ(one.neighbors().rebuild_count(), two.neighbors().rebuild_count());
+}
+
+// The split of the pairs between the threads follows their measured speeds (thread_balance.hpp),
+// so it differs from run to run; the results must not. Here the split is fixed and moved every
+// step, from 3 % to 97 % of the pairs for the first thread, and 2 threads must still agree with 1
+// bit for bit.
+TEST(ThreadDeterminism, AnySplitOfThePairsGivesTheSameBits) {
+  constexpr std::int64_t steps = 400;
+  dem::Simulation one = make_falling_column(), two = make_falling_column();
+  for (std::int64_t s = 1; s <= steps; ++s) {
+    {
+      verification::ThreadCount count(1);
+      one.step();
+    }
+    {
+      const double first = 0.03 + 0.94 * static_cast<double>((s * 37) % 101) / 100.0;
+      two.set_thread_shares({first, 1.0 - first + 1e-9});
+      verification::ThreadCount count(2);
+      two.step();
+    }
+    const State a = state_of(one), b = state_of(two);
+    std::string diff = first_difference("force", a.f, b.f);
+    if (diff.empty()) diff = first_difference("position", a.x, b.x);
+    if (diff.empty()) diff = first_difference("velocity", a.v, b.v);
+    if (diff.empty()) diff = first_difference("spin", a.w, b.w);
+    ASSERT_EQ(diff, "") << "1 thread and a 2-thread split part at step " << s;
+  }
+}
+
+TEST(ThreadDeterminism, ThreadSharesMustBePositive) {
+  dem::Simulation sim = make_falling_column();
+  EXPECT_THROW(sim.set_thread_shares({0.5, 0.0}), std::invalid_argument);
+  EXPECT_THROW(sim.set_thread_shares({0.5, -1.0}), std::invalid_argument);
+  EXPECT_NO_THROW(sim.set_thread_shares({}));
 }
 
 // The same through the program: `dssdem scene` at --threads 1 and 2 writes identical particle
