@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <utility>
 
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
@@ -112,7 +113,7 @@ int run_scene(const SceneOptions& o) {
                                   format_duration((cfg.steps - s) / rate)));
     }
     if ((s & 1023) == 0) {
-      const dem::Vec3& x0 = sim.particles().position_m[0];
+      const dem::Vec3& x0 = std::as_const(sim).particles().position_m[0];  // read only: the force pass keeps its records
       if (!std::isfinite(x0.x + x0.y + x0.z)) {
         throw std::runtime_error(fmt::format("non-finite ball position at step {}: the run is unstable; use a smaller dt_s", s));
       }

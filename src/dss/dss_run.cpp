@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "dem/contacts.hpp"
 #include "dem/diagnostics.hpp"
@@ -219,7 +220,7 @@ void DssRun::generate() {
     }
     pos_.phase = 2;
     pos_.phase_steps = 0;
-    pos_.mean_speed_m_s = mean_speed(sim_->particles());
+    pos_.mean_speed_m_s = mean_speed(std::as_const(*sim_).particles());
   }
   // Growth pushes the balls apart at about the growth speed of the radius, and in a loose specimen
   // (no gravity) such a gas only cools through rare collisions. Settling therefore calms the
@@ -230,7 +231,7 @@ void DssRun::generate() {
     const std::int64_t settled = pos_.phase_steps;
     if (settled % kCalmEvery == 0) {
       if (settled > 0) {
-        pos_.mean_speed_m_s = mean_speed(sim_->particles());
+        pos_.mean_speed_m_s = mean_speed(std::as_const(*sim_).particles());
         if (pos_.mean_speed_m_s < g.settle_speed_m_s) break;
       }
       dem::Particles& p = sim_->particles();
