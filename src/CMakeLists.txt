@@ -4,6 +4,7 @@ add_library(dssdem_dem
   dem/material.cpp
   dem/walls.cpp
   dem/neighbor_list.cpp
+  dem/near_pairs.cpp
   dem/simulation.cpp
   dem/forces.cpp
   dem/thread_balance.cpp

@@ -42,6 +42,7 @@
 
 #include "dem/leapfrog.hpp"
 #include "dem/linear_contact_law.hpp"
+#include "dem/near_pairs.hpp"
 #include "dem/simulation.hpp"
 #include "dem/thread_balance.hpp"
 
@@ -157,14 +158,64 @@ inline void store_lanes2(double* p, const Lanes2& v) {
   __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
 }
 
+// One Vec3 as the first three lanes of a quad, and back (the fourth lane is not touched in memory).
+inline Quad load_vec3(const Vec3& v) {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  return _mm256_maskz_loadu_pd(0x7, &v.x);
+#else
+  Quad q{};
+  __builtin_memcpy(&q, &v.x, 3 * sizeof(double));
+  return q;
+#endif
+}
+inline void store_vec3(Vec3& v, Quad q) {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  _mm256_mask_storeu_pd(&v.x, 0x7, q);
+#else
+  __builtin_memcpy(&v.x, &q, 3 * sizeof(double));
+#endif
+}
+
+// The Vec3s base[idx[0..7]] (scattered) as three lane packs x, y, z, and back; as load_quads()
+// with the fourth field dropped. An index may repeat if the values stored for it are the same.
+inline Vector3<Lanes> gather_vec3s(const Vec3* __restrict base, const std::uint32_t* idx) {
+  Lanes c[4];
+  for (int h = 0; h < 4; ++h) {
+    c[h] = __builtin_shufflevector(load_vec3(base[idx[2 * h]]), load_vec3(base[idx[2 * h + 1]]),
+                                   0, 1, 2, 3, 4, 5, 6, 7);
+  }
+  const Lanes t0 = __builtin_shuffle(c[0], c[1], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
+  const Lanes t1 = __builtin_shuffle(c[0], c[1], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
+  const Lanes t2 = __builtin_shuffle(c[2], c[3], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
+  const Lanes t3 = __builtin_shuffle(c[2], c[3], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
+  return {__builtin_shuffle(t0, t2, LaneMask{0, 1, 2, 3, 8, 9, 10, 11}),
+          __builtin_shuffle(t0, t2, LaneMask{4, 5, 6, 7, 12, 13, 14, 15}),
+          __builtin_shuffle(t1, t3, LaneMask{0, 1, 2, 3, 8, 9, 10, 11})};
+}
+inline void scatter_vec3s(Vec3* __restrict base, const std::uint32_t* idx, const Vector3<Lanes>& v) {
+  const Lanes zero{};
+  const LaneMask lo{0, 8, 1, 9, 2, 10, 3, 11}, hi{4, 12, 5, 13, 6, 14, 7, 15};
+  const Lanes xy_lo = __builtin_shuffle(v.x, v.y, lo), xy_hi = __builtin_shuffle(v.x, v.y, hi);
+  const Lanes z_lo = __builtin_shuffle(v.z, zero, lo), z_hi = __builtin_shuffle(v.z, zero, hi);
+  // Two balls' x y z 0 per pack.
+  const LaneMask first{0, 1, 8, 9, 2, 3, 10, 11}, second{4, 5, 12, 13, 6, 7, 14, 15};
+  const Lanes two[4] = {__builtin_shuffle(xy_lo, z_lo, first), __builtin_shuffle(xy_lo, z_lo, second),
+                        __builtin_shuffle(xy_hi, z_hi, first), __builtin_shuffle(xy_hi, z_hi, second)};
+  for (int h = 0; h < 4; ++h) {
+    store_vec3(base[idx[2 * h]], __builtin_shufflevector(two[h], two[h], 0, 1, 2, 3));
+    store_vec3(base[idx[2 * h + 1]], __builtin_shufflevector(two[h], two[h], 4, 5, 6, 7));
+  }
+}
+
 // Pairs handled per step of the kernel's loop: two packs of lanes.
 constexpr int kGroup = 2 * kLanes;
 static_assert(kChunk % kGroup == 0);
 
-// Ball-ball contacts of pairs [first, first + count) (count <= kChunk), kGroup pairs per step of
-// the loop, into the chunk; the shear histories are updated in place. The last step of a short
-// chunk repeats its last pair in the spare lanes and keeps only the real ones, so that every
-// pair goes through the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
+// Ball-ball contacts of near pairs [first, first + count) (count <= kChunk; NearPairs), kGroup
+// pairs per step of the loop, into the chunk; their shear histories (in the list's order, at
+// pair[k]) are updated in place. The last step of a short chunk repeats its last pair in the
+// spare lanes, which compute and store the same values again, so that every pair goes through
+// the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
 // of them, by listing the touching ones first, was measured slower: the listing costs more than
 // the lanes it saves.) kUniform: one ball material, so the constants are the same in every lane;
 // kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
@@ -173,6 +224,7 @@ template <bool kUniform, bool kUniformMass>
 [[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
                                   const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner,
+                                  const std::uint32_t* __restrict pair,
                                   const std::uint16_t* __restrict material,
                                   const MaterialTable& mt, double dt, double uniform_sqrt_m_eff,
                                   Vec3* __restrict shear, PairChunk* __restrict out,
@@ -185,15 +237,17 @@ template <bool kUniform, bool kUniformMass>
   }
   for (std::int64_t q = 0; q < count; q += kGroup) {
     const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));
-    std::uint32_t oi[kGroup], pj[kGroup];
+    std::uint32_t oi[kGroup], pj[kGroup], kq[kGroup];
     if (valid == kGroup) {
       __builtin_memcpy(oi, owner + first + q, sizeof(oi));
       __builtin_memcpy(pj, partner + first + q, sizeof(pj));
+      __builtin_memcpy(kq, pair + first + q, sizeof(kq));
     } else {
       for (int l = 0; l < kGroup; ++l) {
         const std::int64_t k = first + q + std::min(l, valid - 1);
         oi[l] = owner[k];
         pj[l] = partner[k];
+        kq[l] = pair[k];
       }
     }
     // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
@@ -250,20 +304,15 @@ template <bool kUniform, bool kUniformMass>
         (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
       }
     }
-    double* shear_q = &shear[first + q].x;
-    double spare[3 * kGroup] = {};
-    if (valid < kGroup) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
-    double* shear_io = valid < kGroup ? spare : shear_q;
-    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
+    const Vector3<Lanes> s_lo = gather_vec3s(shear, kq), s_hi = gather_vec3s(shear, kq + kLanes);
     Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
     const LawResult<Lanes2> f =
         LinearContactLaw::evaluate_lanes(c, nrm, overlap, v_rel, sqrt_m_eff, dt, s);
     const Lanes2 zero{};
     const Vector3<Lanes2> zero3{zero, zero, zero};
     s = select(touching, s, zero3);
-    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
-    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
-    if (valid < kGroup) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
+    scatter_vec3s(shear, kq, {s.x.a, s.y.a, s.z.a});
+    scatter_vec3s(shear, kq + kLanes, {s.x.b, s.y.b, s.z.b});
     const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
     const Vector3<Lanes2> moment = select(touching, cross(nrm, f.on_first_N), zero3);
     store_lanes2(out->fx + q, force.x);
@@ -341,14 +390,15 @@ inline void store_sum(BallSum& sum, Lanes v) {
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
-// Adds the chunk's pairs [first, first + count) to the sums of their balls (an open pair adds
-// zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
+// Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
+// adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
 // record (an 8 x 8 transpose of the chunk's columns), in place of scalar sums with a loop per
 // owner (measured: 13 % more particle-steps/s overall). A ball outside [sum_begin, sum_end)
 // is summed later from records instead (it is still read by another thread's pairs, or it is
-// another thread's), so such pairs are stored as PairShare.
+// another thread's), so such pairs are stored as PairShare (at their index in the list, pair[k]).
 [[gnu::noinline]] void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
-                                  const std::uint32_t* __restrict partner, BallSum* __restrict sum,
+                                  const std::uint32_t* __restrict partner,
+                                  const std::uint32_t* __restrict pair, BallSum* __restrict sum,
                                   PairShare* __restrict share, std::uint32_t sum_begin,
                                   std::uint32_t sum_end, std::int64_t first, std::int64_t count) {
   BallSum unused[2];
@@ -379,8 +429,8 @@ inline void store_sum(BallSum& sum, Lanes v) {
       store_sum(keep_i ? sum[i] : unused[1], run_total);
       run_owner = i;
       if (!(keep_i && keep_j)) {
-        share[k] = PairShare{{pk->fx[q], pk->fy[q], pk->fz[q]}, {pk->mx[q], pk->my[q], pk->mz[q]},
-                             pk->arm_i[q], pk->arm_j[q]};
+        share[pair[k]] = PairShare{{pk->fx[q], pk->fy[q], pk->fz[q]},
+                                   {pk->mx[q], pk->my[q], pk->mz[q]}, pk->arm_i[q], pk->arm_j[q]};
       }
     }
   }
@@ -533,15 +583,20 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
 // Balls [begin, end) whose sums are complete: each stores its force and torque, clears its sum
 // for the next pass and, with `move`, takes its leapfrog step; eight balls at a time on SIMD lanes
 // (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the largest
-// squared displacement since the last build.
-[[gnu::noinline]] double finish_balls(Particles& p, const NeighborList& nl,
-                                      BallSum* __restrict sum, BallState* __restrict state,
-                                      const LeapfrogSettings* move, std::uint32_t begin,
-                                      std::uint32_t end) {
+// squared displacements since the last build and since the near pairs were sorted out.
+struct Moved {
+  double since_build_m2 = 0.0;
+  double since_near_m2 = 0.0;
+};
+[[gnu::noinline]] Moved finish_balls(Particles& p, const NeighborList& nl,
+                                     const Vec3* __restrict near_position,
+                                     BallSum* __restrict sum, BallState* __restrict state,
+                                     const LeapfrogSettings* move, std::uint32_t begin,
+                                     std::uint32_t end) {
   Vec3* __restrict force = p.force_N.data();
   Vec3* __restrict torque = p.torque_N_m.data();
   const Lanes zero{};
-  Lanes max_d2_lanes = zero;
+  Lanes max_d2_lanes = zero, max_near_lanes = zero;
   std::uint32_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
     Lanes sums[kLanes], rows[kLanes];
@@ -566,6 +621,9 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
     store_vec3s(&p.velocity_m_s[i].x, v);
     store_vec3s(&p.spin_rad_s[i].x, w);
     max_d2_lanes = select(max_d2_lanes < d2, d2, max_d2_lanes);
+    const Vector3<Lanes> from_near = x - load_vec3s(&near_position[i].x);
+    const Lanes near_d2 = dot(from_near, from_near);
+    max_near_lanes = select(max_near_lanes < near_d2, near_d2, max_near_lanes);
     // The balls' records for the next pass (as snapshot_balls() would copy them).
     Lanes radius, record[kLanes];
     __builtin_memcpy(&radius, &p.radius_m[i], sizeof(Lanes));
@@ -576,8 +634,11 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
     pair_records(spin, record);
     for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value + 8, &record[l], sizeof(Quad));
   }
-  double max_d2 = 0.0;
-  for (int l = 0; l < kLanes; ++l) max_d2 = std::max(max_d2, max_d2_lanes[l]);
+  Moved moved;
+  for (int l = 0; l < kLanes; ++l) {
+    moved.since_build_m2 = std::max(moved.since_build_m2, max_d2_lanes[l]);
+    moved.since_near_m2 = std::max(moved.since_near_m2, max_near_lanes[l]);
+  }
   for (std::uint32_t k = i; k < end; ++k) {
     force[k] = sum[k].force_N;
     torque[k] = sum[k].torque_N_m;
@@ -585,20 +646,23 @@ void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restr
   }
   if (move) {
     for (std::uint32_t k = i; k < end; ++k) {
-      max_d2 = std::max(max_d2, leapfrog_ball(p, k, *move, nl.position_at_build_m[k]));
+      moved.since_build_m2 =
+          std::max(moved.since_build_m2, leapfrog_ball(p, k, *move, nl.position_at_build_m[k]));
+      moved.since_near_m2 = std::max(moved.since_near_m2, norm2(p.position_m[k] - near_position[k]));
     }
     double lo = 0.0, hi = 0.0;  // the mass range is already known
     snapshot_balls(p, state, i, end, lo, hi);
   }
-  return max_d2;
+  return moved;
 }
 
 // Balls [begin, end) summed from the stored records, after the barrier: partner pairs in
 // reverse-list order, then own pairs in list order, then touching wall candidates in wall order
 // (the order a sum receives them in the sweep), then as finish_balls().
-double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum, BallState* state,
-                            const PairShare* share, const WallShare* wall_share,
-                            const LeapfrogSettings* move, std::uint32_t begin, std::uint32_t end) {
+Moved finish_waiting_balls(Particles& p, const NeighborList& nl, const NearPairs& near,
+                           BallSum* sum, BallState* state, const PairShare* share,
+                           const WallShare* wall_share, const LeapfrogSettings* move,
+                           std::uint32_t begin, std::uint32_t end) {
   constexpr std::uint32_t kAhead = 4;
   for (std::uint32_t i = begin; i < end; ++i) {
     Vec3 f, t;
@@ -610,11 +674,15 @@ double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum, 
       }
       __builtin_prefetch(&share[nl.offset[i + kAhead]]);
     }
+    // Far pairs were not evaluated (their records are stale); their forces are zero.
     for (std::uint32_t q = nl.reverse_offset[i]; q < nl.reverse_offset[i + 1]; ++q) {
-      const PairShare& s = share[nl.reverse_pair[q]];
+      const std::uint32_t k = nl.reverse_pair[q];
+      if (!near.is_near[k]) continue;
+      const PairShare& s = share[k];
       take_as_partner(f, t, s.force_N, s.moment_N, s.partner_arm_m);
     }
     for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      if (!near.is_near[k]) continue;
       const PairShare& s = share[k];
       take_as_owner(f, t, s.force_N, s.moment_N, s.owner_arm_m);
     }
@@ -626,25 +694,14 @@ double finish_waiting_balls(Particles& p, const NeighborList& nl, BallSum* sum, 
     }
     sum[i] = BallSum{f, t};
   }
-  return finish_balls(p, nl, sum, state, move, begin, end);
+  return finish_balls(p, nl, near.position_m.data(), sum, state, move, begin, end);
 }
 
-// Block layout of the current neighbour list: block_reach[b] is one past the largest partner of
-// any owner before block b (balls below it may still be read by earlier blocks), and
-// wall_block_first[w * (blocks + 1) + b] the first candidate of wall w whose ball is in block b
-// or later (candidate lists are in ball order).
+// Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
+// 1) + b] is the first candidate of wall w whose ball is in block b or later (candidate lists are
+// in ball order).
 void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scratch) {
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
-  scratch.block_reach.assign(blocks + 1, 0);
-  std::uint32_t reach = 0;
-  for (std::size_t b = 0; b < blocks; ++b) {
-    scratch.block_reach[b] = reach;
-    const std::size_t first = b * kBallBlock, last = std::min(n, first + kBallBlock);
-    for (std::uint32_t k = nl.offset[first]; k < nl.offset[last]; ++k) {
-      reach = std::max(reach, nl.partner[k] + 1);
-    }
-  }
-  scratch.block_reach[blocks] = reach;
   const std::size_t walls = nl.walls.size();
   scratch.wall_block_first.assign(walls * (blocks + 1), 0);
   for (std::size_t w = 0; w < walls; ++w) {
@@ -673,9 +730,12 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   }
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
   if (scratch.layout_build != nl.rebuild_count() || scratch.layout_partner != nl.partner.data() ||
-      scratch.block_reach.size() != blocks + 1 ||
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);
+  }
+  NearPairs& near = scratch.near;
+  if (!near.valid_for(nl, kBallBlock)) {
+    near.sort_out(p, nl, kBallBlock, scratch.near_margin_of_skin * nl.skin_m());
   }
   scratch.pair_share.resize(nl.partner.size());
   scratch.wall_share.resize(nl.wall_slot.size());
@@ -695,11 +755,14 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   PairShare* share = scratch.pair_share.data();
   if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});  // cleared as used
   BallSum* sum = scratch.ball_sum.data();
-  const std::uint32_t* owner = nl.owner.data();
-  const std::uint32_t* partner = nl.partner.data();
+  // The kernel's pairs: the near ones (NearPairs), and per block of balls where they start.
+  const std::uint32_t* owner = near.owner.data();
+  const std::uint32_t* partner = near.partner.data();
+  const std::uint32_t* pair = near.pair.data();
+  const std::uint32_t* block_first = near.block_first.data();
+  const Vec3* near_position = near.position_m.data();
   const std::uint16_t* material = p.material.data();
   WallShare* wall_share = scratch.wall_share.data();
-  const std::uint32_t* offset = nl.offset.data();
   // One pair chunk and one wall chunk per thread.
   const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
   constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
@@ -720,11 +783,15 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   scratch.thread_pairs.assign(max_threads, 0);
   std::size_t threads_used = 1;
 
-  double max_d2 = 0.0;
+  double max_d2 = 0.0, max_near_d2 = 0.0;
   double inv_m_lo = records_current ? scratch.inv_mass_lo : std::numeric_limits<double>::infinity();
   double inv_m_hi = records_current ? scratch.inv_mass_hi : -inv_m_lo;
-#pragma omp parallel reduction(max : max_d2)
+#pragma omp parallel reduction(max : max_d2, max_near_d2)
   {
+    const auto note = [&](const Moved& m) {
+      max_d2 = std::max(max_d2, m.since_build_m2);
+      max_near_d2 = std::max(max_near_d2, m.since_near_m2);
+    };
     // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
     if (!records_current) {
 #pragma omp for schedule(static) reduction(min : inv_m_lo) reduction(max : inv_m_hi)
@@ -749,11 +816,11 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         before = 0.0;
         for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
       }
-      const auto target = static_cast<std::uint64_t>(static_cast<double>(offset[n]) * before);
+      const auto target = static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
       std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (offset[std::min(n, mid * kBallBlock)] < target) lo = mid + 1; else hi = mid;
+        if (block_first[mid] < target) lo = mid + 1; else hi = mid;
       }
       return lo;
     };
@@ -767,17 +834,17 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
     const std::uint32_t wait_end =
         me == 0 ? first_ball
-                : std::clamp(scratch.block_reach[b_begin], first_ball, end_ball);
+                : std::clamp(near.block_reach[b_begin], first_ball, end_ball);
     const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
     for (std::size_t b = b_begin; b < b_end; ++b) {
       const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
       const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
-      for (std::int64_t k0 = offset[b0], k1 = offset[b1]; k0 < k1; k0 += kChunk) {
+      for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
         const std::int64_t count = std::min(kChunk, k1 - k0);
         const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
                                     : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-        kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
-        take_chunk(chunk, owner, partner, sum, share, wait_end, end_ball, k0, count);
+        kernel(state, owner, partner, pair, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
+        take_chunk(chunk, owner, partner, pair, sum, share, wait_end, end_ball, k0, count);
       }
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
@@ -799,12 +866,12 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
-        max_d2 = std::max(max_d2, finish_balls(p, nl, sum, state, move, std::max(b0, wait_end), b1));
+        note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
       }
     }
     if (threads > 1) {
       scratch.thread_seconds[me] = omp_get_wtime() - sweep_start;
-      scratch.thread_pairs[me] = offset[end_ball] - offset[first_ball];
+      scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
     }
     if (me == 0) threads_used = threads;
     waiting[2 * me] = first_ball;
@@ -820,9 +887,9 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
           seen + waiting[2 * r + 1] - waiting[2 * r]);
       if (end > begin) {
         const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
-        max_d2 = std::max(max_d2, finish_waiting_balls(
-            p, nl, sum, state, share, wall_share, move, base_ball + static_cast<std::uint32_t>(begin),
-            base_ball + static_cast<std::uint32_t>(end)));
+        note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
+                                  base_ball + static_cast<std::uint32_t>(begin),
+                                  base_ball + static_cast<std::uint32_t>(end)));
       }
       seen += waiting[2 * r + 1] - waiting[2 * r];
     }
@@ -833,6 +900,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   scratch.state_build = nl.rebuild_count();
   scratch.inv_mass_lo = inv_m_lo;
   scratch.inv_mass_hi = inv_m_hi;
+  if (move) near.moved_m = std::sqrt(max_near_d2);
   if (threads_used > 1 && !scratch.shares_fixed) {
     rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads_used},
                      {scratch.thread_seconds.data(), threads_used});

@@ -63,6 +63,14 @@ void Simulation::step() {
   ++step_;
 }
 
+void Simulation::set_near_margin(double fraction_of_skin) {
+  if (!(fraction_of_skin > 0.0) || !std::isfinite(fraction_of_skin)) {
+    throw std::invalid_argument("set_near_margin: the fraction of the skin must be positive and finite");
+  }
+  scratch_.near_margin_of_skin = fraction_of_skin;
+  scratch_.near.current = false;
+}
+
 void Simulation::set_thread_shares(std::vector<double> shares) {
   double total = 0.0;
   for (double s : shares) {
@@ -86,6 +94,7 @@ void Simulation::scale_radii(double factor) {
     growth = std::max(growth, std::abs(r * factor - r));
   }
   neighbors_.note_radius_growth(growth);
+  scratch_.near.growth_m += growth;
 }
 
 std::size_t Simulation::memory_bytes() const {
@@ -93,8 +102,8 @@ std::size_t Simulation::memory_bytes() const {
   return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.pair_share) + bytes(scratch_.ball_sum) + bytes(scratch_.ball_state) +
          bytes(scratch_.pair_pack) +
          bytes(scratch_.wall_share) + bytes(scratch_.wall_block_load) +
-         bytes(scratch_.wall_constants) + bytes(scratch_.block_reach) +
-         bytes(scratch_.wall_block_first);
+         bytes(scratch_.wall_constants) + bytes(scratch_.wall_block_first) +
+         scratch_.near.memory_bytes();
 }
 
 }  // namespace dem

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dem/material.hpp"
+#include "dem/near_pairs.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
@@ -63,10 +64,10 @@ struct ForceScratch {
   std::vector<WallShare> wall_share;        // one per wall candidate (NeighborList::wall_slot)
   std::vector<WallLoad> wall_block_load;    // per wall and block of balls
   std::vector<PairConstants> wall_constants;  // per wall and ball material
-  // Layout of the blocks of balls for the current neighbour list (remade after each rebuild):
-  // the first partner index not reached by owners before each block, and where each wall's
-  // candidates of each block start.
-  std::vector<std::uint32_t> block_reach;
+  // The pairs the pass evaluates, and the first partner not reached by owners before each block.
+  NearPairs near;
+  double near_margin_of_skin = 0.125;  // NearPairs::margin_m as a fraction of the skin
+  // Where each wall's candidates of each block of balls start (remade after each rebuild).
   std::vector<std::uint32_t> wall_block_first;
   std::vector<std::uint32_t> waiting;  // per thread: the balls summed after the barrier
   std::size_t layout_build = static_cast<std::size_t>(-1);
@@ -112,6 +113,7 @@ class Simulation {
   // Writable access: the force pass then copies the balls' state afresh (ForceScratch).
   Particles& particles() {
     scratch_.state_current = false;
+    scratch_.near.current = false;
     return particles_;
   }
   const Particles& particles() const { return particles_; }
@@ -119,7 +121,11 @@ class Simulation {
   const std::vector<Wall>& walls() const { return walls_; }
   const MaterialTable& materials() const { return materials_; }
   void set_materials(MaterialTable m) { materials_ = std::move(m); }
-  NeighborList& neighbors() { return neighbors_; }
+  // Writable access: the force pass then sorts its near pairs out afresh (NearPairs).
+  NeighborList& neighbors() {
+    scratch_.near.current = false;
+    return neighbors_;
+  }
   const NeighborList& neighbors() const { return neighbors_; }
   const SimulationSettings& settings() const { return settings_; }
   void set_time_step(double dt_s) { settings_.dt_s = dt_s; }
@@ -134,6 +140,12 @@ class Simulation {
 
   // Bytes held by the balls, the neighbour list and the force scratch (their capacities).
   std::size_t memory_bytes() const;
+
+  // The force pass evaluates the pairs whose gap is below this fraction of the skin and sorts
+  // them out again as the balls move (NearPairs; default 0.125). The results do not depend on it;
+  // >= 1 evaluates every pair of the list.
+  void set_near_margin(double fraction_of_skin);
+  std::uint64_t near_pair_sorts() const { return scratch_.near.sorts; }
 
   // Fixes each thread's fraction of the force pass's pairs (they must be positive; they are
   // normalised to sum 1); empty: back to shares balanced by the threads' measured speeds, the

@@ -1,0 +1,87 @@
+#include "dem/near_pairs.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace dem {
+
+void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin) {
+  const std::size_t n = p.size();
+  const std::size_t blocks = (n + block - 1) / block;
+  const std::size_t pairs = nl.partner.size();
+  is_near.resize(pairs);
+  block_first.assign(blocks + 1, 0);
+  block_reach.assign(blocks + 1, 0);
+  position_m.resize(n);
+  // Per block first its count and its largest partner + 1, then (after the sums) the offsets.
+  std::vector<std::uint32_t>& count = block_first;
+  std::vector<std::uint32_t>& furthest = block_reach;
+  const std::uint32_t* offset = nl.offset.data();
+  std::uint32_t total = 0;
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t first = b * block, last = std::min(n, first + block);
+      std::uint32_t near = 0, reach = 0;
+      for (std::uint32_t k = offset[first]; k < offset[last]; ++k) {
+        const std::uint32_t i = nl.owner[k], j = nl.partner[k];
+        const Vec3 d = p.position_m[j] - p.position_m[i];
+        const double gap = std::sqrt(dot(d, d)) - p.radius_m[i] - p.radius_m[j];
+        is_near[k] = gap < margin;
+        if (is_near[k]) {
+          ++near;
+          reach = std::max(reach, j + 1);
+        } else {
+          nl.shear_N[k] = Vec3{};  // open: the pass would clear it
+        }
+      }
+      count[b + 1] = near;
+      furthest[b + 1] = reach;
+    }
+#pragma omp single
+    {
+      // count[b + 1] becomes the first near pair of block b + 1; furthest[b + 1], the reach of the
+      // blocks before it.
+      for (std::size_t b = 0; b < blocks; ++b) {
+        count[b + 1] += count[b];
+        furthest[b + 1] = std::max(furthest[b + 1], furthest[b]);
+      }
+      total = count[blocks];
+      pair.resize(total);
+      owner.resize(total);
+      partner.resize(total);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t first = b * block, last = std::min(n, first + block);
+      std::uint32_t out = block_first[b];
+      for (std::uint32_t k = offset[first]; k < offset[last]; ++k) {
+        if (!is_near[k]) continue;
+        pair[out] = k;
+        owner[out] = nl.owner[k];
+        partner[out] = nl.partner[k];
+        ++out;
+      }
+      for (std::size_t i = first; i < last; ++i) position_m[i] = p.position_m[i];
+    }
+  }
+  margin_m = margin;
+  moved_m = 0.0;
+  growth_m = 0.0;
+  build = nl.rebuild_count();
+  list = nl.partner.data();
+  block_balls = block;
+  current = true;
+  ++sorts;
+}
+
+std::size_t NearPairs::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(pair) + bytes(owner) + bytes(partner) + bytes(block_first) + bytes(block_reach) +
+         bytes(is_near) + bytes(position_m);
+}
+
+}  // namespace dem

@@ -1,0 +1,58 @@
+// NearPairs: the pairs of the neighbour list that may touch soon. The list holds every pair within
+// the skin, and in a dense packing about a third of them are open (a gap of up to the skin); an
+// open pair's force is zero, and adding zero to a ball's sum changes no bit of it. So the force
+// pass runs only over the pairs whose gap was below a margin (an eighth of the skin) when they were
+// last sorted out, and sorts them out again once the balls have moved, or grown, by enough for a
+// far pair to close the margin: until then every far pair is open, its force zero and its history
+// zero, exactly as if it had been evaluated. The results are therefore the same bits as a pass
+// over every pair (NearPairs tests check it), at any margin.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/neighbor_list.hpp"
+#include "dem/particles.hpp"
+
+namespace dem {
+
+struct NearPairs {
+  // The near pairs in list order: their index in the neighbour list, and their owner and partner
+  // (copies, so that the kernel reads them as contiguous runs).
+  std::vector<std::uint32_t> pair, owner, partner;
+  // Per block of balls (the force pass's blocks, blocks + 1 entries): the first near pair of the
+  // block's owners, and one past the largest partner of any near pair whose owner is in an
+  // earlier block (balls below it may still be read by earlier blocks).
+  std::vector<std::uint32_t> block_first, block_reach;
+  std::vector<std::uint8_t> is_near;  // per pair of the list: 1 for a near pair
+  std::vector<Vec3> position_m;       // per ball: where it was when the pairs were sorted out
+  double margin_m = 0.0;              // a pair is near when its gap is below this
+  // Since the sort: the largest distance any ball moved (the force pass's leapfrog step updates
+  // it) and the summed change of any radius (Simulation::scale_radii).
+  double moved_m = 0.0;
+  double growth_m = 0.0;
+  // The list the pairs were taken from (rebuild count and storage); false after the balls were
+  // handed out for writing, which may have moved them anywhere.
+  std::size_t build = static_cast<std::size_t>(-1);
+  const std::uint32_t* list = nullptr;
+  std::uint32_t block_balls = 0;
+  bool current = false;
+  std::uint64_t sorts = 0;  // how many times the pairs were sorted out
+
+  // True while every pair left out is certainly still open: the same list, and no two balls can
+  // have closed a gap of margin_m (each moved at most moved_m and grew at most growth_m).
+  bool valid_for(const NeighborList& nl, std::uint32_t block) const {
+    return current && build == nl.rebuild_count() && list == nl.partner.data() &&
+           block_balls == block && 2.0 * (moved_m + growth_m) < margin_m;
+  }
+
+  // Sorts the pairs of `nl` out at the balls' present positions (in parallel over blocks of
+  // `block` balls): near when the gap is below `margin`. Far pairs are open, so their shear
+  // history is cleared, as the force pass would clear it.
+  void sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin);
+
+  // Bytes held by the arrays (their capacities).
+  std::size_t memory_bytes() const;
+};
+
+}  // namespace dem

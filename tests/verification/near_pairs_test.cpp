@@ -1,0 +1,159 @@
+// The force pass evaluates only the pairs whose gap was below a margin when it last sorted them
+// out (NearPairs), and sorts them out again before a far pair could close the margin: by motion,
+// by growth of the radii, or by balls moved from outside. A far pair is then still open, so
+// skipping it changes nothing; these tests hold runs at different margins (the smallest sorts
+// the pairs out nearly every step, the largest evaluates every pair of the list) to the same bits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "dem/near_pairs.hpp"
+#include "dem/simulation.hpp"
+#include "verification_support.hpp"
+
+namespace {
+
+using dem::Vec3;
+
+dem::Simulation column(double margin_of_skin) {
+  dem::Simulation sim = verification::falling_column(21, 8, 4, 16.0e-3, dem::Damping{0.3, 0.2, 0.0});
+  sim.set_near_margin(margin_of_skin);
+  return sim;
+}
+
+// "" when the balls (by tag) have the same positions, velocities, spins and forces bit for bit,
+// else the first difference.
+std::string difference(const dem::Simulation& a, const dem::Simulation& b) {
+  const dem::Particles &p = a.particles(), &q = b.particles();
+  if (p.size() != q.size()) return "ball counts differ";
+  std::vector<std::size_t> in_q(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) in_q[q.tag[i]] = i;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t j = in_q[p.tag[i]];
+    const std::pair<const char*, bool> fields[] = {
+        {"position", std::memcmp(&p.position_m[i], &q.position_m[j], sizeof(Vec3)) == 0},
+        {"velocity", std::memcmp(&p.velocity_m_s[i], &q.velocity_m_s[j], sizeof(Vec3)) == 0},
+        {"spin", std::memcmp(&p.spin_rad_s[i], &q.spin_rad_s[j], sizeof(Vec3)) == 0},
+        {"force", std::memcmp(&p.force_N[i], &q.force_N[j], sizeof(Vec3)) == 0}};
+    for (const auto& [name, same] : fields) {
+      if (!same) return std::string(name) + " of tag " + std::to_string(p.tag[i]);
+    }
+  }
+  return "";
+}
+
+// Pairs of the list that overlap now.
+std::size_t touching_pairs(const dem::Simulation& sim) {
+  const dem::Particles& p = sim.particles();
+  const dem::NeighborList& nl = sim.neighbors();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < nl.partner.size(); ++k) {
+    const std::uint32_t i = nl.owner[k], j = nl.partner[k];
+    n += dem::norm(p.position_m[j] - p.position_m[i]) < p.radius_m[i] + p.radius_m[j];
+  }
+  return n;
+}
+
+constexpr double kMargins[] = {0.01, 0.125, 2.0};
+
+TEST(NearPairs, SkippingTheFarPairsChangesNoBit) {
+  verification::ThreadCount count(1);
+  std::vector<dem::Simulation> runs;
+  for (double m : kMargins) runs.push_back(column(m));
+  for (int s = 1; s <= 15000; ++s) {
+    for (dem::Simulation& sim : runs) sim.step();
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      ASSERT_EQ(difference(runs[0], runs[r]), "")
+          << "margins " << kMargins[0] << " and " << kMargins[r] << " of the skin part at step " << s;
+    }
+  }
+  EXPECT_GT(touching_pairs(runs[0]), runs[0].particles().size() / 2) << "the column should have settled";
+  EXPECT_GT(runs[0].neighbors().rebuild_count(), 2u) << "the run should rebuild the list";
+  // The smallest margin sorts far more often than the list is rebuilt; the default, more than once
+  // per build.
+  EXPECT_GT(runs[0].near_pair_sorts(), 10 * runs[0].neighbors().rebuild_count());
+  EXPECT_GT(runs[1].near_pair_sorts(), runs[1].neighbors().rebuild_count());
+}
+
+// Radius expansion (as the specimen generator grows its balls), faster than the balls move: the
+// growth counts toward the margin, so the pairs are sorted out again before a growing far pair
+// touches.
+TEST(NearPairs, GrowingRadiiChangeNoBit) {
+  verification::ThreadCount count(1);
+  std::vector<dem::Simulation> runs;
+  for (double m : kMargins) runs.push_back(column(m));
+  for (int s = 1; s <= 120; ++s) {
+    for (dem::Simulation& sim : runs) {
+      sim.scale_radii(1.001);
+      sim.step();
+    }
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      ASSERT_EQ(difference(runs[0], runs[r]), "")
+          << "margins " << kMargins[0] << " and " << kMargins[r] << " part at step " << s;
+    }
+  }
+  EXPECT_GT(touching_pairs(runs[0]), 100u) << "the growth should have closed gaps";
+}
+
+// A ball moved from outside (through writable access) onto a partner it was far from: the pass
+// sorts the pairs out afresh instead of trusting the old sort.
+TEST(NearPairs, BallsMovedFromOutsideChangeNoBit) {
+  verification::ThreadCount count(1);
+  std::vector<dem::Simulation> runs;
+  for (double m : {0.125, 2.0}) runs.push_back(column(m));
+  for (dem::Simulation& sim : runs) sim.run(300);
+  ASSERT_EQ(difference(runs[0], runs[1]), "");
+  // A pair of the list with a gap of more than half the skin (both runs have the same list).
+  const dem::Simulation& view = runs[0];
+  const dem::NeighborList& nl = view.neighbors();
+  const dem::Particles& p0 = view.particles();
+  const auto gap_of = [&](std::size_t k) {
+    return dem::norm(p0.position_m[nl.partner[k]] - p0.position_m[nl.owner[k]]) -
+           p0.radius_m[nl.owner[k]] - p0.radius_m[nl.partner[k]];
+  };
+  std::size_t k = 0;
+  while (k < nl.partner.size() && gap_of(k) < 0.5 * nl.skin_m()) ++k;
+  ASSERT_LT(k, nl.partner.size()) << "no far pair in the list";
+  const std::uint32_t i = nl.owner[k], j = nl.partner[k];
+  for (dem::Simulation& sim : runs) {
+    dem::Particles& p = sim.particles();
+    const Vec3 d = p.position_m[j] - p.position_m[i];
+    const double reach = p.radius_m[i] + p.radius_m[j] - 0.5e-6;  // 0.5 um of overlap
+    p.position_m[j] = p.position_m[i] + d * (reach / dem::norm(d));
+    sim.step();
+  }
+  EXPECT_EQ(difference(runs[0], runs[1]), "");
+}
+
+// Sorting out three pairs by hand: overlapping, a gap below the margin, a gap above it.
+TEST(NearPairs, SortOutKeepsThePairsBelowTheMargin) {
+  dem::Particles p;
+  for (double x : {0.0, 1.9e-3, 3.95e-3, 6.1e-3}) p.add(static_cast<std::int64_t>(p.size()), {x, 0.0, 0.0}, 1.0e-3, 2500.0, 0);
+  dem::NeighborList nl(0.2e-3);
+  nl.rebuild(p, {});
+  ASSERT_EQ(nl.partner.size(), 3u);  // 0-1 (overlap 0.1 mm), 1-2 (gap 0.05 mm), 2-3 (gap 0.15 mm)
+  for (Vec3& s : nl.shear_N) s = {1.0, 2.0, 3.0};
+  dem::NearPairs near;
+  near.sort_out(p, nl, 128, 0.1e-3);
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t k : near.pair) kept.push_back(k);
+  ASSERT_EQ(kept.size(), 2u);
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const bool far = std::find(kept.begin(), kept.end(), k) == kept.end();
+    const Vec3 d = p.position_m[nl.partner[k]] - p.position_m[nl.owner[k]];
+    const double gap = dem::norm(d) - 2.0e-3;
+    EXPECT_EQ(far, gap > 0.1e-3) << "pair " << k << " gap " << gap;
+    EXPECT_EQ(nl.shear_N[k].x, far ? 0.0 : 1.0) << "a far pair's history is cleared, a near one's kept";
+    EXPECT_EQ(near.is_near[k], far ? 0 : 1);
+  }
+  ASSERT_EQ(near.block_first.size(), 2u);
+  EXPECT_EQ(near.block_first[1], 2u);
+  EXPECT_TRUE(near.valid_for(nl, 128));
+  near.moved_m = 0.05e-3;  // two balls moving 0.05 mm each could close the margin
+  EXPECT_FALSE(near.valid_for(nl, 128));
+}
+
+}  // namespace
