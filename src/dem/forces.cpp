@@ -158,64 +158,14 @@ inline void store_lanes2(double* p, const Lanes2& v) {
   __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
 }
 
-// One Vec3 as the first three lanes of a quad, and back (the fourth lane is not touched in memory).
-inline Quad load_vec3(const Vec3& v) {
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  return _mm256_maskz_loadu_pd(0x7, &v.x);
-#else
-  Quad q{};
-  __builtin_memcpy(&q, &v.x, 3 * sizeof(double));
-  return q;
-#endif
-}
-inline void store_vec3(Vec3& v, Quad q) {
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  _mm256_mask_storeu_pd(&v.x, 0x7, q);
-#else
-  __builtin_memcpy(&v.x, &q, 3 * sizeof(double));
-#endif
-}
-
-// The Vec3s base[idx[0..7]] (scattered) as three lane packs x, y, z, and back; as load_quads()
-// with the fourth field dropped. An index may repeat if the values stored for it are the same.
-inline Vector3<Lanes> gather_vec3s(const Vec3* __restrict base, const std::uint32_t* idx) {
-  Lanes c[4];
-  for (int h = 0; h < 4; ++h) {
-    c[h] = __builtin_shufflevector(load_vec3(base[idx[2 * h]]), load_vec3(base[idx[2 * h + 1]]),
-                                   0, 1, 2, 3, 4, 5, 6, 7);
-  }
-  const Lanes t0 = __builtin_shuffle(c[0], c[1], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
-  const Lanes t1 = __builtin_shuffle(c[0], c[1], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
-  const Lanes t2 = __builtin_shuffle(c[2], c[3], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
-  const Lanes t3 = __builtin_shuffle(c[2], c[3], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
-  return {__builtin_shuffle(t0, t2, LaneMask{0, 1, 2, 3, 8, 9, 10, 11}),
-          __builtin_shuffle(t0, t2, LaneMask{4, 5, 6, 7, 12, 13, 14, 15}),
-          __builtin_shuffle(t1, t3, LaneMask{0, 1, 2, 3, 8, 9, 10, 11})};
-}
-inline void scatter_vec3s(Vec3* __restrict base, const std::uint32_t* idx, const Vector3<Lanes>& v) {
-  const Lanes zero{};
-  const LaneMask lo{0, 8, 1, 9, 2, 10, 3, 11}, hi{4, 12, 5, 13, 6, 14, 7, 15};
-  const Lanes xy_lo = __builtin_shuffle(v.x, v.y, lo), xy_hi = __builtin_shuffle(v.x, v.y, hi);
-  const Lanes z_lo = __builtin_shuffle(v.z, zero, lo), z_hi = __builtin_shuffle(v.z, zero, hi);
-  // Two balls' x y z 0 per pack.
-  const LaneMask first{0, 1, 8, 9, 2, 3, 10, 11}, second{4, 5, 12, 13, 6, 7, 14, 15};
-  const Lanes two[4] = {__builtin_shuffle(xy_lo, z_lo, first), __builtin_shuffle(xy_lo, z_lo, second),
-                        __builtin_shuffle(xy_hi, z_hi, first), __builtin_shuffle(xy_hi, z_hi, second)};
-  for (int h = 0; h < 4; ++h) {
-    store_vec3(base[idx[2 * h]], __builtin_shufflevector(two[h], two[h], 0, 1, 2, 3));
-    store_vec3(base[idx[2 * h + 1]], __builtin_shufflevector(two[h], two[h], 4, 5, 6, 7));
-  }
-}
-
 // Pairs handled per step of the kernel's loop: two packs of lanes.
 constexpr int kGroup = 2 * kLanes;
 static_assert(kChunk % kGroup == 0);
 
 // Ball-ball contacts of near pairs [first, first + count) (count <= kChunk; NearPairs), kGroup
-// pairs per step of the loop, into the chunk; their shear histories (in the list's order, at
-// pair[k]) are updated in place. The last step of a short chunk repeats its last pair in the
-// spare lanes, which compute and store the same values again, so that every pair goes through
-// the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
+// pairs per step of the loop, into the chunk; their shear histories (NearPairs::shear) are
+// updated in place. The last step of a short chunk repeats its last pair in the spare lanes and
+// keeps only the real ones, so that every pair goes through the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
 // of them, by listing the touching ones first, was measured slower: the listing costs more than
 // the lanes it saves.) kUniform: one ball material, so the constants are the same in every lane;
 // kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
@@ -224,7 +174,6 @@ template <bool kUniform, bool kUniformMass>
 [[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
                                   const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner,
-                                  const std::uint32_t* __restrict pair,
                                   const std::uint16_t* __restrict material,
                                   const MaterialTable& mt, double dt, double uniform_sqrt_m_eff,
                                   Vec3* __restrict shear, PairChunk* __restrict out,
@@ -237,17 +186,15 @@ template <bool kUniform, bool kUniformMass>
   }
   for (std::int64_t q = 0; q < count; q += kGroup) {
     const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));
-    std::uint32_t oi[kGroup], pj[kGroup], kq[kGroup];
+    std::uint32_t oi[kGroup], pj[kGroup];
     if (valid == kGroup) {
       __builtin_memcpy(oi, owner + first + q, sizeof(oi));
       __builtin_memcpy(pj, partner + first + q, sizeof(pj));
-      __builtin_memcpy(kq, pair + first + q, sizeof(kq));
     } else {
       for (int l = 0; l < kGroup; ++l) {
         const std::int64_t k = first + q + std::min(l, valid - 1);
         oi[l] = owner[k];
         pj[l] = partner[k];
-        kq[l] = pair[k];
       }
     }
     // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
@@ -304,15 +251,20 @@ template <bool kUniform, bool kUniformMass>
         (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
       }
     }
-    const Vector3<Lanes> s_lo = gather_vec3s(shear, kq), s_hi = gather_vec3s(shear, kq + kLanes);
+    double* shear_q = &shear[first + q].x;
+    double spare[3 * kGroup] = {};
+    if (valid < kGroup) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
+    double* shear_io = valid < kGroup ? spare : shear_q;
+    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
     Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
     const LawResult<Lanes2> f =
         LinearContactLaw::evaluate_lanes(c, nrm, overlap, v_rel, sqrt_m_eff, dt, s);
     const Lanes2 zero{};
     const Vector3<Lanes2> zero3{zero, zero, zero};
     s = select(touching, s, zero3);
-    scatter_vec3s(shear, kq, {s.x.a, s.y.a, s.z.a});
-    scatter_vec3s(shear, kq + kLanes, {s.x.b, s.y.b, s.z.b});
+    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
+    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
+    if (valid < kGroup) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
     const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
     const Vector3<Lanes2> moment = select(touching, cross(nrm, f.on_first_N), zero3);
     store_lanes2(out->fx + q, force.x);
@@ -751,7 +703,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   }
 
   const bool uniform = mt.size() == 1;
-  Vec3* shear = nl.shear_N.data();
+  Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
   PairShare* share = scratch.pair_share.data();
   if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});  // cleared as used
   BallSum* sum = scratch.ball_sum.data();
@@ -843,7 +795,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         const std::int64_t count = std::min(kChunk, k1 - k0);
         const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
                                     : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-        kernel(state, owner, partner, pair, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
+        kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
         take_chunk(chunk, owner, partner, pair, sum, share, wait_end, end_ball, k0, count);
       }
       for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -900,6 +852,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   scratch.state_build = nl.rebuild_count();
   scratch.inv_mass_lo = inv_m_lo;
   scratch.inv_mass_hi = inv_m_hi;
+  near.live = true;
   if (move) near.moved_m = std::sqrt(max_near_d2);
   if (threads_used > 1 && !scratch.shares_fixed) {
     rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads_used},
@@ -924,6 +877,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
 void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
                             NeighborList& nl, double dt, ForceScratch& scratch) {
   force_pass(p, mt, walls, nl, dt, scratch, nullptr);
+  scratch.near.put_back(nl);
 }
 
 double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,

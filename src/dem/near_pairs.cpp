@@ -4,10 +4,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace dem {
 
+void NearPairs::put_back(NeighborList& nl) {
+  if (!live) return;
+  // (Not the storage: a copied Simulation holds a copy of the same list.)
+  if (build != nl.rebuild_count() || nl.shear_N.size() != is_near.size()) {
+    throw std::logic_error("NearPairs::put_back: the neighbour list changed while the near pairs' histories were live");
+  }
+  Vec3* to = nl.shear_N.data();
+  const std::int64_t count = static_cast<std::int64_t>(pair.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < count; ++k) to[pair[k]] = shear[k];
+  live = false;
+}
+
 void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin) {
+  put_back(nl);
   const std::size_t n = p.size();
   const std::size_t blocks = (n + block - 1) / block;
   const std::size_t pairs = nl.partner.size();
@@ -53,6 +68,7 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
       pair.resize(total);
       owner.resize(total);
       partner.resize(total);
+      shear.resize(total);
     }
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -63,6 +79,7 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
         pair[out] = k;
         owner[out] = nl.owner[k];
         partner[out] = nl.partner[k];
+        shear[out] = nl.shear_N[k];
         ++out;
       }
       for (std::size_t i = first; i < last; ++i) position_m[i] = p.position_m[i];
@@ -81,7 +98,7 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
 std::size_t NearPairs::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(pair) + bytes(owner) + bytes(partner) + bytes(block_first) + bytes(block_reach) +
-         bytes(is_near) + bytes(position_m);
+         bytes(is_near) + bytes(position_m) + bytes(shear);
 }
 
 }  // namespace dem

@@ -20,6 +20,12 @@ struct NearPairs {
   // The near pairs in list order: their index in the neighbour list, and their owner and partner
   // (copies, so that the kernel reads them as contiguous runs).
   std::vector<std::uint32_t> pair, owner, partner;
+  // Their shear histories, in the same order: while `live`, these are the current ones and the
+  // list's own entries for near pairs are stale (the kernel reads and writes this contiguous copy
+  // instead of the list's scattered entries: measured 13 % of the kernel's time); put_back()
+  // returns them to the list.
+  std::vector<Vec3> shear;
+  bool live = false;
   // Per block of balls (the force pass's blocks, blocks + 1 entries): the first near pair of the
   // block's owners, and one past the largest partner of any near pair whose owner is in an
   // earlier block (balls below it may still be read by earlier blocks).
@@ -48,8 +54,13 @@ struct NearPairs {
 
   // Sorts the pairs of `nl` out at the balls' present positions (in parallel over blocks of
   // `block` balls): near when the gap is below `margin`. Far pairs are open, so their shear
-  // history is cleared, as the force pass would clear it.
+  // history is cleared, as the force pass would clear it. Puts the live histories back first.
   void sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin);
+
+  // Writes the live histories back into the list they came from (before it is rebuilt, read or
+  // changed); nothing to do when they are not live. A list rebuilt while they were live would
+  // lose them: that is a programming error and throws std::logic_error.
+  void put_back(NeighborList& nl);
 
   // Bytes held by the arrays (their capacities).
   std::size_t memory_bytes() const;

@@ -28,6 +28,7 @@ Simulation::Simulation(Particles particles, MaterialTable materials, std::vector
 
 void Simulation::compute_forces() {
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
+    scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
   compute_contact_forces(particles_, materials_, walls_, neighbors_, settings_.dt_s, scratch_);
@@ -37,6 +38,7 @@ void Simulation::step() {
   // Forces at t, then velocities to t + dt/2 and positions to t + dt, fused in one sweep.
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
+    scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
   const double t1 = profiling_ ? omp_get_wtime() : 0.0;

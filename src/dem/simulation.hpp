@@ -121,12 +121,18 @@ class Simulation {
   const std::vector<Wall>& walls() const { return walls_; }
   const MaterialTable& materials() const { return materials_; }
   void set_materials(MaterialTable m) { materials_ = std::move(m); }
-  // Writable access: the force pass then sorts its near pairs out afresh (NearPairs).
+  // The neighbour list with every pair's current shear history: the force pass keeps the near
+  // pairs' histories in its own contiguous copy (NearPairs) and puts them back here first.
+  // Writable access also makes the next pass sort its near pairs out afresh.
   NeighborList& neighbors() {
+    scratch_.near.put_back(neighbors_);
     scratch_.near.current = false;
     return neighbors_;
   }
-  const NeighborList& neighbors() const { return neighbors_; }
+  const NeighborList& neighbors() const {
+    scratch_.near.put_back(neighbors_);  // logically const: the histories are the same values
+    return neighbors_;
+  }
   const SimulationSettings& settings() const { return settings_; }
   void set_time_step(double dt_s) { settings_.dt_s = dt_s; }
   void set_gravity(const Vec3& g) { settings_.gravity_m_s2 = g; }
@@ -162,8 +168,9 @@ class Simulation {
   MaterialTable materials_;
   std::vector<Wall> walls_;
   SimulationSettings settings_;
-  NeighborList neighbors_;
-  ForceScratch scratch_;
+  // mutable: the const neighbors() puts the force pass's live histories back into the list.
+  mutable NeighborList neighbors_;
+  mutable ForceScratch scratch_;
   double time_s_ = 0.0;
   std::int64_t step_ = 0;
   bool profiling_ = false;
