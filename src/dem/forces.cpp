@@ -9,8 +9,9 @@
 // taking a contiguous run of blocks with its share of the pairs (shares that follow the threads'
 // measured speeds, thread_balance.hpp, so that a slower or busier core gets fewer). For each
 // block:
-//  1. its pairs (those its balls own), in fixed chunks of 128: the contact law on SIMD lanes,
-//     2 x 8 pairs at a time (new shear history, force, n x F, both arms), then each pair added
+//  1. its near pairs (those its balls own that may touch, NearPairs), in fixed chunks of 128:
+//     the contact law on SIMD lanes, 2 x 8 pairs at a time (new shear history, force, n x F,
+//     both arms), then each pair added
 //     to its two balls' running sums, one SIMD multiply-add per ball (the owner's sum kept in a
 //     register while its pairs last);
 //  2. its wall candidates: the shape's contact geometry, the law on lanes, the sums;
@@ -165,9 +166,10 @@ static_assert(kChunk % kGroup == 0);
 // Ball-ball contacts of near pairs [first, first + count) (count <= kChunk; NearPairs), kGroup
 // pairs per step of the loop, into the chunk; their shear histories (NearPairs::shear) are
 // updated in place. The last step of a short chunk repeats its last pair in the spare lanes and
-// keeps only the real ones, so that every pair goes through the same (SIMD) instructions. (Skipping the pairs that do not touch, a third
-// of them, by listing the touching ones first, was measured slower: the listing costs more than
-// the lanes it saves.) kUniform: one ball material, so the constants are the same in every lane;
+// keeps only the real ones, so that every pair goes through the same (SIMD) instructions.
+// (Listing the touching pairs first every step and skipping the rest was measured slower: the
+// listing cost more than the lanes it saved; the near pairs are sorted out only every few hundred
+// steps.) kUniform: one ball material, so the constants are the same in every lane;
 // kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
 // computed as the lanes would, so the results do not change).
 template <bool kUniform, bool kUniformMass>
@@ -600,7 +602,8 @@ struct Moved {
     for (std::uint32_t k = i; k < end; ++k) {
       moved.since_build_m2 =
           std::max(moved.since_build_m2, leapfrog_ball(p, k, *move, nl.position_at_build_m[k]));
-      moved.since_near_m2 = std::max(moved.since_near_m2, norm2(p.position_m[k] - near_position[k]));
+      moved.since_near_m2 =
+          std::max(moved.since_near_m2, norm2(p.position_m[k] - near_position[k]));
     }
     double lo = 0.0, hi = 0.0;  // the mass range is already known
     snapshot_balls(p, state, i, end, lo, hi);
@@ -621,7 +624,8 @@ Moved finish_waiting_balls(Particles& p, const NeighborList& nl, const NearPairs
     // The records are scattered and often written by another core: asked for four balls ahead
     // (measured: the phase after the barrier took 20 instead of 28 us a step at 2 threads).
     if (i + kAhead < end) {
-      for (std::uint32_t q = nl.reverse_offset[i + kAhead]; q < nl.reverse_offset[i + kAhead + 1]; ++q) {
+      const std::uint32_t* ahead = nl.reverse_offset.data() + i + kAhead;
+      for (std::uint32_t q = ahead[0]; q < ahead[1]; ++q) {
         __builtin_prefetch(&share[nl.reverse_pair[q]]);
       }
       __builtin_prefetch(&share[nl.offset[i + kAhead]]);
@@ -768,7 +772,8 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         before = 0.0;
         for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
       }
-      const auto target = static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
+      const auto target =
+          static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
       std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
