@@ -138,7 +138,7 @@ void DssRun::record(const Sample& s) {
 }
 
 void DssRun::check_health(Stage stage) const {
-  const dem::Particles& p = sim_->particles();
+  const dem::Particles& p = std::as_const(*sim_).particles();
   const auto& walls = sim_->walls();
   const double z_bot = std::get<dem::PlaneWall>(walls[kBottomCap].shape).point_m.z;
   const double z_top = std::get<dem::PlaneWall>(walls[kTopCap].shape).point_m.z;
@@ -192,7 +192,7 @@ void DssRun::generate() {
     observer_.on_message(fmt::format(
         "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
         "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
-        sim_->particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
+        std::as_const(*sim_).particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
         settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s, crit.mode));
     record(take_sample(Stage::generate));
     pos_.phase = 1;
@@ -271,7 +271,7 @@ void DssRun::consolidate() {
     // Normal dashpot of one ball-cap contact, c = 2 beta_n sqrt(m k) (the cap counts as rigid).
     const dem::PairConstants pc = sim_->materials().wall_pair(
         0, spec_.walls.normal_stiffness_N_per_m, spec_.walls.shear_stiffness_N_per_m, 0.0);
-    wall_dashpot_ = pc.dashpot_n * std::sqrt(sim_->particles().mass_kg[0]);
+    wall_dashpot_ = pc.dashpot_n * std::sqrt(std::as_const(*sim_).particles().mass_kg[0]);
   }
 
   // Phase 1: both caps close at the platen speed until the mean cap stress reaches the target.
@@ -396,7 +396,7 @@ void DssRun::shear() {
     const dem::PairConstants pc = sim_->materials().wall_pair(
         0, spec_.walls.normal_stiffness_N_per_m, spec_.walls.shear_stiffness_N_per_m, sh.cap_friction);
     wall_shear_to_normal_ = pc.ks / pc.kn;
-    wall_shear_dashpot_ = pc.dashpot_s * std::sqrt(sim_->particles().mass_kg[0]);
+    wall_shear_dashpot_ = pc.dashpot_s * std::sqrt(std::as_const(*sim_).particles().mass_kg[0]);
   }
 
   const bool hold_cylinder_volume = !shear_drained_ && sh.cylinder_holds_volume &&
