@@ -37,11 +37,11 @@ struct NearPairs {
   // it) and the summed change of any radius (Simulation::scale_radii).
   double moved_m = 0.0;
   double growth_m = 0.0;
-  // The list the pairs were taken from (rebuild count and storage); false after the balls were
-  // handed out for writing, which may have moved them anywhere.
+  // The list the pairs were taken from (its rebuild count and storage) and the block size.
   std::size_t build = static_cast<std::size_t>(-1);
   const std::uint32_t* list = nullptr;
   std::uint32_t block_balls = 0;
+  // False after the balls or the list were handed out for writing (they may have moved anywhere).
   bool current = false;
   std::uint64_t sorts = 0;  // how many times the pairs were sorted out
 
