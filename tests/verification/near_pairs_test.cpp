@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,27 +21,6 @@ dem::Simulation column(double margin_of_skin) {
   dem::Simulation sim = verification::falling_column(21, 8, 4, 16.0e-3, dem::Damping{0.3, 0.2, 0.0});
   sim.set_near_margin(margin_of_skin);
   return sim;
-}
-
-// "" when the balls (by tag) have the same positions, velocities, spins and forces bit for bit,
-// else the first difference.
-std::string difference(const dem::Simulation& a, const dem::Simulation& b) {
-  const dem::Particles &p = a.particles(), &q = b.particles();
-  if (p.size() != q.size()) return "ball counts differ";
-  std::vector<std::size_t> in_q(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) in_q[q.tag[i]] = i;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::size_t j = in_q[p.tag[i]];
-    const std::pair<const char*, bool> fields[] = {
-        {"position", std::memcmp(&p.position_m[i], &q.position_m[j], sizeof(Vec3)) == 0},
-        {"velocity", std::memcmp(&p.velocity_m_s[i], &q.velocity_m_s[j], sizeof(Vec3)) == 0},
-        {"spin", std::memcmp(&p.spin_rad_s[i], &q.spin_rad_s[j], sizeof(Vec3)) == 0},
-        {"force", std::memcmp(&p.force_N[i], &q.force_N[j], sizeof(Vec3)) == 0}};
-    for (const auto& [name, same] : fields) {
-      if (!same) return std::string(name) + " of tag " + std::to_string(p.tag[i]);
-    }
-  }
-  return "";
 }
 
 // Pairs of the list that overlap now.
@@ -66,7 +44,7 @@ TEST(NearPairs, SkippingTheFarPairsChangesNoBit) {
   for (int s = 1; s <= 15000; ++s) {
     for (dem::Simulation& sim : runs) sim.step();
     for (std::size_t r = 1; r < runs.size(); ++r) {
-      ASSERT_EQ(difference(runs[0], runs[r]), "")
+      ASSERT_EQ(verification::ball_difference(runs[0], runs[r]), "")
           << "margins " << kMargins[0] << " and " << kMargins[r] << " of the skin part at step " << s;
     }
   }
@@ -91,7 +69,7 @@ TEST(NearPairs, GrowingRadiiChangeNoBit) {
       sim.step();
     }
     for (std::size_t r = 1; r < runs.size(); ++r) {
-      ASSERT_EQ(difference(runs[0], runs[r]), "")
+      ASSERT_EQ(verification::ball_difference(runs[0], runs[r]), "")
           << "margins " << kMargins[0] << " and " << kMargins[r] << " part at step " << s;
     }
   }
@@ -105,7 +83,7 @@ TEST(NearPairs, BallsMovedFromOutsideChangeNoBit) {
   std::vector<dem::Simulation> runs;
   for (double m : {0.125, 2.0}) runs.push_back(column(m));
   for (dem::Simulation& sim : runs) sim.run(300);
-  ASSERT_EQ(difference(runs[0], runs[1]), "");
+  ASSERT_EQ(verification::ball_difference(runs[0], runs[1]), "");
   // A pair of the list with a gap of more than half the skin (both runs have the same list).
   const dem::Simulation& view = runs[0];
   const dem::NeighborList& nl = view.neighbors();
@@ -125,7 +103,7 @@ TEST(NearPairs, BallsMovedFromOutsideChangeNoBit) {
     p.position_m[j] = p.position_m[i] + d * (reach / dem::norm(d));
     sim.step();
   }
-  EXPECT_EQ(difference(runs[0], runs[1]), "");
+  EXPECT_EQ(verification::ball_difference(runs[0], runs[1]), "");
 }
 
 // Sorting out three pairs by hand: overlapping, a gap below the margin, a gap above it.

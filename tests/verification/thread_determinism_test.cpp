@@ -3,9 +3,6 @@
 // velocities and spins of every ball, and the wall loads.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,49 +13,11 @@
 
 namespace {
 
-using dem::Vec3;
-
 // Balls falling into a frictional cylinder onto a floor, with more balls than one wall block of the
 // force pass (256 candidates) and more than one pair-loop chunk per thread, so that both threads
 // hold pairs and wall candidates.
 dem::Simulation make_falling_column(dem::Damping damping = dem::Damping{0.3, 0.2, 0.0}) {
   return verification::falling_column(99, 11, 3, 22.0e-3, damping);
-}
-
-// The state of every ball by tag (the order in memory is the neighbour list's business).
-struct State {
-  std::vector<Vec3> x, v, w, f;
-};
-
-State state_of(const dem::Simulation& sim) {
-  const dem::Particles& p = sim.particles();
-  State s;
-  s.x.resize(p.size()), s.v.resize(p.size()), s.w.resize(p.size()), s.f.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    s.x[p.tag[i]] = p.position_m[i];
-    s.v[p.tag[i]] = p.velocity_m_s[i];
-    s.w[p.tag[i]] = p.spin_rad_s[i];
-    s.f[p.tag[i]] = p.force_N[i];
-  }
-  return s;
-}
-
-bool same_bits(const Vec3& a, const Vec3& b) {
-  return std::memcmp(&a, &b, sizeof(Vec3)) == 0;
-}
-
-// "" when equal bit for bit, else the first difference, for the failure message.
-std::string first_difference(const char* what, const std::vector<Vec3>& a,
-                             const std::vector<Vec3>& b) {
-  for (std::size_t t = 0; t < a.size(); ++t) {
-    if (same_bits(a[t], b[t])) continue;
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "%s of tag %zu: (%.17g, %.17g, %.17g) vs (%.17g, %.17g, %.17g)", what, t, a[t].x,
-                  a[t].y, a[t].z, b[t].x, b[t].y, b[t].z);
-    return text;
-  }
-  return "";
 }
 
 // Two copies of the same run advanced side by side, one at 1 thread and one at 2, compared after
@@ -88,14 +47,10 @@ TEST_P(ThreadDeterminismInProcess, OneAndTwoThreadsBitwiseEqual) {
       verification::ThreadCount count(2);
       two.step();
     }
-    const State a = state_of(one), b = state_of(two);
-    std::string diff = first_difference("force", a.f, b.f);
-    if (diff.empty()) diff = first_difference("position", a.x, b.x);
-    if (diff.empty()) diff = first_difference("velocity", a.v, b.v);
-    if (diff.empty()) diff = first_difference("spin", a.w, b.w);
+    std::string diff = verification::ball_difference(one, two);
     for (std::size_t w = 0; diff.empty() && w < one.walls().size(); ++w) {
-      diff = first_difference("wall load", {one.walls()[w].load.force_N},
-                              {two.walls()[w].load.force_N});
+      diff = verification::vec3_difference("load", "wall " + std::to_string(w),
+                                           one.walls()[w].load.force_N, two.walls()[w].load.force_N);
     }
     // Exact equality: the design promises bitwise identical results at any thread count.
     ASSERT_EQ(diff, "") << "1 and 2 threads part at step " << s << " (" << one.particles().size()
@@ -123,12 +78,8 @@ TEST(ThreadDeterminism, AnySplitOfThePairsGivesTheSameBits) {
       verification::ThreadCount count(2);
       two.step();
     }
-    const State a = state_of(one), b = state_of(two);
-    std::string diff = first_difference("force", a.f, b.f);
-    if (diff.empty()) diff = first_difference("position", a.x, b.x);
-    if (diff.empty()) diff = first_difference("velocity", a.v, b.v);
-    if (diff.empty()) diff = first_difference("spin", a.w, b.w);
-    ASSERT_EQ(diff, "") << "1 thread and a 2-thread split part at step " << s;
+    ASSERT_EQ(verification::ball_difference(one, two), "")
+        << "1 thread and a 2-thread split part at step " << s;
   }
 }
 

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <random>
 #include <string>
 #include <utility>
@@ -102,6 +104,39 @@ inline dem::Simulation falling_column(std::uint64_t seed, int half_width, int la
   s.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
   s.gravity_m_s2 = {0.0, 0.0, -9.81};
   return dem::Simulation(std::move(p), std::move(mt), std::move(walls), s);
+}
+
+// "" when a and b are equal bit for bit, else "what of `which`: a vs b" with every digit.
+inline std::string vec3_difference(const std::string& what, const std::string& which,
+                                   const dem::Vec3& a, const dem::Vec3& b) {
+  if (std::memcmp(&a, &b, sizeof(dem::Vec3)) == 0) return "";
+  char text[256];
+  std::snprintf(text, sizeof text, "%s of %s: (%.17g, %.17g, %.17g) vs (%.17g, %.17g, %.17g)",
+                what.c_str(), which.c_str(), a.x, a.y, a.z, b.x, b.y, b.z);
+  return text;
+}
+
+// "" when two runs of the same balls hold the same forces, positions, velocities and spins bit for
+// bit, ball by ball (matched by tag: the order in memory is the neighbour list's business), else
+// the first difference, forces first.
+inline std::string ball_difference(const dem::Simulation& a, const dem::Simulation& b) {
+  const dem::Particles &p = a.particles(), &q = b.particles();
+  if (p.size() != q.size()) return "ball counts differ";
+  std::vector<std::size_t> in_q(q.size());
+  for (std::size_t j = 0; j < q.size(); ++j) in_q[q.tag[j]] = j;
+  const std::pair<const char*, std::vector<dem::Vec3> dem::Particles::*> fields[] = {
+      {"force", &dem::Particles::force_N},
+      {"position", &dem::Particles::position_m},
+      {"velocity", &dem::Particles::velocity_m_s},
+      {"spin", &dem::Particles::spin_rad_s}};
+  for (const auto& [name, field] : fields) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::string d = vec3_difference(name, "tag " + std::to_string(p.tag[i]),
+                                            (p.*field)[i], (q.*field)[in_q[p.tag[i]]]);
+      if (!d.empty()) return d;
+    }
+  }
+  return "";
 }
 
 }  // namespace verification
