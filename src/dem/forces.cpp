@@ -5,32 +5,34 @@
 // Shape of the pass: one OpenMP parallel region per step. The kernel reads each ball's state
 // from one record per ball (BallState: two cache lines per partner, not five arrays); the
 // records are copied from the particles only when the last pass did not leave them current
-// (ForceScratch::state_current). Then one sweep over fixed blocks of 128 balls, each thread
-// taking a contiguous run of blocks with its share of the pairs (shares that follow the threads'
-// measured speeds, thread_balance.hpp, so that a slower or busier core gets fewer). For each
-// block:
+// (ForceScratch::state_current). The balls are cut into fixed blocks of 128, and each thread
+// takes a contiguous run of blocks with its share of the pairs (shares that follow the threads'
+// measured speeds, thread_balance.hpp, so that a slower or busier core gets fewer). A thread
+// first finds the wall contacts of its run's balls (each wall's candidates in fixed chunks: the
+// shape's geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record
+// per candidate (WallShare). Then it sweeps its blocks; for each block:
 //  1. its near pairs (those its balls own that may touch, NearPairs), in fixed chunks of 128:
 //     the contact law on SIMD lanes, 2 x 8 pairs at a time (new shear history, force, n x F,
-//     both arms), then each pair added
-//     to its two balls' running sums, one SIMD multiply-add per ball (the owner's sum kept in a
-//     register while its pairs last);
-//  2. its wall candidates: the shape's contact geometry, the law on lanes, the sums;
+//     both arms), then each pair added to its two balls' running sums, one SIMD multiply-add per
+//     ball (the owner's sum kept in a register while its pairs last);
+//  2. its balls' wall records, added to their sums, wall by wall;
 //  3. each of its balls stores its sum as force and torque, moves (leapfrog, on lanes) and writes
 //     its record for the next pass.
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
 // sweep has passed it, every pair that reads it being done. The exception is the first balls of
-// a thread's run that an earlier thread's pairs still read: their pairs and wall contacts are
-// stored (PairShare, WallShare) instead, and after one barrier all threads sum them from those
-// records, in the same order, and move them. Only the thread that owns a ball's block writes its
+// a thread's run that an earlier thread's pairs still read: their pairs are stored (PairShare)
+// instead, and after one barrier all threads sum them and their wall records, in the same order,
+// and move them. Only the thread that owns a ball's block writes its
 // sum, so there are no locks, atomics or per-thread copies of the forces.
 //
 // Determinism: both ways of summing perform the same operations in the same order, fixed by the
 // lists alone, with the same roundings (the SIMD sums are multiply-adds lane by lane, as the
 // scalar ones), and a pair's arithmetic depends only on its inputs; so 1 and N threads give
 // bitwise equal results, whatever the split between threads (which follows their timings, so
-// differs from run to run). Every pair goes through the same SIMD instructions (a short group
-// fills its spare lanes with copies), and blocks and chunks are fixed, not per thread. A ball
+// differs from run to run). Every pair and wall candidate goes through the same SIMD
+// instructions (a short group fills its spare lanes with copies), and blocks, chunks and so the
+// lane each takes are fixed, not per thread. A ball
 // moves on lanes or alone depending on where a thread's range starts; both forms are one
 // template (leapfrog.hpp) and round alike (ThreadDeterminism checks it, also for splits moved
 // every step).
@@ -90,13 +92,15 @@ struct alignas(64) PairChunk {
   double arm_i[kChunk], arm_j[kChunk];        // each ball's radius minus half the overlap, m
 };
 
-// Copies balls [begin, end) into the state records the pair kernel reads; widens [lo, hi] to
-// their inverse masses.
+// Copies balls [begin, end) into the state records the kernels read; widens `range` to their
+// masses.
 void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t begin,
-                    std::size_t end, double& lo, double& hi) {
+                    std::size_t end, MassRange& range) {
   for (std::size_t i = begin; i < end; ++i) {
-    lo = std::min(lo, p.inv_mass_per_kg[i]);
-    hi = std::max(hi, p.inv_mass_per_kg[i]);
+    range.inv_lo = std::min(range.inv_lo, p.inv_mass_per_kg[i]);
+    range.inv_hi = std::max(range.inv_hi, p.inv_mass_per_kg[i]);
+    range.lo = std::min(range.lo, p.mass_kg[i]);
+    range.hi = std::max(range.hi, p.mass_kg[i]);
     const Vec3& x = p.position_m[i];
     const Vec3& v = p.velocity_m_s[i];
     const Vec3& w = p.spin_rad_s[i];
@@ -107,9 +111,13 @@ void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t
 
 using Quad = double __attribute__((vector_size(32)));
 
+// The kernels' helpers below are always inlined: they are a few shuffles each, and GCC's size
+// limits left load_quads() and pair_records() as calls once the wall kernel had grown (measured:
+// 10 % fewer particle-steps/s overall).
+
 // Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
 // eight records' quads and transposes them (12 shuffles).
-inline void load_quads(const BallState* __restrict state, const std::uint32_t* idx, int field,
+[[gnu::always_inline]] inline void load_quads(const BallState* __restrict state, const std::uint32_t* idx, int field,
                        Lanes out[4]) {
   Lanes c[4];
   for (int h = 0; h < 4; ++h) {
@@ -129,7 +137,7 @@ inline void load_quads(const BallState* __restrict state, const std::uint32_t* i
 }
 
 // Eight consecutive Vec3 (24 doubles) as three lane packs x, y, z, and back.
-inline Vector3<Lanes> load_vec3s(const double* p) {
+[[gnu::always_inline]] inline Vector3<Lanes> load_vec3s(const double* p) {
   Lanes a, b, c;
   __builtin_memcpy(&a, p, sizeof(Lanes));
   __builtin_memcpy(&b, p + 8, sizeof(Lanes));
@@ -141,7 +149,7 @@ inline Vector3<Lanes> load_vec3s(const double* p) {
           __builtin_shuffle(ay, c, LaneMask{0, 1, 2, 3, 4, 8, 11, 14}),
           __builtin_shuffle(az, c, LaneMask{0, 1, 2, 3, 4, 9, 12, 15})};
 }
-inline void store_vec3s(double* p, const Vector3<Lanes>& v) {
+[[gnu::always_inline]] inline void store_vec3s(double* p, const Vector3<Lanes>& v) {
   // a = x0 y0 z0 x1 y1 z1 x2 y2, b = z2 x3 y3 z3 x4 y4 z4 x5, c = y5 z5 x6 y6 z6 x7 y7 z7
   const Lanes xy_lo = __builtin_shuffle(v.x, v.y, LaneMask{0, 8, 0, 1, 9, 0, 2, 10});
   const Lanes a = __builtin_shuffle(xy_lo, v.z, LaneMask{0, 1, 8, 3, 4, 9, 6, 7});
@@ -154,7 +162,7 @@ inline void store_vec3s(double* p, const Vector3<Lanes>& v) {
   __builtin_memcpy(p + 16, &c, sizeof(Lanes));
 }
 
-inline void store_lanes2(double* p, const Lanes2& v) {
+[[gnu::always_inline]] inline void store_lanes2(double* p, const Lanes2& v) {
   __builtin_memcpy(p, &v.a, sizeof(Lanes));
   __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
 }
@@ -282,7 +290,7 @@ template <bool kUniform, bool kUniformMass>
 
 // a + b c per lane, with one rounding where the hardware fuses multiply and add (as
 // add_scaled()).
-inline Lanes multiply_add(Lanes b, Lanes c, Lanes a) {
+[[gnu::always_inline]] inline Lanes multiply_add(Lanes b, Lanes c, Lanes a) {
 #if defined(__AVX512F__)
   return _mm512_fmadd_pd(b, c, a);  // GCC does not always fuse the per-lane form below
 #elif defined(__FMA__)
@@ -296,7 +304,7 @@ inline Lanes multiply_add(Lanes b, Lanes c, Lanes a) {
 
 // rows[k][l] is field k of pair l; returns record[l] = the eight fields of pair l (an 8 x 8
 // transpose, 24 shuffles).
-inline void pair_records(const Lanes rows[8], Lanes record[kLanes]) {
+[[gnu::always_inline]] inline void pair_records(const Lanes rows[8], Lanes record[kLanes]) {
   const LaneMask lo{0, 8, 2, 10, 4, 12, 6, 14}, hi{1, 9, 3, 11, 5, 13, 7, 15};
   Lanes t[8];
   for (int k = 0; k < 8; k += 2) {
@@ -323,7 +331,7 @@ inline void pair_records(const Lanes rows[8], Lanes record[kLanes]) {
 // it is, the moment times the arm) or, with kPartner, as take_as_partner() would (the force
 // negated).
 template <bool kPartner>
-inline Lanes with_record(Lanes total, Lanes record) {
+[[gnu::always_inline]] inline Lanes with_record(Lanes total, Lanes record) {
   constexpr std::int64_t arm = kPartner ? 7 : 6;
   const Lanes one_zero{1.0, 0.0};
   const Lanes scale = __builtin_shuffle(record, one_zero, LaneMask{8, 8, 8, arm, arm, arm, 9, 9});
@@ -334,13 +342,13 @@ inline Lanes with_record(Lanes total, Lanes record) {
   }
   return multiply_add(record, scale, total);
 }
-inline Lanes load_sum(const BallSum& sum) {
+[[gnu::always_inline]] inline Lanes load_sum(const BallSum& sum) {
   static_assert(sizeof(BallSum) == sizeof(Lanes));
   Lanes v;
   __builtin_memcpy(&v, &sum, sizeof(Lanes));
   return v;
 }
-inline void store_sum(BallSum& sum, Lanes v) {
+[[gnu::always_inline]] inline void store_sum(BallSum& sum, Lanes v) {
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
@@ -390,29 +398,36 @@ inline void store_sum(BallSum& sum, Lanes v) {
   }
 }
 
-// A chunk of one wall's candidates: the contact geometry (from the wall's shape, one candidate
-// at a time), then the contact law on lanes, then the results.
+// The wall kernel takes a wall's candidates in chunks of kWallChunk, kWallGroup at a time. For a
+// shape without a lane form (see LaneShape) a WallChunk first holds the chunk's geometry.
 constexpr std::int64_t kWallChunk = 64;
-static_assert(kWallChunk % kLanes == 0);
+constexpr int kWallGroup = 2 * kLanes;  // candidates per step of the kernel's loop: two packs
+static_assert(kWallChunk % kWallGroup == 0);
 struct alignas(64) WallChunk {
   double gap[kWallChunk];                                 // surface gap, m (< 0: overlap)
   double nx[kWallChunk], ny[kWallChunk], nz[kWallChunk];  // unit normal, ball -> wall
   double vx[kWallChunk], vy[kWallChunk], vz[kWallChunk];  // wall velocity at the contact, m/s
-  double fx[kWallChunk], fy[kWallChunk], fz[kWallChunk];  // force on the ball, N
-  double tx[kWallChunk], ty[kWallChunk], tz[kWallChunk];  // torque on the ball, N m
-  double fn[kWallChunk];                                  // |normal part| of the force, N
-  double touching[kWallChunk];                            // 1 or 0
+};
+static_assert(sizeof(WallShare) == sizeof(Lanes));
+
+// A shape whose contact geometry is written for lanes (contact_at on Lanes2: the plane, the
+// cylinder): the wall kernel finds it from the balls' records, 16 candidates at a time
+// (measured: the walls' share of the pass fell from 12 % to ...). Others (the ring stack, with
+// its search over rings) are found one candidate at a time first (wall_geometry).
+template <class Shape>
+concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lanes2& r) {
+  s.contact_at(x, r);
 };
 
-// The contact geometry of candidates [first, first + count) (count >= 1) of a wall of shape
-// `shape`.
+// The contact geometry of a chunk's candidates, one at a time, into the chunk: candidate c0 + q
+// at entry q, for the candidates [lo, hi) (c0 <= lo < hi <= c0 + kWallChunk) and, in the other
+// entries of their groups, copies of the nearest of them (see wall_lanes()).
 template <class Shape>
-[[gnu::noinline]] void wall_geometry(const Shape& shape, const Particles& p,
-                                     const std::uint32_t* __restrict ball,
-                                     WallChunk* __restrict out, std::int64_t first,
-                                     std::int64_t count) {
-  for (std::int64_t q = 0; q < count; ++q) {
-    const std::uint32_t i = ball[first + q];
+void wall_geometry(const Shape& shape, const Particles& p, const std::uint32_t* __restrict ball,
+                   WallChunk* __restrict out, std::int64_t c0, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t end = (hi - c0 + kWallGroup - 1) / kWallGroup * kWallGroup;
+  for (std::int64_t q = (lo - c0) / kWallGroup * kWallGroup; q < end; ++q) {
+    const std::uint32_t i = ball[std::clamp(c0 + q, lo, hi - 1)];
     const WallContact c = shape.contact(p.position_m[i], p.radius_m[i]);
     out->gap[q] = c.gap_m;
     out->nx[q] = c.normal.x;
@@ -422,113 +437,154 @@ template <class Shape>
     out->vy[q] = c.wall_velocity_m_s.y;
     out->vz[q] = c.wall_velocity_m_s.z;
   }
-  // A short last group of lanes repeats the last candidate (see wall_lanes()).
-  for (std::int64_t q = count; q % kLanes != 0; ++q) {
-    double* fields[] = {out->gap, out->nx, out->ny, out->nz, out->vx, out->vy, out->vz};
-    for (double* f : fields) f[q] = f[count - 1];
-  }
 }
 
-// The contact law for the chunk's candidates, kLanes at a time (a short last step repeats its
-// last candidate in the spare lanes); a wall counts as infinitely heavy, so m* is the ball's
-// mass. Shear histories updated in place.
-template <bool kUniform>
-[[gnu::noinline]] void wall_lanes(const BallState* __restrict state, const Particles& p,
-                                  const std::uint32_t* __restrict ball,
+// Ball-wall contacts of a wall of shape `shape`: its candidates [lo, hi), all in the chunk that
+// starts at candidate c0 (a multiple of kWallChunk; c0 <= lo < hi <= c0 + kWallChunk). The
+// geometry and then the contact law, kWallGroup at a time, into one record per candidate
+// (out[k]); a wall counts as infinitely heavy, so m* is the ball's mass. Shear histories updated
+// in place. Every candidate takes the same lane whatever [lo, hi) is (its index modulo kWallGroup,
+// as the pairs' positions are fixed, see Determinism above): the lanes of a group outside [lo, hi)
+// compute copies of its nearest candidate and keep nothing.
+// kUniform: one ball material; kUniformMass: all balls have the same mass, so sqrt(m*) is one
+// number (`uniform_sqrt_m_eff`, as the lanes would compute it).
+template <class Shape, bool kUniform, bool kUniformMass>
+[[gnu::noinline]] void wall_lanes(const Shape& shape, const BallState* __restrict state,
+                                  const Particles& p, const std::uint32_t* __restrict ball,
                                   const PairConstants* __restrict per_material, double dt,
-                                  Vec3* __restrict shear, WallChunk* __restrict w,
-                                  std::int64_t first, std::int64_t count) {
-  for (std::int64_t q = 0; q < count; q += kLanes) {
-    const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q));
-    std::uint32_t idx[kLanes];
-    LawConstants<Lanes> c;
-    Lanes mass;
-    if constexpr (kUniform) {
-      const PairConstants& pc = per_material[0];
-      c = {broadcast(pc.kn), broadcast(pc.ks), broadcast(pc.mu), broadcast(pc.dashpot_n),
-           broadcast(pc.dashpot_s)};
+                                  double uniform_sqrt_m_eff, Vec3* __restrict shear,
+                                  WallChunk* __restrict w, WallShare* __restrict out,
+                                  std::int64_t c0, std::int64_t lo, std::int64_t hi) {
+  if constexpr (!LaneShape<Shape>) wall_geometry(shape, p, ball, w, c0, lo, hi);
+  LawConstants<Lanes2> c{};
+  if constexpr (kUniform) {
+    const PairConstants& pc = per_material[0];
+    c = {splat<Lanes2>(pc.kn), splat<Lanes2>(pc.ks), splat<Lanes2>(pc.mu),
+         splat<Lanes2>(pc.dashpot_n), splat<Lanes2>(pc.dashpot_s)};
+  }
+  for (std::int64_t q = (lo - c0) / kWallGroup * kWallGroup; c0 + q < hi; q += kWallGroup) {
+    // This group's candidates to keep: lanes [keep_lo, keep_hi).
+    const int keep_lo = static_cast<int>(std::max<std::int64_t>(0, lo - c0 - q));
+    const int keep_hi = static_cast<int>(std::min<std::int64_t>(kWallGroup, hi - c0 - q));
+    const bool whole = keep_lo == 0 && keep_hi == kWallGroup;
+    std::uint32_t idx[kWallGroup];
+    if (whole) {
+      __builtin_memcpy(idx, ball + c0 + q, sizeof(idx));
+    } else {
+      for (int l = 0; l < kWallGroup; ++l) idx[l] = ball[std::clamp(c0 + q + l, lo, hi - 1)];
     }
-    for (int l = 0; l < kLanes; ++l) {
-      idx[l] = ball[first + q + std::min(l, valid - 1)];
+    for (int l = 0; l < kWallGroup; ++l) {
+      const int lane = l % kLanes;
+      const bool low = l < kLanes;
       if constexpr (!kUniform) {
         const PairConstants& pc = per_material[p.material[idx[l]]];
-        c.kn[l] = pc.kn;
-        c.ks[l] = pc.ks;
-        c.mu[l] = pc.mu;
-        c.dashpot_n[l] = pc.dashpot_n;
-        c.dashpot_s[l] = pc.dashpot_s;
+        (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
+        (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
+        (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
+        (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
+        (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
       }
-      mass[l] = p.mass_kg[idx[l]];
     }
-    // wall_geometry() filled the spare lanes of a short last group.
-    const auto lanes = [&](const double* a) {
-      Lanes v;
-      __builtin_memcpy(&v, a + q, sizeof(Lanes));
-      return v;
-    };
-    const Lanes gap = lanes(w->gap);
-    const Vector3<Lanes> n{lanes(w->nx), lanes(w->ny), lanes(w->nz)};
-    const Vector3<Lanes> wall_v{lanes(w->vx), lanes(w->vy), lanes(w->vz)};
-    Lanes a[4];
+    Lanes2 sqrt_m_eff = splat<Lanes2>(uniform_sqrt_m_eff);
+    if constexpr (!kUniformMass) {
+      double mass[kWallGroup];
+      for (int l = 0; l < kWallGroup; ++l) mass[l] = p.mass_kg[idx[l]];
+      Lanes2 m;
+      __builtin_memcpy(&m.a, mass, sizeof(Lanes));
+      __builtin_memcpy(&m.b, mass + kLanes, sizeof(Lanes));
+      sqrt_m_eff = root(m);
+    }
+    // x y z r, then vx vy vz 1/m, then wx wy wz, of the balls; two packs each.
+    Lanes a[4], b[4];
     load_quads(state, idx, 0, a);
-    const Lanes r = a[3];
+    load_quads(state, idx + kLanes, 0, b);
+    const Vector3<Lanes2> x{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
+    const Lanes2 r{a[3], b[3]};
     load_quads(state, idx, 4, a);
-    const Vector3<Lanes> v{a[0], a[1], a[2]};
+    load_quads(state, idx + kLanes, 4, b);
+    const Vector3<Lanes2> v{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
     load_quads(state, idx, 8, a);
-    const Vector3<Lanes> spin{a[0], a[1], a[2]};
+    load_quads(state, idx + kLanes, 8, b);
+    const Vector3<Lanes2> spin{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
+    Lanes2 gap;
+    Vector3<Lanes2> n, wall_v;
+    if constexpr (LaneShape<Shape>) {
+      const WallContactAt<Lanes2> g = shape.contact_at(x, r);
+      gap = g.gap_m;
+      n = g.normal;
+      wall_v = g.wall_velocity_m_s;
+    } else {
+      // wall_geometry() filled the lanes of the groups it touched.
+      const auto lanes = [&](const double* f) {
+        Lanes2 v;
+        __builtin_memcpy(&v.a, f + q, sizeof(Lanes));
+        __builtin_memcpy(&v.b, f + q + kLanes, sizeof(Lanes));
+        return v;
+      };
+      gap = lanes(w->gap);
+      n = {lanes(w->nx), lanes(w->ny), lanes(w->nz)};
+      wall_v = {lanes(w->vx), lanes(w->vy), lanes(w->vz)};
+    }
 
-    const LaneMask touching = gap < 0.0;
-    const Lanes overlap = 0.0 - gap;
-    const Lanes arm = r - 0.5 * overlap;
-    const Vector3<Lanes> v_rel = v + cross(spin, n * arm) - wall_v;
-    double* shear_q = &shear[first + q].x;
-    double spare[3 * kLanes] = {};
-    if (valid < kLanes) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
-    double* shear_io = valid < kLanes ? spare : shear_q;
-    Vector3<Lanes> s = load_vec3s(shear_io);
-    const LawResult<Lanes> f =
-        LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, root(mass), dt, s);
-    const Lanes zero{};
-    const Vector3<Lanes> zero3{zero, zero, zero};
-    store_vec3s(shear_io, select(touching, s, zero3));
-    if (valid < kLanes) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
-    const Vector3<Lanes> force = select(touching, f.on_first_N, zero3);
-    const Vector3<Lanes> torque = select(touching, cross(n, f.on_first_N) * arm, zero3);
-    const Lanes fn = select(touching, zero - dot(f.on_first_N, n), zero);
-    const Lanes on = select(touching, zero + 1.0, zero);
-    __builtin_memcpy(w->fx + q, &force.x, sizeof(Lanes));
-    __builtin_memcpy(w->fy + q, &force.y, sizeof(Lanes));
-    __builtin_memcpy(w->fz + q, &force.z, sizeof(Lanes));
-    __builtin_memcpy(w->tx + q, &torque.x, sizeof(Lanes));
-    __builtin_memcpy(w->ty + q, &torque.y, sizeof(Lanes));
-    __builtin_memcpy(w->tz + q, &torque.z, sizeof(Lanes));
-    __builtin_memcpy(w->fn + q, &fn, sizeof(Lanes));
-    __builtin_memcpy(w->touching + q, &on, sizeof(Lanes));
+    const LaneMask2 touching = gap < 0.0;
+    const Lanes2 overlap = 0.0 - gap;
+    const Lanes2 arm = r - 0.5 * overlap;
+    const Vector3<Lanes2> v_rel = v + cross(spin, n * arm) - wall_v;
+    // A group with lanes to drop reads and writes the histories through a copy.
+    double* shear_q = &shear[c0 + q].x;
+    double spare[3 * kWallGroup] = {};
+    const std::size_t kept_bytes = sizeof(double) * 3 * static_cast<std::size_t>(keep_hi - keep_lo);
+    if (!whole) __builtin_memcpy(spare + 3 * keep_lo, shear_q + 3 * keep_lo, kept_bytes);
+    double* shear_io = whole ? shear_q : spare;
+    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
+    Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
+    const LawResult<Lanes2> f =
+        LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, sqrt_m_eff, dt, s);
+    const Lanes2 zero{};
+    const Vector3<Lanes2> zero3{zero, zero, zero};
+    s = select(touching, s, zero3);
+    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
+    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
+    if (!whole) __builtin_memcpy(shear_q + 3 * keep_lo, spare + 3 * keep_lo, kept_bytes);
+    const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
+    const Vector3<Lanes2> torque = select(touching, cross(n, f.on_first_N) * arm, zero3);
+    const Lanes2 fn = select(touching, zero - dot(f.on_first_N, n), zero);
+    const Lanes2 on = select(touching, zero + 1.0, zero);
+    // The records (WallShare's fields in order), by an 8 x 8 transpose of each pack.
+    const Lanes rows[2][8] = {
+        {force.x.a, force.y.a, force.z.a, torque.x.a, torque.y.a, torque.z.a, fn.a, on.a},
+        {force.x.b, force.y.b, force.z.b, torque.x.b, torque.y.b, torque.z.b, fn.b, on.b}};
+    for (int h = 0; h < 2; ++h) {
+      const int from = std::max(keep_lo, h * kLanes), to = std::min(keep_hi, (h + 1) * kLanes);
+      if (from >= to) continue;
+      Lanes record[kLanes];
+      pair_records(rows[h], record);
+      for (int l = from; l < to; ++l) {
+        __builtin_memcpy(static_cast<void*>(out + c0 + q + l), &record[l - h * kLanes], sizeof(Lanes));
+      }
+    }
   }
 }
 
-// Adds the chunk's touching candidates to their balls' sums (balls below sum_begin are summed
-// later from records: for those the result is stored as WallShare) and to the wall's load.
-void take_wall_chunk(const WallChunk* __restrict w, const std::uint32_t* __restrict ball,
-                     const PairConstants* per_material, const std::uint16_t* material,
-                     BallSum* __restrict sum, WallShare* __restrict share,
-                     std::uint32_t sum_begin, std::int64_t first, std::int64_t count,
-                     WallLoad& load) {
-  for (std::int64_t q = 0; q < count; ++q) {
-    const std::int64_t k = first + q;
+// Adds a wall's touching candidates [first, end) (their records, wall_lanes()) to their balls'
+// sums, one SIMD add each (the force and torque lanes; as f += force, t += torque would), except
+// balls below sum_begin (summed later from the records), and to the wall's load.
+void take_wall_records(const WallShare* __restrict share, const std::uint32_t* __restrict ball,
+                       const PairConstants* per_material, const std::uint16_t* material,
+                       BallSum* __restrict sum, std::uint32_t sum_begin, std::int64_t first,
+                       std::int64_t end, WallLoad& load) {
+  const Lanes force_and_torque{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0};
+  for (std::int64_t k = first; k < end; ++k) {
+    const WallShare& s = share[k];
+    if (s.touching == 0.0) continue;
     const std::uint32_t i = ball[k];
-    const bool touching = w->touching[q] != 0.0;
-    const Vec3 force{w->fx[q], w->fy[q], w->fz[q]};
-    const Vec3 torque{w->tx[q], w->ty[q], w->tz[q]};
-    if (i < sum_begin) {
-      share[k] = WallShare{force, torque, w->fn[q], touching ? 1u : 0u};
-    } else if (touching) {
-      sum[i].force_N += force;
-      sum[i].torque_N_m += torque;
+    if (i >= sum_begin) {
+      Lanes record;
+      __builtin_memcpy(&record, &s, sizeof(Lanes));
+      store_sum(sum[i], multiply_add(record, force_and_torque, load_sum(sum[i])));
     }
-    if (!touching) continue;
-    load.force_N -= force;
-    load.normal_force_sum_N += w->fn[q];
+    load.force_N -= s.force_N;
+    load.normal_force_sum_N += s.normal_force_N;
     load.stiffness_sum_N_per_m += per_material[material[i]].kn;
     ++load.contacts;
   }
@@ -605,8 +661,8 @@ struct Moved {
       moved.since_near_m2 =
           std::max(moved.since_near_m2, norm2(p.position_m[k] - near_position[k]));
     }
-    double lo = 0.0, hi = 0.0;  // the mass range is already known
-    snapshot_balls(p, state, i, end, lo, hi);
+    MassRange unused{};  // the mass range is already known
+    snapshot_balls(p, state, i, end, unused);
   }
   return moved;
 }
@@ -644,7 +700,7 @@ Moved finish_waiting_balls(Particles& p, const NeighborList& nl, const NearPairs
     }
     for (std::uint32_t q = nl.wall_slot_offset[i]; q < nl.wall_slot_offset[i + 1]; ++q) {
       const WallShare& s = wall_share[nl.wall_slot[q]];
-      if (!s.touching) continue;
+      if (s.touching == 0.0) continue;
       f += s.force_N;
       t += s.torque_N_m;
     }
@@ -740,8 +796,9 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   std::size_t threads_used = 1;
 
   double max_d2 = 0.0, max_near_d2 = 0.0;
-  double inv_m_lo = records_current ? scratch.inv_mass_lo : std::numeric_limits<double>::infinity();
-  double inv_m_hi = records_current ? scratch.inv_mass_hi : -inv_m_lo;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const MassRange known = records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
+  double inv_m_lo = known.inv_lo, inv_m_hi = known.inv_hi, m_lo = known.lo, m_hi = known.hi;
 #pragma omp parallel reduction(max : max_d2, max_near_d2)
   {
     const auto note = [&](const Moved& m) {
@@ -750,15 +807,21 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     };
     // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
     if (!records_current) {
-#pragma omp for schedule(static) reduction(min : inv_m_lo) reduction(max : inv_m_hi)
+#pragma omp for schedule(static) reduction(min : inv_m_lo, m_lo) reduction(max : inv_m_hi, m_hi)
       for (std::size_t b = 0; b < blocks; ++b) {
-        snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock),
-                       inv_m_lo, inv_m_hi);
+        MassRange range{inv_m_lo, inv_m_hi, m_lo, m_hi};
+        snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock), range);
+        inv_m_lo = range.inv_lo;
+        inv_m_hi = range.inv_hi;
+        m_lo = range.lo;
+        m_hi = range.hi;
       }
     }
     // After the loop's barrier every thread sees the range.
     const bool uniform_mass = inv_m_lo == inv_m_hi;
     const double sqrt_m_eff = std::sqrt(1.0 / (inv_m_lo + inv_m_lo));
+    const bool uniform_wall_mass = m_lo == m_hi;
+    const double sqrt_wall_m_eff = std::sqrt(m_lo);
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
@@ -793,6 +856,28 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         me == 0 ? first_ball
                 : std::clamp(near.block_reach[b_begin], first_ball, end_ball);
     const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
+    // First the ball-wall contacts of this run's balls, all at time t (none has moved yet), into
+    // their records: a wall's candidates of the whole run in full chunks, since a block holds
+    // only a few of them (measured: the walls' share of the pass fell from 7 % to ...).
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
+      WallCandidates& cand = nl.walls[w];
+      const PairConstants* per_material = scratch.wall_constants.data() + w * mt.size();
+      WallShare* w_share = wall_share + nl.wall_first_slot[w];
+      const std::int64_t lo = first[b_begin], hi = first[b_end];
+      for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
+        std::visit([&](const auto& shape) {
+          using Shape = std::decay_t<decltype(shape)>;
+          const auto kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
+                                                           : wall_lanes<Shape, true, false>)
+                                      : (uniform_wall_mass ? wall_lanes<Shape, false, true>
+                                                           : wall_lanes<Shape, false, false>);
+          kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
+                 cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
+                 std::min(hi, c0 + kWallChunk));
+        }, walls[w].shape);
+      }
+    }
     for (std::size_t b = b_begin; b < b_end; ++b) {
       const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
       const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
@@ -805,21 +890,10 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       }
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
-        WallCandidates& cand = nl.walls[w];
-        const PairConstants* per_material = scratch.wall_constants.data() + w * mt.size();
-        WallShare* w_share = wall_share + nl.wall_first_slot[w];
         WallLoad load;
-        for (std::int64_t c0 = first[b], c1 = first[b + 1]; c0 < c1; c0 += kWallChunk) {
-          const std::int64_t count = std::min(kWallChunk, c1 - c0);
-          std::visit([&](const auto& shape) {
-            wall_geometry(shape, p, cand.ball.data(), wall_chunk, c0, count);
-          }, walls[w].shape);
-          (uniform ? wall_lanes<true> : wall_lanes<false>)(state, p, cand.ball.data(), per_material,
-                                                           dt, cand.shear_N.data(), wall_chunk, c0,
-                                                           count);
-          take_wall_chunk(wall_chunk, cand.ball.data(), per_material, material, sum, w_share,
-                          wait_end, c0, count, load);
-        }
+        take_wall_records(wall_share + nl.wall_first_slot[w], nl.walls[w].ball.data(),
+                          scratch.wall_constants.data() + w * mt.size(), material, sum, wait_end,
+                          first[b], first[b + 1], load);
         scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
@@ -855,8 +929,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   // Every ball has now written its record at t + dt (or, without move, the records still hold t).
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
-  scratch.inv_mass_lo = inv_m_lo;
-  scratch.inv_mass_hi = inv_m_hi;
+  scratch.mass_range = {inv_m_lo, inv_m_hi, m_lo, m_hi};
   near.live = true;
   if (move) near.moved_m = std::sqrt(max_near_d2);
   if (threads_used > 1 && !scratch.shares_fixed) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 // Without AVX-512 the compiler notes that passing a 64-byte vector by value has its own calling
 // convention; every function here is inline in one translation unit's build flags, so no two
@@ -21,7 +22,12 @@ inline constexpr int kLanes = 8;
 using Lanes = double __attribute__((vector_size(8 * kLanes)));
 using LaneMask = std::int64_t __attribute__((vector_size(8 * kLanes)));  // all ones: true
 
-inline Lanes broadcast(double v) { return Lanes{} + v; }
+// Every lane v (a negative zero stays negative, as it would not through Lanes{} + v).
+inline Lanes broadcast(double v) {
+  Lanes r;
+  for (int l = 0; l < kLanes; ++l) r[l] = v;
+  return r;
+}
 
 // c ? a : b, per lane.
 inline double select(bool c, double a, double b) { return c ? a : b; }
@@ -70,6 +76,26 @@ inline Lanes2 select(const LaneMask2& c, const Lanes2& x, const Lanes2& y) {
   return {c.a ? x.a : y.a, c.b ? x.b : y.b};
 }
 inline Lanes2 root(const Lanes2& x) { return {root(x.a), root(x.b)}; }
+inline Lanes2 magnitude(const Lanes2& x) { return {magnitude(x.a), magnitude(x.b)}; }
+inline Lanes2 operator-(const Lanes2& x, double s) { return {x.a - s, x.b - s}; }
+inline LaneMask2 operator<(const Lanes2& x, double s) { return {x.a < s, x.b < s}; }
+inline LaneMask2 operator==(const Lanes2& x, double s) { return {x.a == s, x.b == s}; }
+inline LaneMask2 operator|(const LaneMask2& x, const LaneMask2& y) {
+  return {x.a | y.a, x.b | y.b};
+}
+
+// A number as R: itself for double, in every lane for Lanes and Lanes2 (for code written once
+// over the number type, as the walls' contact geometry).
+template <class R>
+inline R splat(double v) {
+  if constexpr (std::is_same_v<R, double>) {
+    return v;
+  } else if constexpr (std::is_same_v<R, Lanes>) {
+    return broadcast(v);
+  } else {
+    return Lanes2{broadcast(v), broadcast(v)};
+  }
+}
 
 // A 3-vector of either kind, for the templated law.
 template <class R>

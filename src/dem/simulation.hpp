@@ -46,12 +46,20 @@ struct alignas(64) BallSum {
   double unused[2] = {0.0, 0.0};
 };
 
-// One ball-wall candidate's result, read back by its ball (one cache line).
+// The range of the balls' masses and inverse masses: where all are equal, the force pass takes
+// the square root of m* once (the pairs' from 1/m, the walls' from m, as their lanes would).
+struct MassRange {
+  double inv_lo = 0.0, inv_hi = 0.0;  // 1/kg
+  double lo = 0.0, hi = 0.0;          // kg
+};
+
+// One ball-wall candidate's result, read back by its ball (one cache line, as the wall kernel
+// writes it from its lanes).
 struct alignas(64) WallShare {
   Vec3 force_N;     // on the ball
   Vec3 torque_N_m;  // on the ball
   double normal_force_N = 0.0;  // |normal part|, for the wall's mean pressure
-  std::uint32_t touching = 0;
+  double touching = 0.0;        // 1 or 0
 };
 
 // Scratch of the force pass, kept between steps to avoid allocation.
@@ -77,7 +85,7 @@ struct ForceScratch {
   // clears it whenever it hands out the particles for writing) and the list was not rebuilt.
   bool state_current = false;
   std::size_t state_build = static_cast<std::size_t>(-1);
-  double inv_mass_lo = 0.0, inv_mass_hi = 0.0;  // range of 1/m over the balls, 1/kg
+  MassRange mass_range;  // over the balls, as the records were last copied
   // Each thread's fraction of the sweep's pairs (empty: equal shares). After every pass with more
   // than one thread it moves toward the threads' measured speeds (pairs per second of sweep), so
   // that a thread on a slower or busier core is given fewer; unless `shares_fixed`, which keeps

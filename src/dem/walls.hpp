@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "dem/lanes.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem {
@@ -21,14 +22,37 @@ struct WallContact {
   Vec3 wall_velocity_m_s;  // velocity of the wall's material point at the contact
 };
 
+// The same geometry for R = double or one ball per SIMD lane (lanes.hpp): the plane and the
+// cylinder write it once, as a template, so that the force pass finds the contacts of 16 balls
+// at a time with the formulas that contact() applies to one.
+template <class R>
+struct WallContactAt {
+  R gap_m;
+  Vector3<R> normal;
+  Vector3<R> wall_velocity_m_s;
+};
+template <class R>
+inline Vector3<R> splat(const Vec3& v) {
+  return {splat<R>(v.x), splat<R>(v.y), splat<R>(v.z)};
+}
+inline WallContact as_wall_contact(const WallContactAt<double>& c) {
+  return {c.gap_m, {c.normal.x, c.normal.y, c.normal.z},
+          {c.wall_velocity_m_s.x, c.wall_velocity_m_s.y, c.wall_velocity_m_s.z}};
+}
+
 // A plane; balls live on the side `normal` points to.
 struct PlaneWall {
   Vec3 point_m;
   Vec3 normal{0.0, 0.0, 1.0};  // unit
   Vec3 velocity_m_s;
 
+  template <class R>
+  WallContactAt<R> contact_at(const Vector3<R>& x, R r) const {
+    return {dot(x - splat<R>(point_m), splat<R>(normal)) - r, splat<R>(-normal),
+            splat<R>(velocity_m_s)};
+  }
   WallContact contact(const Vec3& x, double r) const {
-    return {dot(x - point_m, normal) - r, -normal, velocity_m_s};
+    return as_wall_contact(contact_at(Vector3<double>{x.x, x.y, x.z}, r));
   }
   void advance(double dt_s) { point_m += velocity_m_s * dt_s; }
 };
@@ -47,19 +71,26 @@ struct CylinderWall {
   double spin_rate_rad_s = 0.0;
   double half_length_m = std::numeric_limits<double>::infinity();
 
+  // A ball beyond the ends or on the axis has no contact (an infinite gap); its lanes compute
+  // the rest with no meaning and then take these values instead.
+  template <class R>
+  WallContactAt<R> contact_at(const Vector3<R>& x, R r) const {
+    const Vector3<R> rel = x - splat<R>(center_m);
+    const Vector3<R> a = splat<R>(axis);
+    const R along = dot(rel, a);
+    const Vector3<R> radial = rel - a * along;
+    const R rho = root(dot(radial, radial));
+    const auto none = (magnitude(along) > half_length_m) | (rho == 0.0);
+    const Vector3<R> n = radial * (1.0 / rho);
+    const R gap = (radius_m - rho) - r;
+    const Vector3<R> q = x + n * (r + 0.5 * gap);  // midway through the overlap
+    const Vector3<R> omega = splat<R>(spin_axis * spin_rate_rad_s);
+    const Vector3<R> v = splat<R>(velocity_m_s) + cross(omega, q - splat<R>(spin_point_m));
+    return {select(none, splat<R>(std::numeric_limits<double>::infinity()), gap),
+            select(none, a, n), select(none, splat<R>(velocity_m_s), v)};
+  }
   WallContact contact(const Vec3& x, double r) const {
-    const Vec3 rel = x - center_m;
-    const double along = dot(rel, axis);
-    const Vec3 radial = rel - axis * along;
-    const double rho = norm(radial);
-    if (std::abs(along) > half_length_m || rho == 0.0) {
-      return {std::numeric_limits<double>::infinity(), axis, velocity_m_s};
-    }
-    const Vec3 n = radial * (1.0 / rho);
-    const double gap = radius_m - rho - r;
-    const Vec3 q = x + n * (r + 0.5 * gap);  // midway through the overlap
-    const Vec3 omega = spin_axis * spin_rate_rad_s;
-    return {gap, n, velocity_m_s + cross(omega, q - spin_point_m)};
+    return as_wall_contact(contact_at(Vector3<double>{x.x, x.y, x.z}, r));
   }
   void advance(double dt_s) {
     center_m += velocity_m_s * dt_s;

@@ -1,9 +1,16 @@
 // Contact history (the incremental shear spring force) lives beside the neighbour list and is
 // re-matched by stable tag whenever the list is rebuilt and the balls re-sorted (STYLE.md 5). If it
-// is carried over correctly, a rebuild changes nothing but the order of summation, so a run rebuilt
-// before every step and a run rebuilt only on the displacement trigger must give the same forces
-// to round-off. A lost or mis-signed history would make them differ by the size of the shear
-// forces themselves (of order mu F_n).
+// is carried over correctly, a rebuild changes nothing but the order of summation: a step taken
+// after a forced rebuild and the same step taken without one must give the same forces to
+// round-off. A lost or mis-signed history would make them differ by the size of the shear forces
+// themselves (of order mu F_n).
+//
+// The comparison is made one step at a time, from the state of a run that rebuilds on its
+// displacement trigger, at every step of it. (Two whole runs side by side, one rebuilt every
+// step, are no test of this: in a frictional packing the round-off of the summation order grows
+// from step to step as contacts switch between sticking and sliding. Measured on this packing
+// over 150 steps: changing the wall stiffness by 1 to 8 units in the last place moved the two runs'
+// worst force difference between 3e-15 and 1.3e-11 of the largest force.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,17 +71,10 @@ struct Snapshot {
   std::vector<Vec3> force;                                        // by tag
   std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> shear;  // by (lower tag, higher tag)
   double max_force = 0.0, max_shear = 0.0;
-  std::size_t rebuilds = 0;
 };
 
-// Runs `steps` steps, rebuilding before each one when asked, and records the resultant force of
-// every ball and the shear force of every contact on its lower-tag ball.
-Snapshot run(bool rebuild_every_step, int steps) {
-  dem::Simulation sim = make_sheared_packing();
-  for (int s = 0; s < steps; ++s) {
-    if (rebuild_every_step) sim.neighbors().invalidate();
-    sim.step();
-  }
+// The resultant force of every ball and the shear force of every contact on its lower-tag ball.
+Snapshot snapshot(const dem::Simulation& sim) {
   Snapshot out;
   const dem::Particles& p = sim.particles();
   out.force.resize(p.size());
@@ -88,47 +88,58 @@ Snapshot run(bool rebuild_every_step, int steps) {
     out.shear[{std::min(a, b), std::max(a, b)}] = a < b ? shear : -shear;
     out.max_shear = std::max(out.max_shear, dem::norm(shear));
   });
-  out.rebuilds = sim.neighbors().rebuild_count();
   return out;
 }
 
-TEST(HistoryAcrossRebuilds, RebuildEveryStepMatchesDisplacementTrigger) {
+TEST(HistoryAcrossRebuilds, AForcedRebuildChangesTheNextStepOnlyByRoundOff) {
   constexpr int steps = 150;
-  const Snapshot every = run(true, steps);
-  const Snapshot trigger = run(false, steps);
-  std::printf(
-      "history: %zu rebuilds (every step) vs %zu (trigger), %zu contacts, max |F| %.4g N, "
-      "max |F_s| %.4g N\n",
-      every.rebuilds, trigger.rebuilds, every.shear.size(), every.max_force, every.max_shear);
-  ASSERT_EQ(every.rebuilds, static_cast<std::size_t>(steps));
-  // The trigger run must itself rebuild a few times, each time carrying loaded shear springs over.
-  EXPECT_GE(trigger.rebuilds, 3u);
-  ASSERT_GT(every.max_shear, 0.05 * every.max_force) << "the shear springs are hardly loaded";
-
+  dem::Simulation sim = make_sheared_packing();
   // Tolerance from the task statement: 1e-12 relative, taken against the largest force of each
   // kind (a ball's resultant can be near zero, which makes a per-ball ratio meaningless).
-  double worst_force = 0.0;
-  for (std::size_t t = 0; t < every.force.size(); ++t) {
-    worst_force = std::max(worst_force, dem::norm(every.force[t] - trigger.force[t]));
-  }
-  EXPECT_LE(worst_force, 1e-12 * every.max_force)
-      << "ball forces differ by " << worst_force << " N, max |F| " << every.max_force
-      << " N (tolerance 1e-12 relative)";
+  constexpr double tolerance = 1e-12;
+  double worst_force = 0.0, worst_shear = 0.0;  // relative to the step's largest
+  double max_shear_seen = 0.0, max_force_seen = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    dem::Simulation rebuilt = sim;
+    rebuilt.neighbors().invalidate();
+    const std::size_t builds = std::as_const(rebuilt).neighbors().rebuild_count();
+    rebuilt.step();
+    ASSERT_EQ(std::as_const(rebuilt).neighbors().rebuild_count(), builds + 1) << "step " << s;
+    sim.step();
 
-  ASSERT_EQ(every.shear.size(), trigger.shear.size()) << "not the same contacts";
-  double worst_shear = 0.0;
-  for (const auto& [pair, shear] : every.shear) {
-    const auto other = trigger.shear.find(pair);
-    ASSERT_NE(other, trigger.shear.end()) << "contact " << pair.first << "-" << pair.second;
-    worst_shear = std::max(worst_shear, dem::norm(shear - other->second));
+    const Snapshot every = snapshot(rebuilt), trigger = snapshot(sim);
+    max_force_seen = std::max(max_force_seen, every.max_force);
+    max_shear_seen = std::max(max_shear_seen, every.max_shear);
+    double force = 0.0;
+    for (std::size_t t = 0; t < every.force.size(); ++t) {
+      force = std::max(force, dem::norm(every.force[t] - trigger.force[t]));
+    }
+    ASSERT_LE(force, tolerance * every.max_force)
+        << "step " << s << ": ball forces differ by " << force << " N, max |F| " << every.max_force
+        << " N";
+    ASSERT_EQ(every.shear.size(), trigger.shear.size()) << "step " << s << ": not the same contacts";
+    double shear = 0.0;
+    for (const auto& [pair, value] : every.shear) {
+      const auto other = trigger.shear.find(pair);
+      ASSERT_NE(other, trigger.shear.end()) << "step " << s << ": contact " << pair.first << "-"
+                                            << pair.second;
+      shear = std::max(shear, dem::norm(value - other->second));
+    }
+    ASSERT_LE(shear, tolerance * every.max_shear)
+        << "step " << s << ": shear histories differ by " << shear << " N, max |F_s| "
+        << every.max_shear << " N";
+    worst_force = std::max(worst_force, force / every.max_force);
+    if (every.max_shear > 0.0) worst_shear = std::max(worst_shear, shear / every.max_shear);
   }
+  const std::size_t rebuilds = std::as_const(sim).neighbors().rebuild_count();
   std::printf(
-      "history: worst force difference %.3g of max |F|, worst shear difference %.3g of max "
-      "|F_s|\n",
-      worst_force / every.max_force, worst_shear / every.max_shear);
-  EXPECT_LE(worst_shear, 1e-12 * every.max_shear)
-      << "shear histories differ by " << worst_shear << " N, max |F_s| " << every.max_shear
-      << " N (tolerance 1e-12 relative)";
+      "history: %d forced rebuilds, %zu on the trigger; max |F| %.4g N, max |F_s| %.4g N; worst "
+      "force difference %.3g of max |F|, worst shear difference %.3g of max |F_s|\n",
+      steps, rebuilds, max_force_seen, max_shear_seen, worst_force, worst_shear);
+  // The run must itself rebuild a few times, each time carrying loaded shear springs over, and
+  // the springs must be loaded.
+  EXPECT_GE(rebuilds, 3u);
+  EXPECT_GT(max_shear_seen, 0.05 * max_force_seen) << "the shear springs are hardly loaded";
 }
 
 }  // namespace
