@@ -326,6 +326,21 @@ template <bool kUniform, bool kUniformMass>
   }
 }
 
+// Eight balls' spins (one ball per lane) as their records' last quads (wx wy wz 0), two balls
+// per pack: balls 0 and 2, 4 and 6, 1 and 3, 5 and 7 (8 shuffles, where the full transpose of
+// pair_records() takes 24).
+[[gnu::always_inline]] inline void spin_quads(const Vector3<Lanes>& w, Lanes out[4]) {
+  const Lanes zero{};
+  const LaneMask even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
+  const Lanes xy_even = __builtin_shuffle(w.x, w.y, even), xy_odd = __builtin_shuffle(w.x, w.y, odd);
+  const Lanes z_even = __builtin_shuffle(w.z, zero, even), z_odd = __builtin_shuffle(w.z, zero, odd);
+  const LaneMask low{0, 1, 8, 9, 2, 3, 10, 11}, high{4, 5, 12, 13, 6, 7, 14, 15};
+  out[0] = __builtin_shuffle(xy_even, z_even, low);
+  out[1] = __builtin_shuffle(xy_even, z_even, high);
+  out[2] = __builtin_shuffle(xy_odd, z_odd, low);
+  out[3] = __builtin_shuffle(xy_odd, z_odd, high);
+}
+
 // A pair's record is force (3), moment (3), the owner's arm, the partner's arm. Returns the sum
 // `total` (a BallSum's lanes) with the record added as take_as_owner() would add it (the force as
 // it is, the moment times the arm) or, with kPartner, as take_as_partner() would (the force
@@ -640,9 +655,13 @@ struct Moved {
     const Lanes motion[8] = {x.x, x.y, x.z, radius, v.x, v.y, v.z, inv_mass};
     pair_records(motion, record);
     for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
-    const Lanes spin[8] = {w.x, w.y, w.z, zero, zero, zero, zero, zero};
-    pair_records(spin, record);
-    for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value + 8, &record[l], sizeof(Quad));
+    Lanes spin[4];  // balls 0 and 2, 4 and 6, 1 and 3, 5 and 7: (wx wy wz 0) each
+    spin_quads(w, spin);
+    constexpr int kQuadBall[8] = {0, 2, 4, 6, 1, 3, 5, 7};
+    for (int h = 0; h < 8; ++h) {
+      __builtin_memcpy(state[i + kQuadBall[h]].value + 8,
+                       reinterpret_cast<const double*>(&spin[h / 2]) + 4 * (h % 2), sizeof(Quad));
+    }
   }
   Moved moved;
   for (int l = 0; l < kLanes; ++l) {
