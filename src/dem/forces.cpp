@@ -117,8 +117,8 @@ using Quad = double __attribute__((vector_size(32)));
 
 // Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
 // eight records' quads and transposes them (12 shuffles).
-[[gnu::always_inline]] inline void load_quads(const BallState* __restrict state, const std::uint32_t* idx, int field,
-                       Lanes out[4]) {
+[[gnu::always_inline]] inline void load_quads(const BallState* __restrict state,
+                                              const std::uint32_t* idx, int field, Lanes out[4]) {
   Lanes c[4];
   for (int h = 0; h < 4; ++h) {
     Quad lo, hi;
@@ -332,8 +332,10 @@ template <bool kUniform, bool kUniformMass>
 [[gnu::always_inline]] inline void spin_quads(const Vector3<Lanes>& w, Lanes out[4]) {
   const Lanes zero{};
   const LaneMask even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
-  const Lanes xy_even = __builtin_shuffle(w.x, w.y, even), xy_odd = __builtin_shuffle(w.x, w.y, odd);
-  const Lanes z_even = __builtin_shuffle(w.z, zero, even), z_odd = __builtin_shuffle(w.z, zero, odd);
+  const Lanes xy_even = __builtin_shuffle(w.x, w.y, even);
+  const Lanes xy_odd = __builtin_shuffle(w.x, w.y, odd);
+  const Lanes z_even = __builtin_shuffle(w.z, zero, even);
+  const Lanes z_odd = __builtin_shuffle(w.z, zero, odd);
   const LaneMask low{0, 1, 8, 9, 2, 3, 10, 11}, high{4, 5, 12, 13, 6, 7, 14, 15};
   out[0] = __builtin_shuffle(xy_even, z_even, low);
   out[1] = __builtin_shuffle(xy_even, z_even, high);
@@ -575,7 +577,8 @@ template <class Shape, bool kUniform, bool kUniformMass>
       Lanes record[kLanes];
       pair_records(rows[h], record);
       for (int l = from; l < to; ++l) {
-        __builtin_memcpy(static_cast<void*>(out + c0 + q + l), &record[l - h * kLanes], sizeof(Lanes));
+        __builtin_memcpy(static_cast<void*>(out + c0 + q + l), &record[l - h * kLanes],
+                         sizeof(Lanes));
       }
     }
   }
@@ -816,7 +819,8 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
 
   double max_d2 = 0.0, max_near_d2 = 0.0;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const MassRange known = records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
+  const MassRange known =
+      records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
   double inv_m_lo = known.inv_lo, inv_m_hi = known.inv_hi, m_lo = known.lo, m_hi = known.hi;
 #pragma omp parallel reduction(max : max_d2, max_near_d2)
   {

@@ -117,7 +117,8 @@ TEST(HistoryAcrossRebuilds, AForcedRebuildChangesTheNextStepOnlyByRoundOff) {
     ASSERT_LE(force, tolerance * every.max_force)
         << "step " << s << ": ball forces differ by " << force << " N, max |F| " << every.max_force
         << " N";
-    ASSERT_EQ(every.shear.size(), trigger.shear.size()) << "step " << s << ": not the same contacts";
+    ASSERT_EQ(every.shear.size(), trigger.shear.size())
+        << "step " << s << ": not the same contacts";
     double shear = 0.0;
     for (const auto& [pair, value] : every.shear) {
       const auto other = trigger.shear.find(pair);
