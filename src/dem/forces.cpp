@@ -167,9 +167,46 @@ using Quad = double __attribute__((vector_size(32)));
   __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
 }
 
-// Pairs handled per step of the kernel's loop: two packs of lanes.
+// Contacts handled per step of a kernel's loop (pairs or wall candidates): two packs of lanes.
 constexpr int kGroup = 2 * kLanes;
 static_assert(kChunk % kGroup == 0);
+
+// Lane l (0 <= l < kGroup) of the law's constants.
+[[gnu::always_inline]] inline void set_lane(LawConstants<Lanes2>& c, int l,
+                                            const PairConstants& pc) {
+  const int lane = l % kLanes;
+  const bool low = l < kLanes;
+  (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
+  (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
+  (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
+  (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
+  (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
+}
+
+// The contact law on a group of kGroup contacts whose shear histories lie at `shear` (three
+// doubles each): the histories are read, rotated and updated, and cleared where the contact is
+// open. Only lanes [keep_lo, keep_hi) are read and written there, through a copy when that is not
+// the whole group; the other lanes compute with a zero history and keep nothing.
+[[gnu::always_inline]] inline LawResult<Lanes2> law_with_history(
+    const LawConstants<Lanes2>& c, const Vector3<Lanes2>& n, Lanes2 overlap,
+    const Vector3<Lanes2>& v_rel, Lanes2 sqrt_m_eff, double dt, LaneMask2 touching,
+    double* shear, int keep_lo, int keep_hi) {
+  const bool whole = keep_lo == 0 && keep_hi == kGroup;
+  double spare[3 * kGroup] = {};
+  const std::size_t kept_bytes = sizeof(double) * 3 * static_cast<std::size_t>(keep_hi - keep_lo);
+  if (!whole) __builtin_memcpy(spare + 3 * keep_lo, shear + 3 * keep_lo, kept_bytes);
+  double* io = whole ? shear : spare;
+  const Vector3<Lanes> s_lo = load_vec3s(io), s_hi = load_vec3s(io + 3 * kLanes);
+  Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
+  const LawResult<Lanes2> f =
+      LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, sqrt_m_eff, dt, s);
+  const Lanes2 zero{};
+  s = select(touching, s, Vector3<Lanes2>{zero, zero, zero});
+  store_vec3s(io, {s.x.a, s.y.a, s.z.a});
+  store_vec3s(io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
+  if (!whole) __builtin_memcpy(shear + 3 * keep_lo, spare + 3 * keep_lo, kept_bytes);
+  return f;
+}
 
 // Ball-ball contacts of near pairs [first, first + count) (count <= kChunk; NearPairs), kGroup
 // pairs per step of the loop, into the chunk; their shear histories (NearPairs::shear) are
@@ -250,31 +287,12 @@ template <bool kUniform, bool kUniformMass>
     }
     LawConstants<Lanes2> c = uniform;
     if constexpr (!kUniform) {
-      for (int l = 0; l < kGroup; ++l) {
-        const PairConstants& pc = mt.pair(material[oi[l]], material[pj[l]]);
-        const int lane = l % kLanes;
-        const bool low = l < kLanes;
-        (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
-        (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
-        (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
-        (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
-        (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
-      }
+      for (int l = 0; l < kGroup; ++l) set_lane(c, l, mt.pair(material[oi[l]], material[pj[l]]));
     }
-    double* shear_q = &shear[first + q].x;
-    double spare[3 * kGroup] = {};
-    if (valid < kGroup) __builtin_memcpy(spare, shear_q, sizeof(double) * 3 * valid);
-    double* shear_io = valid < kGroup ? spare : shear_q;
-    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
-    Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
-    const LawResult<Lanes2> f =
-        LinearContactLaw::evaluate_lanes(c, nrm, overlap, v_rel, sqrt_m_eff, dt, s);
+    const LawResult<Lanes2> f = law_with_history(c, nrm, overlap, v_rel, sqrt_m_eff, dt, touching,
+                                                 &shear[first + q].x, 0, valid);
     const Lanes2 zero{};
     const Vector3<Lanes2> zero3{zero, zero, zero};
-    s = select(touching, s, zero3);
-    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
-    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
-    if (valid < kGroup) __builtin_memcpy(shear_q, spare, sizeof(double) * 3 * valid);
     const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
     const Vector3<Lanes2> moment = select(touching, cross(nrm, f.on_first_N), zero3);
     store_lanes2(out->fx + q, force.x);
@@ -415,11 +433,10 @@ template <bool kPartner>
   }
 }
 
-// The wall kernel takes a wall's candidates in chunks of kWallChunk, kWallGroup at a time. For a
+// The wall kernel takes a wall's candidates in chunks of kWallChunk, kGroup at a time. For a
 // shape without a lane form (see LaneShape) a WallChunk first holds the chunk's geometry.
 constexpr std::int64_t kWallChunk = 64;
-constexpr int kWallGroup = 2 * kLanes;  // candidates per step of the kernel's loop: two packs
-static_assert(kWallChunk % kWallGroup == 0);
+static_assert(kWallChunk % kGroup == 0);
 struct alignas(64) WallChunk {
   double gap[kWallChunk];                                 // surface gap, m (< 0: overlap)
   double nx[kWallChunk], ny[kWallChunk], nz[kWallChunk];  // unit normal, ball -> wall
@@ -442,8 +459,8 @@ concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lan
 template <class Shape>
 void wall_geometry(const Shape& shape, const Particles& p, const std::uint32_t* __restrict ball,
                    WallChunk* __restrict out, std::int64_t c0, std::int64_t lo, std::int64_t hi) {
-  const std::int64_t end = (hi - c0 + kWallGroup - 1) / kWallGroup * kWallGroup;
-  for (std::int64_t q = (lo - c0) / kWallGroup * kWallGroup; q < end; ++q) {
+  const std::int64_t end = (hi - c0 + kGroup - 1) / kGroup * kGroup;
+  for (std::int64_t q = (lo - c0) / kGroup * kGroup; q < end; ++q) {
     const std::uint32_t i = ball[std::clamp(c0 + q, lo, hi - 1)];
     const WallContact c = shape.contact(p.position_m[i], p.radius_m[i]);
     out->gap[q] = c.gap_m;
@@ -458,9 +475,9 @@ void wall_geometry(const Shape& shape, const Particles& p, const std::uint32_t* 
 
 // Ball-wall contacts of a wall of shape `shape`: its candidates [lo, hi), all in the chunk that
 // starts at candidate c0 (a multiple of kWallChunk; c0 <= lo < hi <= c0 + kWallChunk). The
-// geometry and then the contact law, kWallGroup at a time, into one record per candidate
+// geometry and then the contact law, kGroup at a time, into one record per candidate
 // (out[k]); a wall counts as infinitely heavy, so m* is the ball's mass. Shear histories updated
-// in place. Every candidate takes the same lane whatever [lo, hi) is (its index modulo kWallGroup,
+// in place. Every candidate takes the same lane whatever [lo, hi) is (its index modulo kGroup,
 // as the pairs' positions are fixed, see Determinism above): the lanes of a group outside [lo, hi)
 // compute copies of its nearest candidate and keep nothing.
 // kUniform: one ball material; kUniformMass: all balls have the same mass, so sqrt(m*) is one
@@ -479,33 +496,24 @@ template <class Shape, bool kUniform, bool kUniformMass>
     c = {splat<Lanes2>(pc.kn), splat<Lanes2>(pc.ks), splat<Lanes2>(pc.mu),
          splat<Lanes2>(pc.dashpot_n), splat<Lanes2>(pc.dashpot_s)};
   }
-  for (std::int64_t q = (lo - c0) / kWallGroup * kWallGroup; c0 + q < hi; q += kWallGroup) {
+  for (std::int64_t q = (lo - c0) / kGroup * kGroup; c0 + q < hi; q += kGroup) {
     // This group's candidates to keep: lanes [keep_lo, keep_hi).
     const int keep_lo = static_cast<int>(std::max<std::int64_t>(0, lo - c0 - q));
-    const int keep_hi = static_cast<int>(std::min<std::int64_t>(kWallGroup, hi - c0 - q));
-    const bool whole = keep_lo == 0 && keep_hi == kWallGroup;
-    std::uint32_t idx[kWallGroup];
+    const int keep_hi = static_cast<int>(std::min<std::int64_t>(kGroup, hi - c0 - q));
+    const bool whole = keep_lo == 0 && keep_hi == kGroup;
+    std::uint32_t idx[kGroup];
     if (whole) {
       __builtin_memcpy(idx, ball + c0 + q, sizeof(idx));
     } else {
-      for (int l = 0; l < kWallGroup; ++l) idx[l] = ball[std::clamp(c0 + q + l, lo, hi - 1)];
+      for (int l = 0; l < kGroup; ++l) idx[l] = ball[std::clamp(c0 + q + l, lo, hi - 1)];
     }
-    for (int l = 0; l < kWallGroup; ++l) {
-      const int lane = l % kLanes;
-      const bool low = l < kLanes;
-      if constexpr (!kUniform) {
-        const PairConstants& pc = per_material[p.material[idx[l]]];
-        (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
-        (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
-        (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
-        (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
-        (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
-      }
+    if constexpr (!kUniform) {
+      for (int l = 0; l < kGroup; ++l) set_lane(c, l, per_material[p.material[idx[l]]]);
     }
     Lanes2 sqrt_m_eff = splat<Lanes2>(uniform_sqrt_m_eff);
     if constexpr (!kUniformMass) {
-      double mass[kWallGroup];
-      for (int l = 0; l < kWallGroup; ++l) mass[l] = p.mass_kg[idx[l]];
+      double mass[kGroup];
+      for (int l = 0; l < kGroup; ++l) mass[l] = p.mass_kg[idx[l]];
       Lanes2 m;
       __builtin_memcpy(&m.a, mass, sizeof(Lanes));
       __builtin_memcpy(&m.b, mass + kLanes, sizeof(Lanes));
@@ -547,22 +555,10 @@ template <class Shape, bool kUniform, bool kUniformMass>
     const Lanes2 overlap = 0.0 - gap;
     const Lanes2 arm = r - 0.5 * overlap;
     const Vector3<Lanes2> v_rel = v + cross(spin, n * arm) - wall_v;
-    // A group with lanes to drop reads and writes the histories through a copy.
-    double* shear_q = &shear[c0 + q].x;
-    double spare[3 * kWallGroup] = {};
-    const std::size_t kept_bytes = sizeof(double) * 3 * static_cast<std::size_t>(keep_hi - keep_lo);
-    if (!whole) __builtin_memcpy(spare + 3 * keep_lo, shear_q + 3 * keep_lo, kept_bytes);
-    double* shear_io = whole ? shear_q : spare;
-    const Vector3<Lanes> s_lo = load_vec3s(shear_io), s_hi = load_vec3s(shear_io + 3 * kLanes);
-    Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
-    const LawResult<Lanes2> f =
-        LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, sqrt_m_eff, dt, s);
+    const LawResult<Lanes2> f = law_with_history(c, n, overlap, v_rel, sqrt_m_eff, dt, touching,
+                                                 &shear[c0 + q].x, keep_lo, keep_hi);
     const Lanes2 zero{};
     const Vector3<Lanes2> zero3{zero, zero, zero};
-    s = select(touching, s, zero3);
-    store_vec3s(shear_io, {s.x.a, s.y.a, s.z.a});
-    store_vec3s(shear_io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
-    if (!whole) __builtin_memcpy(shear_q + 3 * keep_lo, spare + 3 * keep_lo, kept_bytes);
     const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
     const Vector3<Lanes2> torque = select(touching, cross(n, f.on_first_N) * arm, zero3);
     const Lanes2 fn = select(touching, zero - dot(f.on_first_N, n), zero);
