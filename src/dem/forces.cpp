@@ -16,8 +16,9 @@
 //     both arms), then each pair added to its two balls' running sums, one SIMD multiply-add per
 //     ball (the owner's sum kept in a register while its pairs last);
 //  2. its balls' wall records, added to their sums, wall by wall;
-//  3. each of its balls stores its sum as force and torque, moves (leapfrog, on lanes) and writes
-//     its record for the next pass.
+//  3. each of its balls takes its leapfrog step (on lanes) from its record and writes the record
+//     back for the next pass; its sum stays as its force and torque. The particle arrays are
+//     written only when someone reads them (sync_particles(), ForceScratch::particles_behind).
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
 // sweep has passed it, every pair that reads it being done. The exception is the first balls of
@@ -42,6 +43,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "dem/leapfrog.hpp"
 #include "dem/linear_contact_law.hpp"
@@ -457,12 +459,13 @@ concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lan
 // at entry q, for the candidates [lo, hi) (c0 <= lo < hi <= c0 + kWallChunk) and, in the other
 // entries of their groups, copies of the nearest of them (see wall_lanes()).
 template <class Shape>
-void wall_geometry(const Shape& shape, const Particles& p, const std::uint32_t* __restrict ball,
-                   WallChunk* __restrict out, std::int64_t c0, std::int64_t lo, std::int64_t hi) {
+void wall_geometry(const Shape& shape, const BallState* __restrict state,
+                   const std::uint32_t* __restrict ball, WallChunk* __restrict out,
+                   std::int64_t c0, std::int64_t lo, std::int64_t hi) {
   const std::int64_t end = (hi - c0 + kGroup - 1) / kGroup * kGroup;
   for (std::int64_t q = (lo - c0) / kGroup * kGroup; q < end; ++q) {
-    const std::uint32_t i = ball[std::clamp(c0 + q, lo, hi - 1)];
-    const WallContact c = shape.contact(p.position_m[i], p.radius_m[i]);
+    const double* r = state[ball[std::clamp(c0 + q, lo, hi - 1)]].value;
+    const WallContact c = shape.contact(Vec3{r[0], r[1], r[2]}, r[3]);
     out->gap[q] = c.gap_m;
     out->nx[q] = c.normal.x;
     out->ny[q] = c.normal.y;
@@ -489,7 +492,7 @@ template <class Shape, bool kUniform, bool kUniformMass>
                                   double uniform_sqrt_m_eff, Vec3* __restrict shear,
                                   WallChunk* __restrict w, WallShare* __restrict out,
                                   std::int64_t c0, std::int64_t lo, std::int64_t hi) {
-  if constexpr (!LaneShape<Shape>) wall_geometry(shape, p, ball, w, c0, lo, hi);
+  if constexpr (!LaneShape<Shape>) wall_geometry(shape, state, ball, w, c0, lo, hi);
   LawConstants<Lanes2> c{};
   if constexpr (kUniform) {
     const PairConstants& pc = per_material[0];
@@ -604,54 +607,49 @@ void take_wall_records(const WallShare* __restrict share, const std::uint32_t* _
   }
 }
 
-// Balls [begin, end) whose sums are complete: each stores its force and torque, clears its sum
-// for the next pass and, with `move`, takes its leapfrog step; eight balls at a time on SIMD lanes
-// (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the largest
-// squared displacements since the last build and since the near pairs were sorted out.
+// Balls [begin, end) whose sums are complete: each clears its spent sum (the last pass's, so that
+// the next pass finds it zero; its own stays as the ball's force and torque) and, with `move`,
+// takes its leapfrog step from its record and writes the record back; eight balls at a time on
+// SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the
+// largest squared displacements since the last build and since the near pairs were sorted out.
 struct Moved {
   double since_build_m2 = 0.0;
   double since_near_m2 = 0.0;
 };
-[[gnu::noinline]] Moved finish_balls(Particles& p, const NeighborList& nl,
+[[gnu::noinline]] Moved finish_balls(const Particles& p, const NeighborList& nl,
                                      const Vec3* __restrict near_position,
-                                     BallSum* __restrict sum, BallState* __restrict state,
-                                     const LeapfrogSettings* move, std::uint32_t begin,
-                                     std::uint32_t end) {
-  Vec3* __restrict force = p.force_N.data();
-  Vec3* __restrict torque = p.torque_N_m.data();
+                                     const BallSum* __restrict sum, BallSum* __restrict spent,
+                                     BallState* __restrict state, const LeapfrogSettings* move,
+                                     std::uint32_t begin, std::uint32_t end) {
   const Lanes zero{};
   Lanes max_d2_lanes = zero, max_near_lanes = zero;
   std::uint32_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
+    for (int l = 0; l < kLanes; ++l) store_sum(spent[i + l], zero);
+    if (!move) continue;
     Lanes sums[kLanes], rows[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      sums[l] = load_sum(sum[i + l]);
-      store_sum(sum[i + l], zero);
-    }
+    for (int l = 0; l < kLanes; ++l) sums[l] = load_sum(sum[i + l]);
     pair_records(sums, rows);  // the transpose: rows 0-2 the forces, 3-5 the torques
     const Vector3<Lanes> f{rows[0], rows[1], rows[2]}, t{rows[3], rows[4], rows[5]};
-    store_vec3s(&force[i].x, f);
-    store_vec3s(&torque[i].x, t);
-    if (!move) continue;
-    Vector3<Lanes> x = load_vec3s(&p.position_m[i].x), v = load_vec3s(&p.velocity_m_s[i].x),
-                   w = load_vec3s(&p.spin_rad_s[i].x);
-    Lanes mass, inv_mass, inv_inertia;
+    std::uint32_t balls[kLanes];
+    for (int l = 0; l < kLanes; ++l) balls[l] = i + static_cast<std::uint32_t>(l);
+    Lanes xr[4], vm[4], w0[4];  // x y z r, vx vy vz 1/m, wx wy wz 0
+    load_quads(state, balls, 0, xr);
+    load_quads(state, balls, 4, vm);
+    load_quads(state, balls, 8, w0);
+    Vector3<Lanes> x{xr[0], xr[1], xr[2]}, v{vm[0], vm[1], vm[2]}, w{w0[0], w0[1], w0[2]};
+    Lanes mass, inv_inertia;
     __builtin_memcpy(&mass, &p.mass_kg[i], sizeof(Lanes));
-    __builtin_memcpy(&inv_mass, &p.inv_mass_per_kg[i], sizeof(Lanes));
     __builtin_memcpy(&inv_inertia, &p.inv_inertia_per_kg_m2[i], sizeof(Lanes));
-    const Lanes d2 = leapfrog_step(x, v, w, f, t, mass, inv_mass, inv_inertia,
+    const Lanes d2 = leapfrog_step(x, v, w, f, t, mass, vm[3], inv_inertia,
                                    load_vec3s(&nl.position_at_build_m[i].x), *move);
-    store_vec3s(&p.position_m[i].x, x);
-    store_vec3s(&p.velocity_m_s[i].x, v);
-    store_vec3s(&p.spin_rad_s[i].x, w);
     max_d2_lanes = select(max_d2_lanes < d2, d2, max_d2_lanes);
     const Vector3<Lanes> from_near = x - load_vec3s(&near_position[i].x);
     const Lanes near_d2 = dot(from_near, from_near);
     max_near_lanes = select(max_near_lanes < near_d2, near_d2, max_near_lanes);
-    // The balls' records for the next pass (as snapshot_balls() would copy them).
-    Lanes radius, record[kLanes];
-    __builtin_memcpy(&radius, &p.radius_m[i], sizeof(Lanes));
-    const Lanes motion[8] = {x.x, x.y, x.z, radius, v.x, v.y, v.z, inv_mass};
+    // The balls' records for the next pass (radius and 1/m as they were).
+    Lanes record[kLanes];
+    const Lanes motion[8] = {x.x, x.y, x.z, xr[3], v.x, v.y, v.z, vm[3]};
     pair_records(motion, record);
     for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
     Lanes spin[4];  // balls 0 and 2, 4 and 6, 1 and 3, 5 and 7: (wx wy wz 0) each
@@ -668,19 +666,20 @@ struct Moved {
     moved.since_near_m2 = std::max(moved.since_near_m2, max_near_lanes[l]);
   }
   for (std::uint32_t k = i; k < end; ++k) {
-    force[k] = sum[k].force_N;
-    torque[k] = sum[k].torque_N_m;
-    sum[k] = BallSum{};
-  }
-  if (move) {
-    for (std::uint32_t k = i; k < end; ++k) {
-      moved.since_build_m2 =
-          std::max(moved.since_build_m2, leapfrog_ball(p, k, *move, nl.position_at_build_m[k]));
-      moved.since_near_m2 =
-          std::max(moved.since_near_m2, norm2(p.position_m[k] - near_position[k]));
-    }
-    MassRange unused{};  // the mass range is already known
-    snapshot_balls(p, state, i, end, unused);
+    spent[k] = BallSum{};
+    if (!move) continue;
+    double* r = state[k].value;
+    const auto vec = [](const Vec3& a) { return Vector3<double>{a.x, a.y, a.z}; };
+    Vector3<double> x{r[0], r[1], r[2]}, v{r[4], r[5], r[6]}, w{r[8], r[9], r[10]};
+    const double d2 = leapfrog_step(x, v, w, vec(sum[k].force_N), vec(sum[k].torque_N_m),
+                                    p.mass_kg[k], r[7], p.inv_inertia_per_kg_m2[k],
+                                    vec(nl.position_at_build_m[k]), *move);
+    r[0] = x.x, r[1] = x.y, r[2] = x.z;
+    r[4] = v.x, r[5] = v.y, r[6] = v.z;
+    r[8] = w.x, r[9] = w.y, r[10] = w.z;
+    moved.since_build_m2 = std::max(moved.since_build_m2, d2);
+    moved.since_near_m2 =
+        std::max(moved.since_near_m2, norm2(Vec3{x.x, x.y, x.z} - near_position[k]));
   }
   return moved;
 }
@@ -688,8 +687,8 @@ struct Moved {
 // Balls [begin, end) summed from the stored records, after the barrier: partner pairs in
 // reverse-list order, then own pairs in list order, then touching wall candidates in wall order
 // (the order a sum receives them in the sweep), then as finish_balls().
-Moved finish_waiting_balls(Particles& p, const NeighborList& nl, const NearPairs& near,
-                           BallSum* sum, BallState* state, const PairShare* share,
+Moved finish_waiting_balls(const Particles& p, const NeighborList& nl, const NearPairs& near,
+                           BallSum* sum, BallSum* spent, BallState* state, const PairShare* share,
                            const WallShare* wall_share, const LeapfrogSettings* move,
                            std::uint32_t begin, std::uint32_t end) {
   constexpr std::uint32_t kAhead = 4;
@@ -724,7 +723,7 @@ Moved finish_waiting_balls(Particles& p, const NeighborList& nl, const NearPairs
     }
     sum[i] = BallSum{f, t};
   }
-  return finish_balls(p, nl, near.position_m.data(), sum, state, move, begin, end);
+  return finish_balls(p, nl, near.position_m.data(), sum, spent, state, move, begin, end);
 }
 
 // Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
@@ -763,8 +762,16 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);
   }
+  // The records are still those the last pass left (each ball's state written as it moved),
+  // unless the balls were reordered or touched since.
+  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
+                               scratch.ball_state.size() == n;
+  if (!records_current && scratch.particles_behind) {
+    throw std::logic_error("force pass: the particles lag records that are no longer current");
+  }
   NearPairs& near = scratch.near;
   if (!near.valid_for(nl, kBallBlock)) {
+    sync_particles(p, scratch);  // the sort reads the positions
     near.sort_out(p, nl, kBallBlock, scratch.near_margin_of_skin * nl.skin_m());
   }
   scratch.pair_share.resize(nl.partner.size());
@@ -783,8 +790,13 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   const bool uniform = mt.size() == 1;
   Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
   PairShare* share = scratch.pair_share.data();
-  if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});  // cleared as used
-  BallSum* sum = scratch.ball_sum.data();
+  // This pass adds into one sum per ball (zero) and clears the other (the last pass's) as it goes.
+  const int this_sum = 1 - scratch.last_sum;
+  for (std::vector<BallSum>& sums : scratch.ball_sum) {
+    if (sums.size() != n) sums.assign(n, BallSum{});
+  }
+  BallSum* sum = scratch.ball_sum[this_sum].data();
+  BallSum* spent = scratch.ball_sum[scratch.last_sum].data();
   // The kernel's pairs: the near ones (NearPairs), and per block of balls where they start.
   const std::uint32_t* owner = near.owner.data();
   const std::uint32_t* partner = near.partner.data();
@@ -798,10 +810,6 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
   scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
 
-  // The records are still those the last pass left (each ball's state written as it moved),
-  // unless the balls were reordered or touched since.
-  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
-                               scratch.ball_state.size() == n;
   scratch.state_current = false;
   scratch.ball_state.resize(n);
   BallState* state = scratch.ball_state.data();
@@ -916,7 +924,8 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
-        note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
+        note(finish_balls(p, nl, near_position, sum, spent, state, move, std::max(b0, wait_end),
+                          b1));
       }
     }
     if (threads > 1) {
@@ -937,7 +946,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
           seen + waiting[2 * r + 1] - waiting[2 * r]);
       if (end > begin) {
         const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
-        note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
+        note(finish_waiting_balls(p, nl, near, sum, spent, state, share, wall_share, move,
                                   base_ball + static_cast<std::uint32_t>(begin),
                                   base_ball + static_cast<std::uint32_t>(end)));
       }
@@ -948,6 +957,8 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   // Every ball has now written its record at t + dt (or, without move, the records still hold t).
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
+  scratch.last_sum = this_sum;
+  scratch.particles_behind = true;
   scratch.mass_range = {inv_m_lo, inv_m_hi, m_lo, m_hi};
   near.live = true;
   if (move) near.moved_m = std::sqrt(max_near_d2);
@@ -971,10 +982,31 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
 
 }  // namespace
 
+void sync_particles(Particles& p, ForceScratch& scratch) {
+  if (!scratch.particles_behind) return;
+  const std::size_t n = p.size();
+  const BallState* state = scratch.ball_state.data();
+  const BallSum* sum = scratch.ball_sum[scratch.last_sum].data();
+  if (scratch.ball_state.size() != n || scratch.ball_sum[scratch.last_sum].size() != n) {
+    throw std::logic_error("sync_particles: the force pass's records do not match the particles");
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* r = state[i].value;
+    p.position_m[i] = {r[0], r[1], r[2]};
+    p.velocity_m_s[i] = {r[4], r[5], r[6]};
+    p.spin_rad_s[i] = {r[8], r[9], r[10]};
+    p.force_N[i] = sum[i].force_N;
+    p.torque_N_m[i] = sum[i].torque_N_m;
+  }
+  scratch.particles_behind = false;
+}
+
 void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
                             NeighborList& nl, double dt, ForceScratch& scratch) {
   force_pass(p, mt, walls, nl, dt, scratch, nullptr);
   scratch.near.put_back(nl);
+  sync_particles(p, scratch);
 }
 
 double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,

@@ -28,6 +28,7 @@ Simulation::Simulation(Particles particles, MaterialTable materials, std::vector
 
 void Simulation::compute_forces() {
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
+    sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
     scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
@@ -38,6 +39,7 @@ void Simulation::step() {
   // Forces at t, then velocities to t + dt/2 and positions to t + dt, fused in one sweep.
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
+    sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
     scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
@@ -87,6 +89,7 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
 }
 
 void Simulation::scale_radii(double factor) {
+  sync_particles(particles_, scratch_);
   scratch_.state_current = false;
   double growth = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
@@ -101,7 +104,7 @@ void Simulation::scale_radii(double factor) {
 
 std::size_t Simulation::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.pair_share) + bytes(scratch_.ball_sum) + bytes(scratch_.ball_state) +
+  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.pair_share) + bytes(scratch_.ball_sum[0]) + bytes(scratch_.ball_sum[1]) + bytes(scratch_.ball_state) +
          bytes(scratch_.pair_pack) +
          bytes(scratch_.wall_share) + bytes(scratch_.wall_block_load) +
          bytes(scratch_.wall_constants) + bytes(scratch_.wall_block_first) +
