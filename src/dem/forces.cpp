@@ -607,9 +607,8 @@ void take_wall_records(const WallShare* __restrict share, const std::uint32_t* _
   }
 }
 
-// Balls [begin, end) whose sums are complete: each clears its spent sum (the last pass's, so that
-// the next pass finds it zero; its own stays as the ball's force and torque) and, with `move`,
-// takes its leapfrog step from its record and writes the record back; eight balls at a time on
+// Balls [begin, end) whose sums are complete (each stays as the ball's force and torque): with
+// `move`, each takes its leapfrog step from its record and writes the record back; eight balls at a time on
 // SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the
 // largest squared displacements since the last build and since the near pairs were sorted out.
 struct Moved {
@@ -618,15 +617,14 @@ struct Moved {
 };
 [[gnu::noinline]] Moved finish_balls(const Particles& p, const NeighborList& nl,
                                      const Vec3* __restrict near_position,
-                                     const BallSum* __restrict sum, BallSum* __restrict spent,
-                                     BallState* __restrict state, const LeapfrogSettings* move,
-                                     std::uint32_t begin, std::uint32_t end) {
+                                     const BallSum* __restrict sum, BallState* __restrict state,
+                                     const LeapfrogSettings* move, std::uint32_t begin,
+                                     std::uint32_t end) {
+  if (!move) return {};
   const Lanes zero{};
   Lanes max_d2_lanes = zero, max_near_lanes = zero;
   std::uint32_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
-    for (int l = 0; l < kLanes; ++l) store_sum(spent[i + l], zero);
-    if (!move) continue;
     Lanes sums[kLanes], rows[kLanes];
     for (int l = 0; l < kLanes; ++l) sums[l] = load_sum(sum[i + l]);
     pair_records(sums, rows);  // the transpose: rows 0-2 the forces, 3-5 the torques
@@ -666,8 +664,6 @@ struct Moved {
     moved.since_near_m2 = std::max(moved.since_near_m2, max_near_lanes[l]);
   }
   for (std::uint32_t k = i; k < end; ++k) {
-    spent[k] = BallSum{};
-    if (!move) continue;
     double* r = state[k].value;
     const auto vec = [](const Vec3& a) { return Vector3<double>{a.x, a.y, a.z}; };
     Vector3<double> x{r[0], r[1], r[2]}, v{r[4], r[5], r[6]}, w{r[8], r[9], r[10]};
@@ -688,7 +684,7 @@ struct Moved {
 // reverse-list order, then own pairs in list order, then touching wall candidates in wall order
 // (the order a sum receives them in the sweep), then as finish_balls().
 Moved finish_waiting_balls(const Particles& p, const NeighborList& nl, const NearPairs& near,
-                           BallSum* sum, BallSum* spent, BallState* state, const PairShare* share,
+                           BallSum* sum, BallState* state, const PairShare* share,
                            const WallShare* wall_share, const LeapfrogSettings* move,
                            std::uint32_t begin, std::uint32_t end) {
   constexpr std::uint32_t kAhead = 4;
@@ -723,7 +719,7 @@ Moved finish_waiting_balls(const Particles& p, const NeighborList& nl, const Nea
     }
     sum[i] = BallSum{f, t};
   }
-  return finish_balls(p, nl, near.position_m.data(), sum, spent, state, move, begin, end);
+  return finish_balls(p, nl, near.position_m.data(), sum, state, move, begin, end);
 }
 
 // Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
@@ -790,13 +786,9 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   const bool uniform = mt.size() == 1;
   Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
   PairShare* share = scratch.pair_share.data();
-  // This pass adds into one sum per ball (zero) and clears the other (the last pass's) as it goes.
-  const int this_sum = 1 - scratch.last_sum;
-  for (std::vector<BallSum>& sums : scratch.ball_sum) {
-    if (sums.size() != n) sums.assign(n, BallSum{});
-  }
-  BallSum* sum = scratch.ball_sum[this_sum].data();
-  BallSum* spent = scratch.ball_sum[scratch.last_sum].data();
+  // The sums hold the last pass's forces; the sweep clears each one before it first adds to it.
+  if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});
+  BallSum* sum = scratch.ball_sum.data();
   // The kernel's pairs: the near ones (NearPairs), and per block of balls where they start.
   const std::uint32_t* owner = near.owner.data();
   const std::uint32_t* partner = near.partner.data();
@@ -905,9 +897,17 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         }, walls[w].shape);
       }
     }
+    // The sums this thread adds to directly, [wait_end, end_ball), are cleared just ahead of the
+    // sweep: before block b, up to the furthest ball its pairs reach and its own last ball (so the
+    // line is still in the cache when the first contribution arrives, and until then the sum
+    // keeps the ball's last force).
+    std::uint32_t cleared = wait_end;
+    const std::uint32_t* reach = near.block_reach.data();
     for (std::size_t b = b_begin; b < b_end; ++b) {
       const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
       const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
+      const std::uint32_t clear_to = std::min(end_ball, std::max(b1, reach[b + 1]));
+      for (; cleared < clear_to; ++cleared) store_sum(sum[cleared], Lanes{});
       for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
         const std::int64_t count = std::min(kChunk, k1 - k0);
         const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
@@ -924,8 +924,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
         scratch.wall_block_load[w * blocks + b] = load;
       }
       if (b1 > wait_end) {
-        note(finish_balls(p, nl, near_position, sum, spent, state, move, std::max(b0, wait_end),
-                          b1));
+        note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
       }
     }
     if (threads > 1) {
@@ -946,7 +945,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
           seen + waiting[2 * r + 1] - waiting[2 * r]);
       if (end > begin) {
         const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
-        note(finish_waiting_balls(p, nl, near, sum, spent, state, share, wall_share, move,
+        note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
                                   base_ball + static_cast<std::uint32_t>(begin),
                                   base_ball + static_cast<std::uint32_t>(end)));
       }
@@ -957,7 +956,6 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   // Every ball has now written its record at t + dt (or, without move, the records still hold t).
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
-  scratch.last_sum = this_sum;
   scratch.particles_behind = true;
   scratch.mass_range = {inv_m_lo, inv_m_hi, m_lo, m_hi};
   near.live = true;
@@ -986,8 +984,8 @@ void sync_particles(Particles& p, ForceScratch& scratch) {
   if (!scratch.particles_behind) return;
   const std::size_t n = p.size();
   const BallState* state = scratch.ball_state.data();
-  const BallSum* sum = scratch.ball_sum[scratch.last_sum].data();
-  if (scratch.ball_state.size() != n || scratch.ball_sum[scratch.last_sum].size() != n) {
+  const BallSum* sum = scratch.ball_sum.data();
+  if (scratch.ball_state.size() != n || scratch.ball_sum.size() != n) {
     throw std::logic_error("sync_particles: the force pass's records do not match the particles");
   }
 #pragma omp parallel for schedule(static)

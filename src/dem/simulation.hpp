@@ -65,11 +65,9 @@ struct alignas(64) WallShare {
 // Scratch of the force pass, kept between steps to avoid allocation.
 struct ForceScratch {
   std::vector<BallState> ball_state;        // one per ball
-  // Two sums per ball: a pass adds into one (zero until then) and clears the other as each ball
-  // is done, so that the last pass's force and torque stay in ball_sum[last_sum] (see
-  // particles_behind) and no pass stores them elsewhere.
-  std::vector<BallSum> ball_sum[2];
-  int last_sum = 0;
+  // One sum per ball: between passes it holds the ball's force and torque from the last pass (see
+  // particles_behind); a pass clears each sum shortly before its first contribution arrives.
+  std::vector<BallSum> ball_sum;
   std::vector<PairShare> pair_share;        // one per pair; written only where a thread's sums
                                             // cannot take the pair directly
   std::vector<double> pair_pack;            // per thread: the packed inputs of one block of pairs
@@ -91,7 +89,7 @@ struct ForceScratch {
   std::size_t state_build = static_cast<std::size_t>(-1);
   MassRange mass_range;  // over the balls, as the records were last copied
   // While true, the particles' positions, velocities and spins are those of the records (which
-  // are then current) and their forces and torques those of ball_sum[last_sum], and the particle
+  // are then current) and their forces and torques those of ball_sum, and the particle
   // arrays themselves are out of date: the moving pass writes each ball's state only once, into
   // its record, and leaves its force and torque in its sum (measured: 5-8 % more particle-steps/s
   // on 1 thread than writing the arrays as well). sync_particles() brings the arrays up to date.
