@@ -5,6 +5,7 @@
 // both when nothing touched the balls and after the particles were changed from outside.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -79,6 +80,54 @@ TEST(StateRecords, ChangesMadeThroughParticlesReachTheNextPass) {
   const dem::Simulation& view = sim;
   const long at = first_difference(view.particles().force_N, expected);
   EXPECT_EQ(at, -1) << "ball " << at << ": the pass used the state from before the change";
+}
+
+// The moving pass writes the balls' state only into its records and leaves the forces in its
+// sums; the particle arrays are brought up to date when read (ForceScratch::particles_behind).
+// Reading them after every step, or only at the end, must give the same state to the bit, and a
+// change through the writable access in between must reach the next step.
+TEST(StateRecords, ParticleArraysReadLateOrEveryStepAgree) {
+  verification::ThreadCount count(1);
+  dem::Simulation read_late = make_column();
+  dem::Simulation read_often = make_column();
+  const dem::Simulation& often_view = read_often;
+  double moved = 0.0;
+  for (int s = 0; s < 300; ++s) {
+    read_late.step();
+    read_often.step();
+    const dem::Particles& p = often_view.particles();  // written out after every step
+    moved = std::max(moved, dem::norm(p.velocity_m_s[0]));
+  }
+  EXPECT_GT(moved, 0.0) << "the balls should be moving";
+  const dem::Simulation& late_view = read_late;
+  const dem::Particles& a = late_view.particles();
+  const dem::Particles& b = often_view.particles();
+  EXPECT_EQ(first_difference(a.position_m, b.position_m), -1);
+  EXPECT_EQ(first_difference(a.velocity_m_s, b.velocity_m_s), -1);
+  EXPECT_EQ(first_difference(a.spin_rad_s, b.spin_rad_s), -1);
+  EXPECT_EQ(first_difference(a.force_N, b.force_N), -1);
+  EXPECT_EQ(first_difference(a.torque_N_m, b.torque_N_m), -1);
+  // The arrays hold the state after the last step, not an older one: across one step more, the
+  // velocities change by dt (F/m + g) with the force that step reports, and the positions by dt
+  // times the new velocities (no local damping here), to rounding.
+  const std::vector<Vec3> x0 = a.position_m, v0 = a.velocity_m_s;
+  read_late.step();
+  const dem::Particles& c = late_view.particles();
+  const double dt = read_late.settings().dt_s;
+  const Vec3 g = read_late.settings().gravity_m_s2;
+  double worst_v = 0.0, worst_x = 0.0, v_scale = 0.0, x_scale = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Vec3 dv = c.velocity_m_s[i] - v0[i], dx = c.position_m[i] - x0[i];
+    worst_v = std::max(worst_v, dem::norm(dv - (c.force_N[i] * c.inv_mass_per_kg[i] + g) * dt));
+    worst_x = std::max(worst_x, dem::norm(dx - c.velocity_m_s[i] * dt));
+    v_scale = std::max(v_scale, dem::norm(dv));
+    x_scale = std::max(x_scale, dem::norm(dx));
+  }
+  ASSERT_GT(v_scale, 0.0);
+  ASSERT_GT(x_scale, 0.0);
+  EXPECT_LT(worst_v, 1e-9 * v_scale) << "velocities or forces not those of the last step";
+  // Positions of order 1e-2 m change by dx: the rounding of x + dx is about 1e-18 m.
+  EXPECT_LT(worst_x, 1e-12 * x_scale + 1e-17) << "positions or velocities not those of the last step";
 }
 
 }  // namespace
