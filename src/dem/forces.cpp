@@ -608,9 +608,10 @@ void take_wall_records(const WallShare* __restrict share, const std::uint32_t* _
 }
 
 // Balls [begin, end) whose sums are complete (each stays as the ball's force and torque): with
-// `move`, each takes its leapfrog step from its record and writes the record back; eight balls at a time on
-// SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one. Returns the
-// largest squared displacements since the last build and since the near pairs were sorted out.
+// `move`, each takes its leapfrog step from its record and writes the record back; eight balls at
+// a time on SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one.
+// Returns the largest squared displacements since the last build and since the near pairs were
+// sorted out.
 struct Moved {
   double since_build_m2 = 0.0;
   double since_near_m2 = 0.0;

@@ -139,6 +139,8 @@ class Simulation {
   }
   // Read access brings the particle arrays up to date first (ForceScratch::particles_behind):
   // take the reference afresh after each step, a reference kept across steps is not updated.
+  // It writes the arrays when they lag, so two threads must not call it at once on one
+  // Simulation right after a step.
   const Particles& particles() const {
     sync_particles(particles_, scratch_);  // logically const: the same state, written out
     return particles_;

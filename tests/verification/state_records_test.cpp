@@ -127,7 +127,8 @@ TEST(StateRecords, ParticleArraysReadLateOrEveryStepAgree) {
   ASSERT_GT(x_scale, 0.0);
   EXPECT_LT(worst_v, 1e-9 * v_scale) << "velocities or forces not those of the last step";
   // Positions of order 1e-2 m change by dx: the rounding of x + dx is about 1e-18 m.
-  EXPECT_LT(worst_x, 1e-12 * x_scale + 1e-17) << "positions or velocities not those of the last step";
+  EXPECT_LT(worst_x, 1e-12 * x_scale + 1e-17)
+      << "positions or velocities not those of the last step";
 }
 
 }  // namespace
