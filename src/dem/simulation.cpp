@@ -26,23 +26,23 @@ Simulation::Simulation(Particles particles, MaterialTable materials, std::vector
   settings_.skin_m = neighbors_.skin_m();
 }
 
-void Simulation::compute_forces() {
+void Simulation::rebuild_if_needed() {
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
     sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
     scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
+}
+
+void Simulation::compute_forces() {
+  rebuild_if_needed();
   compute_contact_forces(particles_, materials_, walls_, neighbors_, settings_.dt_s, scratch_);
 }
 
 void Simulation::step() {
   // Forces at t, then velocities to t + dt/2 and positions to t + dt, fused in one sweep.
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
-  if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
-    sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
-    scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
-    neighbors_.rebuild(particles_, walls_);
-  }
+  rebuild_if_needed();
   const double t1 = profiling_ ? omp_get_wtime() : 0.0;
   const double dt = settings_.dt_s;
   neighbors_.note_max_displacement(compute_forces_and_integrate(

@@ -192,6 +192,10 @@ class Simulation {
   void reset_profile() { profile_ = StepProfile{}; }
 
  private:
+  // Rebuilds the neighbour list when the displacement trigger (or a change of walls) asks for it,
+  // with the particle arrays and the near pairs' histories brought up to date first.
+  void rebuild_if_needed();
+
   // mutable: the const particles() writes the records' state out to the arrays.
   mutable Particles particles_;
   MaterialTable materials_;

@@ -84,8 +84,8 @@ TEST(StateRecords, ChangesMadeThroughParticlesReachTheNextPass) {
 
 // The moving pass writes the balls' state only into its records and leaves the forces in its
 // sums; the particle arrays are brought up to date when read (ForceScratch::particles_behind).
-// Reading them after every step, or only at the end, must give the same state to the bit, and a
-// change through the writable access in between must reach the next step.
+// Reading them after every step, or only at the end, must give the same state to the bit, and
+// that state must be the last step's (ChangesMadeThroughParticlesReachTheNextPass covers writes).
 TEST(StateRecords, ParticleArraysReadLateOrEveryStepAgree) {
   verification::ThreadCount count(1);
   dem::Simulation read_late = make_column();
