@@ -1,8 +1,10 @@
 #include "cli/scene_command.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -55,14 +57,27 @@ void write_particles(const dem::Simulation& sim, const std::string& dir) {
   std::unique_ptr<std::FILE, io::FileCloser> f(io::open_for_writing(path));
   fmt::print(f.get(), "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s\n");
   const dem::Particles& p = sim.particles();
-  // Written in id order so that files from different runs compare line by line.
+  // Written in the input file's order (the balls' tags) so that files from different runs
+  // compare line by line.
   std::vector<std::uint32_t> by_tag(p.size());
   for (std::uint32_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = i;
-  for (std::uint32_t i : by_tag) {
-    const dem::Vec3 &x = p.position_m[i], &v = p.velocity_m_s[i];
-    fmt::print(f.get(), "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], x.x, x.y,
-               x.z, v.x, v.y, v.z);
+  // Each number in its shortest form that reads back as the same double. The lines are made in
+  // chunks on all threads and written in order (measured on 11,400 balls: 10-14 ms a file with
+  // 17 significant digits on one thread, the run's largest serial part between steps).
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (by_tag.size() + kChunk - 1) / kChunk;
+  std::vector<fmt::memory_buffer> text(chunks);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    fmt::appender out(text[c]);
+    for (std::size_t k = c * kChunk; k < std::min(by_tag.size(), (c + 1) * kChunk); ++k) {
+      const std::uint32_t i = by_tag[k];
+      const dem::Vec3 &x = p.position_m[i], &v = p.velocity_m_s[i];
+      fmt::format_to(out, FMT_COMPILE("{},{},{},{},{},{},{}\n"), p.id[i], x.x, x.y, x.z, v.x, v.y,
+                     v.z);
+    }
   }
+  for (const fmt::memory_buffer& t : text) std::fwrite(t.data(), 1, t.size(), f.get());
   if (std::ferror(f.get())) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 }  // namespace

@@ -3,8 +3,10 @@
 // their exact headers) and refuses an existing non-empty results folder without --force.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -123,6 +125,50 @@ TEST(SceneCommand, SettlingColumnWritesTheOutputContract) {
   EXPECT_EQ(run_scene(out, "--force", dir / "log3.txt"), 0)
       << test_files::read_text(dir / "log3.txt");
   EXPECT_EQ(test_files::read_text(out + "/walls.csv"), walls_text);
+}
+
+// The particle files hold every position and velocity exactly: each number reads back as the
+// double it was (here at step 0, where they are the input's own values, chosen to need 17
+// significant digits). More balls than one thread's chunk of lines, on two threads, so that the
+// lines made in parallel are checked for order as well.
+TEST(SceneCommand, ParticleFilesReadBackExactly) {
+  test_files::ScratchDir dir("dssdem-scene-exact");
+  std::ostringstream balls;
+  balls << std::setprecision(17) << "id,x_m,y_m,z_m,radius_m,vx_m_s,vy_m_s,vz_m_s\n";
+  std::vector<std::array<double, 7>> expected;  // id, x, y, z, vx, vy, vz
+  for (int k = 0; k < 3000; ++k) {
+    // Balls of 1 mm on a 3 mm grid, far apart; coordinates one ulp off round numbers.
+    const double x = std::nextafter(0.001 + 0.003 * (k % 20), 1.0);
+    const double y = std::nextafter(0.001 + 0.003 * (k / 20 % 20), -1.0);
+    const double z = 0.003 * (k / 400) + 1.0 / 3.0;
+    const double vx = std::nextafter(1e-3, 0.0) * (k % 7), vy = -2.0 / 3.0, vz = 1e-17 * k;
+    const int id = 5000 - k;  // ids that do not follow the input's order
+    balls << id << ',' << x << ',' << y << ',' << z << ",0.001," << vx << ',' << vy << ',' << vz
+          << '\n';
+    expected.push_back({static_cast<double>(id), x, y, z, vx, vy, vz});
+  }
+  test_files::write_text(dir / "balls.csv", balls.str());
+  test_files::write_text(dir / "scene.toml",
+                         "[scene]\ndt_s = 1e-7\nsteps = 1\noutput_every = 1\n"
+                         "[particles]\nfile = \"balls.csv\"\n");
+  const int rc = test_files::run_command(
+      std::string(DSSDEM_BINARY) + " scene " + test_files::quoted(dir / "scene.toml") + " --out " +
+      test_files::quoted(dir / "out") + " --threads 2 2> " + test_files::quoted(dir / "log.txt"));
+  ASSERT_EQ(rc, 0) << test_files::read_text(dir / "log.txt");
+
+  const std::vector<std::string> lines = lines_of(test_files::read_text(dir / "out/particles_0.csv"));
+  ASSERT_EQ(lines.size(), expected.size() + 1);
+  EXPECT_EQ(lines[0], "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s");
+  // In the input's order (not by id, nor in the engine's memory order).
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const std::array<double, 7>& want = expected[k];
+    const std::vector<std::string> cells = split(lines[k + 1]);
+    ASSERT_EQ(cells.size(), 7u) << lines[k + 1];
+    for (std::size_t c = 0; c < 7; ++c) {
+      ASSERT_EQ(std::stod(cells[c]), want[c]) << "line " << k + 2 << ", column " << c + 1 << ": "
+                                              << lines[k + 1];
+    }
+  }
 }
 
 TEST(SceneCommand, BadInputExitsWithTwo) {
