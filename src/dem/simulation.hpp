@@ -68,8 +68,8 @@ struct ForceScratch {
   // One sum per ball: between passes it holds the ball's force and torque from the last pass (see
   // particles_behind); a pass clears each sum shortly before its first contribution arrives.
   std::vector<BallSum> ball_sum;
-  std::vector<PairShare> pair_share;        // one per pair (or more); written only where a thread's sums
-                                            // cannot take the pair directly
+  std::vector<PairShare> pair_share;        // one per pair (or more); written only where a
+                                            // thread's sums cannot take the pair directly
   std::vector<double> pair_pack;            // per thread: the packed inputs of one block of pairs
   std::vector<WallShare> wall_share;        // one per wall candidate (NeighborList::wall_slot)
   std::vector<WallLoad> wall_block_load;    // per wall and block of balls
