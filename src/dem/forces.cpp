@@ -389,6 +389,20 @@ template <bool kPartner>
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
+// A pair's record (force, moment, arms: PairShare's layout) into its share, streamed past the
+// caches. Shares are read after the barrier by whichever thread sums the waiting ball, often on
+// the other core, which still holds the line from the last pass: a plain store first had to take
+// the line back from there (measured at 2 threads, interleaved pairs of runs: 2-3 % more
+// particle-steps/s, same bits; streaming the waiting balls' records as well gained nothing).
+[[gnu::always_inline]] inline void stream_share(PairShare& share, Lanes record) {
+  static_assert(sizeof(PairShare) == sizeof(Lanes) && alignof(PairShare) == sizeof(Lanes));
+#if defined(__AVX512F__)
+  _mm512_stream_pd(reinterpret_cast<double*>(&share), record);
+#else
+  __builtin_memcpy(static_cast<void*>(&share), &record, sizeof(Lanes));
+#endif
+}
+
 // Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
 // adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
 // record (an 8 x 8 transpose of the chunk's columns), in place of scalar sums with a loop per
@@ -427,10 +441,7 @@ template <bool kPartner>
       run_total = with_record<false>(keep_run ? run_total : loaded, record[l]);
       store_sum(keep_i ? sum[i] : unused[1], run_total);
       run_owner = i;
-      if (!(keep_i && keep_j)) {
-        share[pair[k]] = PairShare{{pk->fx[q], pk->fy[q], pk->fz[q]},
-                                   {pk->mx[q], pk->my[q], pk->mz[q]}, pk->arm_i[q], pk->arm_j[q]};
-      }
+      if (!(keep_i && keep_j)) stream_share(share[pair[k]], record[l]);
     }
   }
 }
@@ -939,6 +950,9 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
     }
     if (me == 0) threads_used = threads;
+#if defined(__AVX512F__)
+    _mm_sfence();  // the streamed shares reach memory before the barrier lets others read them
+#endif
     waiting[2 * me] = first_ball;
     waiting[2 * me + 1] = wait_end;
 #pragma omp barrier
