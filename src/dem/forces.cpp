@@ -402,6 +402,13 @@ template <bool kPartner>
   __builtin_memcpy(static_cast<void*>(&share), &record, sizeof(Lanes));
 #endif
 }
+// Streamed stores are weakly ordered: this thread's reach memory before the barrier that lets
+// other threads read them.
+[[gnu::always_inline]] inline void order_streamed_shares() {
+#if defined(__AVX512F__)
+  _mm_sfence();
+#endif
+}
 
 // Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
 // adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
@@ -950,9 +957,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
       scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
     }
     if (me == 0) threads_used = threads;
-#if defined(__AVX512F__)
-    _mm_sfence();  // the streamed shares reach memory before the barrier lets others read them
-#endif
+    order_streamed_shares();
     waiting[2 * me] = first_ball;
     waiting[2 * me + 1] = wait_end;
 #pragma omp barrier
