@@ -113,8 +113,13 @@ int run_scene(const SceneOptions& o) {
   write_particles(sim, o.out_dir);
   Progress progress;
   const auto start = std::chrono::steady_clock::now();
-  for (std::int64_t s = 1; s <= cfg.steps; ++s) {
-    sim.step();
+  for (std::int64_t s = 0; s < cfg.steps;) {
+    // The steps up to the next output, progress report or check in one call: Simulation::run()
+    // keeps runs of steps in one parallel region.
+    std::int64_t next = std::min(cfg.steps, (s / 256 + 1) * 256);
+    if (cfg.output_every > 0) next = std::min(next, (s / cfg.output_every + 1) * cfg.output_every);
+    sim.run(next - s);
+    s = next;
     const bool sample = cfg.output_every > 0 && s % cfg.output_every == 0;
     if (sample || s == cfg.steps) {
       write_walls();

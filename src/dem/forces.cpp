@@ -42,6 +42,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 
@@ -49,6 +50,7 @@
 #include "dem/linear_contact_law.hpp"
 #include "dem/near_pairs.hpp"
 #include "dem/simulation.hpp"
+#include "dem/spin_barrier.hpp"
 #include "dem/thread_balance.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
@@ -630,10 +632,7 @@ void take_wall_records(const WallShare* __restrict share, const std::uint32_t* _
 // a time on SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one.
 // Returns the largest squared displacements since the last build and since the near pairs were
 // sorted out.
-struct Moved {
-  double since_build_m2 = 0.0;
-  double since_near_m2 = 0.0;
-};
+using Moved = PassDisplacement;
 [[gnu::noinline]] Moved finish_balls(const Particles& p, const NeighborList& nl,
                                      const Vec3* __restrict near_position,
                                      const BallSum* __restrict sum, BallState* __restrict state,
@@ -762,26 +761,60 @@ void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scra
   scratch.layout_partner = nl.partner.data();
 }
 
-// The whole pass; `move` null: forces only. Returns the largest squared displacement since the
-// last build (0 without move).
-double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                  NeighborList& nl, double dt, ForceScratch& scratch,
-                  const LeapfrogSettings* move) {
+// Per thread, in ForceScratch::pair_pack: one pair chunk and one wall chunk.
+constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
+
+// One pass, in three parts so that a single parallel region can hold many passes
+// (integrate_steps): the set-up by one thread (make_pass_plan), then each thread's sweep and its
+// part of the waiting balls (run_pass_thread), then the totals by one thread once all are done
+// (finish_pass). The plan holds what all threads read.
+struct PassPlan {
+  const MaterialTable* mt = nullptr;
+  const LeapfrogSettings* move = nullptr;  // null: forces only
+  double dt = 0.0;
+  std::size_t n = 0, blocks = 0;           // n == 0: nothing to do (no balls, or no list yet)
+  bool records_current = false;            // false: the sweeps first copy the balls' state
+  bool uniform = false;                    // one material
+  MassRange known;                         // the masses' range, when the records are current
+  std::size_t max_threads = 1;
+};
+
+// True when the pass's set-up has no parallel work of its own (a sort of the near pairs, and the
+// copy of the positions before it) and nothing in it can throw: then a pass may be made inside a
+// parallel region, its set-up on one thread.
+bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch) {
+  const std::size_t n = p.size();
+  if (n == 0 || nl.offset.size() != n + 1) return false;
+  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
+                               scratch.ball_state.size() == n;
+  return records_current && scratch.near.valid_for(nl, kBallBlock) &&
+         scratch.pair_share.size() >= nl.partner.size();
+}
+
+PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                        NeighborList& nl, double dt, ForceScratch& scratch,
+                        const LeapfrogSettings* move) {
+  PassPlan plan;
+  plan.mt = &mt;
+  plan.move = move;
+  plan.dt = dt;
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) {
     for (Wall& w : walls) w.load = WallLoad{};
-    return 0.0;
+    return plan;
   }
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
+  plan.n = n;
+  plan.blocks = blocks;
   if (scratch.layout_build != nl.rebuild_count() || scratch.layout_partner != nl.partner.data() ||
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);
   }
   // The records are still those the last pass left (each ball's state written as it moved),
   // unless the balls were reordered or touched since.
-  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
-                               scratch.ball_state.size() == n;
-  if (!records_current && scratch.particles_behind) {
+  plan.records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
+                         scratch.ball_state.size() == n;
+  if (!plan.records_current && scratch.particles_behind) {
     throw std::logic_error("force pass: the particles lag records that are no longer current");
   }
   NearPairs& near = scratch.near;
@@ -807,12 +840,38 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
                        walls[w].friction);
     }
   }
-
-  const bool uniform = mt.size() == 1;
-  Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
-  PairShare* share = scratch.pair_share.data();
+  plan.uniform = mt.size() == 1;
   // The sums hold the last pass's forces; the sweep clears each one before it first adds to it.
   if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});
+  // One pair chunk and one wall chunk per thread.
+  plan.max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  scratch.pair_pack.resize(plan.max_threads * kScratchDoubles + 8);
+  scratch.state_current = false;
+  scratch.ball_state.resize(n);
+  scratch.waiting.assign(2 * plan.max_threads, 0);  // per thread: its first ball, its wait end
+  scratch.thread_seconds.assign(plan.max_threads, 0.0);
+  scratch.thread_pairs.assign(plan.max_threads, 0);
+  scratch.thread_moved.assign(plan.max_threads, Moved{});
+  scratch.thread_mass_range.resize(plan.max_threads);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  plan.known = plan.records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
+  return plan;
+}
+
+// Thread `me` of `threads` (every thread of the region calls it, with the same `barrier`): its
+// run's walls, its sweep and its part of the waiting balls.
+void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls,
+                     NeighborList& nl, ForceScratch& scratch, std::size_t me, std::size_t threads,
+                     SpinBarrier& barrier) {
+  const std::size_t n = plan.n, blocks = plan.blocks;
+  if (n == 0) return;
+  const MaterialTable& mt = *plan.mt;
+  const LeapfrogSettings* move = plan.move;
+  const double dt = plan.dt;
+  const bool uniform = plan.uniform;
+  NearPairs& near = scratch.near;
+  Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
+  PairShare* share = scratch.pair_share.data();
   BallSum* sum = scratch.ball_sum.data();
   // The kernel's pairs: the near ones (NearPairs), and per block of balls where they start.
   const std::uint32_t* owner = near.owner.data();
@@ -822,174 +881,167 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
   const Vec3* near_position = near.position_m.data();
   const std::uint16_t* material = p.material.data();
   WallShare* wall_share = scratch.wall_share.data();
-  // One pair chunk and one wall chunk per thread.
-  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
-  constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
-  scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
-
-  scratch.state_current = false;
-  scratch.ball_state.resize(n);
   BallState* state = scratch.ball_state.data();
+  std::uint32_t* waiting = scratch.waiting.data();
+  const auto u32 = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
 
-  scratch.waiting.assign(2 * max_threads, 0);
-  std::uint32_t* waiting = scratch.waiting.data();  // per thread: its first ball, its wait end
-
-  scratch.thread_seconds.assign(max_threads, 0.0);
-  scratch.thread_pairs.assign(max_threads, 0);
-  std::size_t threads_used = 1;
-
-  double max_d2 = 0.0, max_near_d2 = 0.0;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const MassRange known =
-      records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
-  double inv_m_lo = known.inv_lo, inv_m_hi = known.inv_hi, m_lo = known.lo, m_hi = known.hi;
-#pragma omp parallel reduction(max : max_d2, max_near_d2)
-  {
-    const auto note = [&](const Moved& m) {
-      max_d2 = std::max(max_d2, m.since_build_m2);
-      max_near_d2 = std::max(max_near_d2, m.since_near_m2);
-    };
-    // The balls at time t, in the records the pair kernel reads; the sweep then moves them.
-    if (!records_current) {
-#pragma omp for schedule(static) reduction(min : inv_m_lo, m_lo) reduction(max : inv_m_hi, m_hi)
-      for (std::size_t b = 0; b < blocks; ++b) {
-        MassRange range{inv_m_lo, inv_m_hi, m_lo, m_hi};
-        snapshot_balls(p, state, b * kBallBlock, std::min(n, b * kBallBlock + kBallBlock), range);
-        inv_m_lo = range.inv_lo;
-        inv_m_hi = range.inv_hi;
-        m_lo = range.lo;
-        m_hi = range.hi;
-      }
-    }
-    // After the loop's barrier every thread sees the range.
-    const bool uniform_mass = inv_m_lo == inv_m_hi;
-    const double sqrt_m_eff = std::sqrt(1.0 / (inv_m_lo + inv_m_lo));
-    const bool uniform_wall_mass = m_lo == m_hi;
-    const double sqrt_wall_m_eff = std::sqrt(m_lo);
-    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
-    // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
-    // work): equal shares, or those rebalance_shares() left.
-    const bool by_share = scratch.thread_share.size() == threads;
-    const auto run_start = [&](std::size_t thread) {
-      if (thread == 0) return std::size_t{0};
-      if (thread >= threads) return blocks;
-      double before = static_cast<double>(thread) / static_cast<double>(threads);
-      if (by_share) {
-        before = 0.0;
-        for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
-      }
-      const auto target =
-          static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
-      std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
-      while (lo < hi) {
-        const std::size_t mid = (lo + hi) / 2;
-        if (block_first[mid] < target) lo = mid + 1; else hi = mid;
-      }
-      return lo;
-    };
-    const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
-    double* base = scratch.pair_pack.data() + me * kScratchDoubles;
-    base += (8 - reinterpret_cast<std::uintptr_t>(base) / sizeof(double) % 8) % 8;
-    PairChunk* chunk = reinterpret_cast<PairChunk*>(base);
-    WallChunk* wall_chunk = reinterpret_cast<WallChunk*>(base + sizeof(PairChunk) / sizeof(double));
-    const std::uint32_t first_ball = static_cast<std::uint32_t>(std::min(n, b_begin * kBallBlock));
-    const std::uint32_t end_ball = static_cast<std::uint32_t>(std::min(n, b_end * kBallBlock));
-    // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
-    const std::uint32_t wait_end =
-        me == 0 ? first_ball
-                : std::clamp(near.block_reach[b_begin], first_ball, end_ball);
-    const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
-    // First the ball-wall contacts of this run's balls, all at time t (none has moved yet), into
-    // their records: a wall's candidates of the whole run in full chunks, since a block holds
-    // only a few of them (measured: the walls' share of the pass fell from 7 % to ...).
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
-      WallCandidates& cand = nl.walls[w];
-      const PairConstants* per_material = scratch.wall_constants.data() + w * mt.size();
-      WallShare* w_share = wall_share + nl.wall_first_slot[w];
-      const std::int64_t lo = first[b_begin], hi = first[b_end];
-      for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
-        std::visit([&](const auto& shape) {
-          using Shape = std::decay_t<decltype(shape)>;
-          const auto kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
-                                                           : wall_lanes<Shape, true, false>)
-                                      : (uniform_wall_mass ? wall_lanes<Shape, false, true>
-                                                           : wall_lanes<Shape, false, false>);
-          kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
-                 cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
-                 std::min(hi, c0 + kWallChunk));
-        }, walls[w].shape);
-      }
-    }
-    // The sums this thread adds to directly, [wait_end, end_ball), are cleared just ahead of the
-    // sweep: before block b, up to the furthest ball its pairs reach and its own last ball (so the
-    // line is still in the cache when the first contribution arrives, and until then the sum
-    // keeps the ball's last force).
-    std::uint32_t cleared = wait_end;
-    const std::uint32_t* reach = near.block_reach.data();
-    for (std::size_t b = b_begin; b < b_end; ++b) {
-      const std::uint32_t b0 = static_cast<std::uint32_t>(b * kBallBlock);
-      const std::uint32_t b1 = static_cast<std::uint32_t>(std::min(n, b * kBallBlock + kBallBlock));
-      const std::uint32_t clear_to = std::min(end_ball, std::max(b1, reach[b + 1]));
-      for (; cleared < clear_to; ++cleared) store_sum(sum[cleared], Lanes{});
-      for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
-        const std::int64_t count = std::min(kChunk, k1 - k0);
-        const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
-                                    : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-        kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
-        take_chunk(chunk, owner, partner, pair, sum, share, wait_end, end_ball, k0, count);
-      }
-      for (std::size_t w = 0; w < walls.size(); ++w) {
-        const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
-        WallLoad load;
-        take_wall_records(wall_share + nl.wall_first_slot[w], nl.walls[w].ball.data(),
-                          scratch.wall_constants.data() + w * mt.size(), material, sum, wait_end,
-                          first[b], first[b + 1], load);
-        scratch.wall_block_load[w * blocks + b] = load;
-      }
-      if (b1 > wait_end) {
-        note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
-      }
-    }
-    if (threads > 1) {
-      scratch.thread_seconds[me] = omp_get_wtime() - sweep_start;
-      scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
-    }
-    if (me == 0) threads_used = threads;
-    order_streamed_shares();
-    waiting[2 * me] = first_ball;
-    waiting[2 * me + 1] = wait_end;
-#pragma omp barrier
-    // All threads share the waiting balls of all runs (each ball is independent by now).
-    std::size_t total = 0;
-    for (std::size_t r = 0; r < threads; ++r) total += waiting[2 * r + 1] - waiting[2 * r];
-    const std::size_t share_begin = total * me / threads, share_end = total * (me + 1) / threads;
-    std::size_t seen = 0;
-    for (std::size_t r = 0; r < threads; ++r) {
-      const std::size_t begin = std::max(share_begin, seen), end = std::min(share_end,
-          seen + waiting[2 * r + 1] - waiting[2 * r]);
-      if (end > begin) {
-        const std::uint32_t base_ball = waiting[2 * r] - static_cast<std::uint32_t>(seen);
-        note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
-                                  base_ball + static_cast<std::uint32_t>(begin),
-                                  base_ball + static_cast<std::uint32_t>(end)));
-      }
-      seen += waiting[2 * r + 1] - waiting[2 * r];
+  Moved moved;
+  const auto note = [&](const Moved& m) {
+    moved.since_build_m2 = std::max(moved.since_build_m2, m.since_build_m2);
+    moved.since_near_m2 = std::max(moved.since_near_m2, m.since_near_m2);
+  };
+  // The balls at time t, in the records the pair kernel reads; the sweep then moves them. Each
+  // thread copies a fixed part, and all take the masses' range from every part (min and max give
+  // the same result in any order).
+  MassRange range = plan.known;
+  if (!plan.records_current) {
+    const std::size_t b0 = blocks * me / threads, b1 = blocks * (me + 1) / threads;
+    snapshot_balls(p, state, std::min(n, b0 * kBallBlock), std::min(n, b1 * kBallBlock), range);
+    scratch.thread_mass_range[me] = range;
+    barrier.wait(u32(threads));
+    for (std::size_t t = 0; t < threads; ++t) {
+      const MassRange& r = scratch.thread_mass_range[t];
+      range = {std::min(range.inv_lo, r.inv_lo), std::max(range.inv_hi, r.inv_hi),
+               std::min(range.lo, r.lo), std::max(range.hi, r.hi)};
     }
   }
+  const bool uniform_mass = range.inv_lo == range.inv_hi;
+  const double sqrt_m_eff = std::sqrt(1.0 / (range.inv_lo + range.inv_lo));
+  const bool uniform_wall_mass = range.lo == range.hi;
+  const double sqrt_wall_m_eff = std::sqrt(range.lo);
+  // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
+  // work): equal shares, or those rebalance_shares() left.
+  const bool by_share = scratch.thread_share.size() == threads;
+  const auto run_start = [&](std::size_t thread) {
+    if (thread == 0) return std::size_t{0};
+    if (thread >= threads) return blocks;
+    double before = static_cast<double>(thread) / static_cast<double>(threads);
+    if (by_share) {
+      before = 0.0;
+      for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
+    }
+    const auto target =
+        static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
+    std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (block_first[mid] < target) lo = mid + 1; else hi = mid;
+    }
+    return lo;
+  };
+  const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
+  double* base = scratch.pair_pack.data() + me * kScratchDoubles;
+  base += (8 - reinterpret_cast<std::uintptr_t>(base) / sizeof(double) % 8) % 8;
+  PairChunk* chunk = reinterpret_cast<PairChunk*>(base);
+  WallChunk* wall_chunk = reinterpret_cast<WallChunk*>(base + sizeof(PairChunk) / sizeof(double));
+  const std::uint32_t first_ball = u32(std::min(n, b_begin * kBallBlock));
+  const std::uint32_t end_ball = u32(std::min(n, b_end * kBallBlock));
+  // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
+  const std::uint32_t wait_end =
+      me == 0 ? first_ball : std::clamp(near.block_reach[b_begin], first_ball, end_ball);
+  const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
+  // First the ball-wall contacts of this run's balls, all at time t (none has moved yet), into
+  // their records: a wall's candidates of the whole run in full chunks, since a block holds
+  // only a few of them (measured: the walls' share of the pass fell from 7 % to ...).
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
+    WallCandidates& cand = nl.walls[w];
+    const PairConstants* per_material = scratch.wall_constants.data() + w * mt.size();
+    WallShare* w_share = wall_share + nl.wall_first_slot[w];
+    const std::int64_t lo = first[b_begin], hi = first[b_end];
+    for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
+      std::visit([&](const auto& shape) {
+        using Shape = std::decay_t<decltype(shape)>;
+        const auto kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
+                                                         : wall_lanes<Shape, true, false>)
+                                    : (uniform_wall_mass ? wall_lanes<Shape, false, true>
+                                                         : wall_lanes<Shape, false, false>);
+        kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
+               cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
+               std::min(hi, c0 + kWallChunk));
+      }, walls[w].shape);
+    }
+  }
+  // The sums this thread adds to directly, [wait_end, end_ball), are cleared just ahead of the
+  // sweep: before block b, up to the furthest ball its pairs reach and its own last ball (so the
+  // line is still in the cache when the first contribution arrives, and until then the sum
+  // keeps the ball's last force).
+  std::uint32_t cleared = wait_end;
+  const std::uint32_t* reach = near.block_reach.data();
+  for (std::size_t b = b_begin; b < b_end; ++b) {
+    const std::uint32_t b0 = u32(b * kBallBlock);
+    const std::uint32_t b1 = u32(std::min(n, b * kBallBlock + kBallBlock));
+    const std::uint32_t clear_to = std::min(end_ball, std::max(b1, reach[b + 1]));
+    for (; cleared < clear_to; ++cleared) store_sum(sum[cleared], Lanes{});
+    for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
+      const std::int64_t count = std::min(kChunk, k1 - k0);
+      const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
+                                  : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
+      kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
+      take_chunk(chunk, owner, partner, pair, sum, share, wait_end, end_ball, k0, count);
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
+      WallLoad load;
+      take_wall_records(wall_share + nl.wall_first_slot[w], nl.walls[w].ball.data(),
+                        scratch.wall_constants.data() + w * mt.size(), material, sum, wait_end,
+                        first[b], first[b + 1], load);
+      scratch.wall_block_load[w * blocks + b] = load;
+    }
+    if (b1 > wait_end) {
+      note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
+    }
+  }
+  if (threads > 1) {
+    scratch.thread_seconds[me] = omp_get_wtime() - sweep_start;
+    scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
+  }
+  order_streamed_shares();
+  waiting[2 * me] = first_ball;
+  waiting[2 * me + 1] = wait_end;
+  barrier.wait(u32(threads));
+  // All threads share the waiting balls of all runs (each ball is independent by now).
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < threads; ++r) total += waiting[2 * r + 1] - waiting[2 * r];
+  const std::size_t share_begin = total * me / threads, share_end = total * (me + 1) / threads;
+  std::size_t seen = 0;
+  for (std::size_t r = 0; r < threads; ++r) {
+    const std::size_t begin = std::max(share_begin, seen),
+                      end = std::min(share_end, seen + waiting[2 * r + 1] - waiting[2 * r]);
+    if (end > begin) {
+      const std::uint32_t base_ball = waiting[2 * r] - u32(seen);
+      note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
+                                base_ball + u32(begin), base_ball + u32(end)));
+    }
+    seen += waiting[2 * r + 1] - waiting[2 * r];
+  }
+  scratch.thread_moved[me] = moved;
+  scratch.thread_mass_range[me] = range;
+}
 
+// After every thread's run_pass_thread() (`threads` of them): the flags, the shares, the walls'
+// loads. Returns the largest squared displacement since the last build (0 without move).
+double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& nl,
+                   ForceScratch& scratch, std::size_t threads) {
+  if (plan.n == 0) return 0.0;
+  Moved moved;
+  for (std::size_t t = 0; t < threads; ++t) {
+    moved.since_build_m2 = std::max(moved.since_build_m2, scratch.thread_moved[t].since_build_m2);
+    moved.since_near_m2 = std::max(moved.since_near_m2, scratch.thread_moved[t].since_near_m2);
+  }
   // Every ball has now written its record at t + dt (or, without move, the records still hold t).
+  NearPairs& near = scratch.near;
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
   scratch.particles_behind = true;
-  scratch.mass_range = {inv_m_lo, inv_m_hi, m_lo, m_hi};
+  scratch.mass_range = scratch.thread_mass_range[0];  // every thread's is the whole range
   near.live = true;
-  if (move) near.moved_m = std::sqrt(max_near_d2);
-  if (threads_used > 1 && !scratch.shares_fixed) {
-    rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads_used},
-                     {scratch.thread_seconds.data(), threads_used});
+  if (plan.move) near.moved_m = std::sqrt(moved.since_near_m2);
+  if (threads > 1 && !scratch.shares_fixed) {
+    rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads},
+                     {scratch.thread_seconds.data(), threads});
   }
+  const std::size_t blocks = plan.blocks;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -1001,7 +1053,26 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     }
     walls[w].load = total;
   }
-  return max_d2;
+  return moved.since_build_m2;
+}
+
+// The whole pass in a parallel region of its own; `move` null: forces only. Returns the largest
+// squared displacement since the last build (0 without move).
+double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                  NeighborList& nl, double dt, ForceScratch& scratch,
+                  const LeapfrogSettings* move) {
+  const PassPlan plan = make_pass_plan(p, mt, walls, nl, dt, scratch, move);
+  if (plan.n == 0) return 0.0;
+  SpinBarrier barrier;
+  std::size_t threads_used = 1;
+#pragma omp parallel
+  {
+    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    if (me == 0) threads_used = threads;
+    run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
+  }
+  return finish_pass(plan, walls, nl, scratch, threads_used);
 }
 
 }  // namespace
@@ -1038,6 +1109,55 @@ double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::
                                     ForceScratch& scratch) {
   const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
   return std::sqrt(force_pass(p, mt, walls, nl, dt, scratch, &move));
+}
+
+std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                             NeighborList& nl, const Vec3& gravity_m_s2, double dt,
+                             ForceScratch& scratch, std::int64_t max_steps,
+                             const std::function<bool()>& may_step,
+                             const std::function<void(double)>& stepped) {
+  const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
+  std::int64_t done = 0;
+  bool stop = false;
+  std::exception_ptr failure;
+  PassPlan plan;
+  SpinBarrier barrier;
+  // Thread 0 alone decides, sets each pass up and takes its totals; the barriers order its writes
+  // before the other threads' reads and theirs before its own. Nothing may leave the region by an
+  // exception: thread 0 catches, stops the loop, and the error is thrown after the region.
+#pragma omp parallel
+  {
+    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::uint32_t>(threads);
+    for (;;) {
+      if (me == 0 && !stop) {
+        try {
+          stop = done == max_steps || !may_step() || !pass_ready_in_team(p, nl, scratch);
+          if (!stop) plan = make_pass_plan(p, mt, walls, nl, dt, scratch, &move);
+        } catch (...) {
+          failure = std::current_exception();
+          stop = true;
+        }
+      }
+      barrier.wait(team);
+      if (stop) break;
+      run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
+      barrier.wait(team);
+      if (me == 0) {
+        try {
+          const double moved_m2 = finish_pass(plan, walls, nl, scratch, threads);
+          ++done;
+          stepped(std::sqrt(moved_m2));
+        } catch (...) {
+          failure = std::current_exception();
+          stop = true;
+        }
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  return done;
 }
 
 }  // namespace dem

@@ -44,10 +44,21 @@ void Simulation::step() {
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
   rebuild_if_needed();
   const double t1 = profiling_ ? omp_get_wtime() : 0.0;
-  const double dt = settings_.dt_s;
-  neighbors_.note_max_displacement(compute_forces_and_integrate(
-      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, dt, scratch_));
+  const double moved_m = compute_forces_and_integrate(
+      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, settings_.dt_s, scratch_);
   const double t2 = profiling_ ? omp_get_wtime() : 0.0;
+  end_step(moved_m);
+  if (profiling_) {
+    profile_.rebuild_s += t1 - t0;
+    profile_.forces_s += t2 - t1;
+    profile_.walls_s += omp_get_wtime() - t2;
+    ++profile_.steps;
+  }
+}
+
+void Simulation::end_step(double moved_m) {
+  neighbors_.note_max_displacement(moved_m);
+  const double dt = settings_.dt_s;
   if (!walls_.empty()) {
     double moved = 0.0;
     for (Wall& w : walls_) {
@@ -57,14 +68,35 @@ void Simulation::step() {
     }
     neighbors_.note_wall_displacement(moved);
   }
-  if (profiling_) {
-    profile_.rebuild_s += t1 - t0;
-    profile_.forces_s += t2 - t1;
-    profile_.walls_s += omp_get_wtime() - t2;
-    ++profile_.steps;
-  }
   time_s_ += dt;
   ++step_;
+}
+
+std::int64_t Simulation::run_in_one_region(std::int64_t steps) {
+  const double t0 = profiling_ ? omp_get_wtime() : 0.0;
+  const std::int64_t done = integrate_steps(
+      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, settings_.dt_s, scratch_,
+      steps,
+      [this] { return !neighbors_.needs_rebuild() && neighbors_.walls.size() == walls_.size(); },
+      [this](double moved_m) {
+        end_step(moved_m);
+        ++shared_region_steps_;
+      });
+  if (profiling_) {
+    profile_.forces_s += omp_get_wtime() - t0;
+    profile_.steps += done;
+  }
+  return done;
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t done = 0; done < steps;) {
+    done += run_in_one_region(steps - done);
+    if (done < steps) {
+      step();  // a rebuild or a sort of the near pairs, with their own parallel loops
+      ++done;
+    }
+  }
 }
 
 void Simulation::set_near_margin(double fraction_of_skin) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "dem/material.hpp"
@@ -62,6 +63,13 @@ struct alignas(64) WallShare {
   double touching = 0.0;        // 1 or 0
 };
 
+// The largest squared distances the balls of one thread's part of a pass moved: since the last
+// neighbour build, and since the near pairs were sorted out (m^2).
+struct PassDisplacement {
+  double since_build_m2 = 0.0;
+  double since_near_m2 = 0.0;
+};
+
 // Scratch of the force pass, kept between steps to avoid allocation.
 struct ForceScratch {
   std::vector<BallState> ball_state;        // one per ball
@@ -102,13 +110,16 @@ struct ForceScratch {
   bool shares_fixed = false;
   std::vector<double> thread_seconds;       // per thread: its sweep's wall time in the last pass, s
   std::vector<std::uint32_t> thread_pairs;  // per thread: the pairs of its run in the last pass
+  std::vector<PassDisplacement> thread_moved;  // per thread: how far its balls moved
+  std::vector<MassRange> thread_mass_range;    // per thread: its balls' masses, then all balls'
 };
 
 // Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.
 struct StepProfile {
   double rebuild_s = 0.0;  // neighbour-list rebuilds (spatial sort, pair and wall lists, history)
   double forces_s = 0.0;   // contact forces, summing them per ball and the leapfrog update
-  double walls_s = 0.0;    // wall motion and the rebuild trigger
+  double walls_s = 0.0;    // wall motion and the rebuild trigger (run()'s runs of steps in one
+                           // region count them in forces_s)
   std::int64_t steps = 0;
 };
 
@@ -123,9 +134,12 @@ class Simulation {
 
   // Advances the state by one time step: forces at t, velocities to t + dt/2, positions to t + dt.
   void step();
-  void run(std::int64_t steps) {
-    for (std::int64_t s = 0; s < steps; ++s) step();
-  }
+  // `steps` steps, the same as as many step() calls bit for bit, and faster with several threads:
+  // runs of steps that need no neighbour rebuild and no sort of the near pairs share one parallel
+  // region (integrate_steps).
+  void run(std::int64_t steps);
+  // How many of the steps so far run() made inside shared parallel regions.
+  std::int64_t steps_in_shared_regions() const { return shared_region_steps_; }
   // Computes contact forces for the current positions without advancing (for diagnostics); the
   // shear history moves on exactly as in a step, so call it only where a step would follow.
   void compute_forces();
@@ -195,6 +209,12 @@ class Simulation {
   // Rebuilds the neighbour list when the displacement trigger (or a change of walls) asks for it,
   // with the particle arrays and the near pairs' histories brought up to date first.
   void rebuild_if_needed();
+  // The rest of a step after its force pass (which moved a ball at most `moved_m` since the build):
+  // the rebuild trigger, the walls' motion, the clock.
+  void end_step(double moved_m);
+  // Steps in one parallel region until `steps` are done or one needs a rebuild or a near-pair
+  // sort; returns how many were done.
+  std::int64_t run_in_one_region(std::int64_t steps);
 
   // mutable: the const particles() writes the records' state out to the arrays.
   mutable Particles particles_;
@@ -206,6 +226,7 @@ class Simulation {
   mutable ForceScratch scratch_;
   double time_s_ = 0.0;
   std::int64_t step_ = 0;
+  std::int64_t shared_region_steps_ = 0;
   bool profiling_ = false;
   StepProfile profile_;
 };
@@ -222,6 +243,22 @@ void compute_contact_forces(Particles& particles, const MaterialTable& materials
 double compute_forces_and_integrate(Particles& particles, const MaterialTable& materials,
                                     std::vector<Wall>& walls, NeighborList& neighbors,
                                     const Vec3& gravity_m_s2, double dt_s, ForceScratch& scratch);
+
+// Up to `max_steps` passes of compute_forces_and_integrate(), one after the other, in a single
+// OpenMP parallel region: a region per step costs a fork and a join, and libgomp's make a system
+// call each, which on a virtual machine cost over a microsecond on the step's critical path.
+// Before each pass one thread asks `may_step()` and stops on false; after each it calls
+// `stepped(displacement)` with the pass's result (m, as compute_forces_and_integrate() returns
+// it); both run on that one thread while the others wait. It also stops before a pass whose set-up
+// has parallel work of its own (the near pairs' sort, a fresh copy of the balls' state), which
+// the next compute_forces_and_integrate() does. Returns the passes made; the results are those
+// of as many calls of compute_forces_and_integrate(), bit for bit. An exception from either
+// function ends the loop and is thrown after the region.
+std::int64_t integrate_steps(Particles& particles, const MaterialTable& materials,
+                             std::vector<Wall>& walls, NeighborList& neighbors,
+                             const Vec3& gravity_m_s2, double dt_s, ForceScratch& scratch,
+                             std::int64_t max_steps, const std::function<bool()>& may_step,
+                             const std::function<void(double)>& stepped);
 
 // Central-difference update of velocities and positions (gravity and local damping included);
 // returns the largest displacement of a ball since the last neighbour build, m.

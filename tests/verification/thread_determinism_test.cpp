@@ -3,6 +3,7 @@
 // velocities and spins of every ball, and the wall loads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -80,6 +81,106 @@ TEST(ThreadDeterminism, AnySplitOfThePairsGivesTheSameBits) {
     }
     ASSERT_EQ(verification::ball_difference(one, two), "")
         << "1 thread and a 2-thread split part at step " << s;
+  }
+}
+
+// Simulation::run() makes runs of steps inside one parallel region (integrate_steps), the others
+// one at a time (step()): the results must be those of step() alone, bit for bit, at 1 and 2
+// threads, whatever the lengths of the runs it is asked for.
+class RunOfSteps : public testing::TestWithParam<int> {};
+INSTANTIATE_TEST_SUITE_P(Threads, RunOfSteps, testing::Values(1, 2),
+                         [](const testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "threads";
+                         });
+
+TEST_P(RunOfSteps, EqualsSingleStepsBitForBit) {
+  dem::Simulation alone = make_falling_column(), runs = make_falling_column();
+  const std::int64_t chunks[] = {1, 5, 37, 120, 2, 64};
+  std::int64_t steps = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (std::int64_t chunk : chunks) {
+      {
+        verification::ThreadCount count(1);
+        for (std::int64_t s = 0; s < chunk; ++s) alone.step();
+      }
+      {
+        verification::ThreadCount count(GetParam());
+        runs.run(chunk);
+      }
+      steps += chunk;
+      ASSERT_EQ(runs.step_count(), steps);
+      ASSERT_EQ(runs.time_s(), alone.time_s());
+      std::string diff = verification::ball_difference(alone, runs);
+      for (std::size_t w = 0; diff.empty() && w < alone.walls().size(); ++w) {
+        diff = verification::vec3_difference("load", "wall " + std::to_string(w),
+                                             alone.walls()[w].load.force_N,
+                                             runs.walls()[w].load.force_N);
+      }
+      ASSERT_EQ(diff, "") << "run() and step() part after " << steps << " steps";
+    }
+  }
+  // Both ways were taken: most steps in shared regions, the rebuilds and sorts alone.
+  EXPECT_GT(runs.steps_in_shared_regions(), steps / 2);
+  EXPECT_LT(runs.steps_in_shared_regions(), steps);
+  EXPECT_GT(runs.neighbors().rebuild_count(), 2u);
+  EXPECT_EQ(runs.neighbors().rebuild_count(), alone.neighbors().rebuild_count());
+}
+
+// integrate_steps() itself: it stops when asked to, at max_steps, and an exception from the
+// per-step call leaves the region and reaches the caller, the steps before it kept.
+TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
+  dem::Simulation sim = make_falling_column();
+  dem::Particles p = sim.particles();
+  std::vector<dem::Wall> walls = sim.walls();
+  const dem::MaterialTable mt = sim.materials();
+  dem::NeighborList nl(sim.settings().skin_m);
+  nl.rebuild(p, walls);
+  dem::ForceScratch scratch;
+  const double dt = sim.settings().dt_s;
+  const dem::Vec3 g = sim.settings().gravity_m_s2;
+  verification::ThreadCount count(2);
+  // The first pass sorts the near pairs out and copies the balls' state: a pass of its own.
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, [] { return true; },
+                                 [](double) {}), 0);
+  nl.note_max_displacement(dem::compute_forces_and_integrate(p, mt, walls, nl, g, dt, scratch));
+
+  int calls = 0;
+  const auto note = [&](double moved_m) {
+    nl.note_max_displacement(moved_m);
+    ++calls;
+  };
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10,
+                                 [&] { return calls < 3; }, note), 3);
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 2, [] { return true; }, note), 2);
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 0, [] { return true; }, note), 0);
+  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, [] { return true; },
+                                    [&](double moved_m) {
+                                      note(moved_m);
+                                      if (calls == 7) throw std::runtime_error("wall failed");
+                                    }),
+               std::runtime_error);
+  EXPECT_EQ(calls, 7);
+  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10,
+                                    [] () -> bool { throw std::runtime_error("check failed"); },
+                                    note),
+               std::runtime_error);
+  EXPECT_EQ(calls, 7);
+  // And the state after all that is the state after as many steps one at a time.
+  dem::Simulation alone = make_falling_column();
+  {
+    verification::ThreadCount one(1);
+    for (int s = 0; s < 8; ++s) alone.step();
+  }
+  const dem::Particles& a = alone.particles();
+  dem::sync_particles(p, scratch);
+  ASSERT_EQ(a.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t j = std::find(a.tag.begin(), a.tag.end(), p.tag[i]) - a.tag.begin();
+    ASSERT_LT(j, a.size());
+    ASSERT_EQ(verification::vec3_difference("position", "ball " + std::to_string(i),
+                                            a.position_m[j], p.position_m[i]), "");
   }
 }
 
