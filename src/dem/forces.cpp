@@ -927,6 +927,11 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
       const std::size_t mid = (lo + hi) / 2;
       if (block_first[mid] < target) lo = mid + 1; else hi = mid;
     }
+    // The block edge nearest the target: always the one at or past it gave the earlier thread up
+    // to a block more than its share, half a block on average, and the shares, which follow the
+    // threads' speeds (pairs per second), do not make up for it (measured: thread 0's sweep 3.5
+    // us longer than thread 1's on average, of about 240).
+    if (lo > 0 && target - block_first[lo - 1] < block_first[lo] - target) --lo;
     return lo;
   };
   const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
