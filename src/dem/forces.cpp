@@ -2,7 +2,9 @@
 // through the one contact law (linear_contact_law.hpp); each ball then sums what its contacts
 // left for it and, in the time step, moves.
 //
-// Shape of the pass: one OpenMP parallel region per step. The kernel reads each ball's state
+// Shape of the pass: one OpenMP parallel region per step, or one for a run of steps
+// (integrate_steps, which Simulation::run() uses), with a spinning barrier (spin_barrier.hpp)
+// between the sweeps and the waiting balls, and between passes. The kernel reads each ball's state
 // from one record per ball (BallState: two cache lines per partner, not five arrays); the
 // records are copied from the particles only when the last pass did not leave them current
 // (ForceScratch::state_current). The balls are cut into fixed blocks of 128, and each thread
@@ -761,6 +763,13 @@ void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scra
   scratch.layout_partner = nl.partner.data();
 }
 
+// How long the pass's barrier spins before it yields: the default while each thread has a core of
+// its own, a handful of spins where the team has more threads than the processors it may run on
+// (a waiting thread would otherwise spin through the time slice of the thread it waits for).
+std::uint32_t pass_barrier_spins() {
+  return omp_get_max_threads() > omp_get_num_procs() ? 16 : SpinBarrier::kDefaultSpinsBeforeYield;
+}
+
 // Per thread, in ForceScratch::pair_pack: one pair chunk and one wall chunk.
 constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
 
@@ -1068,7 +1077,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
                   const LeapfrogSettings* move) {
   const PassPlan plan = make_pass_plan(p, mt, walls, nl, dt, scratch, move);
   if (plan.n == 0) return 0.0;
-  SpinBarrier barrier;
+  SpinBarrier barrier(pass_barrier_spins());
   std::size_t threads_used = 1;
 #pragma omp parallel
   {
@@ -1126,7 +1135,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   bool stop = false;
   std::exception_ptr failure;
   PassPlan plan;
-  SpinBarrier barrier;
+  SpinBarrier barrier(pass_barrier_spins());
   // Thread 0 alone decides, sets each pass up and takes its totals; the barriers order its writes
   // before the other threads' reads and theirs before its own. Nothing may leave the region by an
   // exception: thread 0 catches, stops the loop, and the error is thrown after the region.

@@ -7,9 +7,10 @@
 // thread to arrive is the one the step is waiting for, so the cost lands on every step's critical
 // path (measured: 2.8 us from the last arrival to its own departure).
 //
-// A thread that waits long (more threads than free cores) gives its core up with
-// std::this_thread::yield() after a few thousand spins, so that an oversubscribed run still
-// progresses.
+// A thread that waits long gives its core up with std::this_thread::yield() after some spins:
+// a few thousand (about 0.2 ms) by default, and a handful where the caller knows there are more
+// threads than cores, so that a thread sharing its core with the one it waits for lets that one
+// run at once (as libgomp throttles its own spinning then).
 #pragma once
 
 #include <atomic>
@@ -24,6 +25,12 @@ namespace dem {
 
 class SpinBarrier {
  public:
+  static constexpr std::uint32_t kDefaultSpinsBeforeYield = 4096;
+
+  SpinBarrier() = default;
+  explicit SpinBarrier(std::uint32_t spins_before_yield)
+      : spins_before_yield_(spins_before_yield) {}
+
   // Returns once `threads` threads (every thread of the region, each calling with the same
   // number) have called it. Everything a thread wrote before its call is visible to every thread
   // after it (the counter's read-modify-writes and the generation's store and loads order it).
@@ -35,7 +42,7 @@ class SpinBarrier {
       return;
     }
     for (std::uint32_t spins = 0; generation_.load(std::memory_order_acquire) == generation;) {
-      if (++spins < kSpinsBeforeYield) {
+      if (++spins < spins_before_yield_) {
         pause();
       } else {
         std::this_thread::yield();
@@ -44,7 +51,6 @@ class SpinBarrier {
   }
 
  private:
-  static constexpr std::uint32_t kSpinsBeforeYield = 4096;
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
@@ -53,6 +59,7 @@ class SpinBarrier {
   // Each on its own cache line: the arrivals write one, the waiters read the other.
   alignas(64) std::atomic<std::uint32_t> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
+  std::uint32_t spins_before_yield_ = kDefaultSpinsBeforeYield;
 };
 
 }  // namespace dem

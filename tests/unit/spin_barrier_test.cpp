@@ -16,8 +16,9 @@ namespace {
 // Each round every thread writes the round number into its own slot, waits, then reads all
 // slots: each must hold this round's number (none may lag, none may have gone on to the next
 // round, which the second wait prevents).
-void check_rounds(std::uint32_t threads, int rounds) {
-  dem::SpinBarrier barrier;
+void check_rounds(std::uint32_t threads, int rounds,
+                  std::uint32_t spins = dem::SpinBarrier::kDefaultSpinsBeforeYield) {
+  dem::SpinBarrier barrier(spins);
   std::vector<int> slot(threads, -1);
   std::atomic<int> wrong{0};
   std::vector<std::thread> team;
@@ -42,6 +43,7 @@ TEST(SpinBarrier, TwoThreadsSeeEachOthersWrites) { check_rounds(2, 20000); }
 TEST(SpinBarrier, MoreThreadsThanCoresGetThrough) {
   const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
   check_rounds(2 * cores + 1, 500);
+  check_rounds(2 * cores + 1, 2000, 16);  // as the force pass sets it when oversubscribed
 }
 
 TEST(SpinBarrier, OneThreadNeverWaits) {
