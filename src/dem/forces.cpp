@@ -765,9 +765,12 @@ void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scra
 
 // How long the pass's barrier spins before it yields: the default while each thread has a core of
 // its own, a handful of spins where the team has more threads than the processors it may run on
-// (a waiting thread would otherwise spin through the time slice of the thread it waits for).
-std::uint32_t pass_barrier_spins() {
-  return omp_get_max_threads() > omp_get_num_procs() ? 16 : SpinBarrier::kDefaultSpinsBeforeYield;
+// (a waiting thread would otherwise spin through the time slice of the thread it waits for). The
+// processors are counted once: omp_get_num_procs() asks the kernel for the thread's affinity on
+// every call, a system call that a pass per step cannot afford.
+std::uint32_t pass_barrier_spins(ForceScratch& scratch) {
+  if (scratch.processors == 0) scratch.processors = omp_get_num_procs();
+  return omp_get_max_threads() > scratch.processors ? 16 : SpinBarrier::kDefaultSpinsBeforeYield;
 }
 
 // Per thread, in ForceScratch::pair_pack: one pair chunk and one wall chunk.
@@ -785,8 +788,14 @@ struct PassPlan {
   bool records_current = false;            // false: the sweeps first copy the balls' state
   bool uniform = false;                    // one material
   MassRange known;                         // the masses' range, when the records are current
-  std::size_t max_threads = 1;
 };
+
+// The records are still those the last pass left (each ball's state written as it moved),
+// unless the balls were reordered or touched since.
+bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& scratch) {
+  return scratch.state_current && scratch.state_build == nl.rebuild_count() &&
+         scratch.ball_state.size() == n;
+}
 
 // True when the pass's set-up has no parallel work of its own (a sort of the near pairs, and the
 // copy of the positions before it) and nothing in it can throw: then a pass may be made inside a
@@ -794,9 +803,7 @@ struct PassPlan {
 bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch) {
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) return false;
-  const bool records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
-                               scratch.ball_state.size() == n;
-  return records_current && scratch.near.valid_for(nl, kBallBlock) &&
+  return records_current(n, nl, scratch) && scratch.near.valid_for(nl, kBallBlock) &&
          scratch.pair_share.size() >= nl.partner.size();
 }
 
@@ -819,10 +826,7 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);
   }
-  // The records are still those the last pass left (each ball's state written as it moved),
-  // unless the balls were reordered or touched since.
-  plan.records_current = scratch.state_current && scratch.state_build == nl.rebuild_count() &&
-                         scratch.ball_state.size() == n;
+  plan.records_current = records_current(n, nl, scratch);
   if (!plan.records_current && scratch.particles_behind) {
     throw std::logic_error("force pass: the particles lag records that are no longer current");
   }
@@ -853,15 +857,15 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
   // The sums hold the last pass's forces; the sweep clears each one before it first adds to it.
   if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});
   // One pair chunk and one wall chunk per thread.
-  plan.max_threads = static_cast<std::size_t>(omp_get_max_threads());
-  scratch.pair_pack.resize(plan.max_threads * kScratchDoubles + 8);
+  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
   scratch.state_current = false;
   scratch.ball_state.resize(n);
-  scratch.waiting.assign(2 * plan.max_threads, 0);  // per thread: its first ball, its wait end
-  scratch.thread_seconds.assign(plan.max_threads, 0.0);
-  scratch.thread_pairs.assign(plan.max_threads, 0);
-  scratch.thread_moved.assign(plan.max_threads, Moved{});
-  scratch.thread_mass_range.resize(plan.max_threads);
+  scratch.waiting.assign(2 * max_threads, 0);  // per thread: its first ball, its wait end
+  scratch.thread_seconds.assign(max_threads, 0.0);
+  scratch.thread_pairs.assign(max_threads, 0);
+  scratch.thread_moved.assign(max_threads, Moved{});
+  scratch.thread_mass_range.resize(max_threads);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   plan.known = plan.records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
   return plan;
@@ -1030,7 +1034,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     seen += waiting[2 * r + 1] - waiting[2 * r];
   }
   scratch.thread_moved[me] = moved;
-  scratch.thread_mass_range[me] = range;
+  // Every thread's range is the whole one; the pass read its own copy (plan.known).
+  if (me == 0) scratch.mass_range = range;
 }
 
 // After every thread's run_pass_thread() (`threads` of them): the flags, the shares, the walls'
@@ -1048,7 +1053,6 @@ double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList&
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
   scratch.particles_behind = true;
-  scratch.mass_range = scratch.thread_mass_range[0];  // every thread's is the whole range
   near.live = true;
   if (plan.move) near.moved_m = std::sqrt(moved.since_near_m2);
   if (threads > 1 && !scratch.shares_fixed) {
@@ -1077,7 +1081,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
                   const LeapfrogSettings* move) {
   const PassPlan plan = make_pass_plan(p, mt, walls, nl, dt, scratch, move);
   if (plan.n == 0) return 0.0;
-  SpinBarrier barrier(pass_barrier_spins());
+  SpinBarrier barrier(pass_barrier_spins(scratch));
   std::size_t threads_used = 1;
 #pragma omp parallel
   {
@@ -1135,7 +1139,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   bool stop = false;
   std::exception_ptr failure;
   PassPlan plan;
-  SpinBarrier barrier(pass_barrier_spins());
+  SpinBarrier barrier(pass_barrier_spins(scratch));
   // Thread 0 alone decides, sets each pass up and takes its totals; the barriers order its writes
   // before the other threads' reads and theirs before its own. Nothing may leave the region by an
   // exception: thread 0 catches, stops the loop, and the error is thrown after the region.

@@ -111,7 +111,8 @@ struct ForceScratch {
   std::vector<double> thread_seconds;       // per thread: its sweep's wall time in the last pass, s
   std::vector<std::uint32_t> thread_pairs;  // per thread: the pairs of its run in the last pass
   std::vector<PassDisplacement> thread_moved;  // per thread: how far its balls moved
-  std::vector<MassRange> thread_mass_range;    // per thread: its balls' masses, then all balls'
+  std::vector<MassRange> thread_mass_range;    // per thread: its balls' masses
+  int processors = 0;  // omp_get_num_procs(), counted at the first pass
 };
 
 // Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.

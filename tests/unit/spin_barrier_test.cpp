@@ -46,10 +46,8 @@ TEST(SpinBarrier, MoreThreadsThanCoresGetThrough) {
   check_rounds(2 * cores + 1, 2000, 16);  // as the force pass sets it when oversubscribed
 }
 
-TEST(SpinBarrier, OneThreadNeverWaits) {
-  dem::SpinBarrier barrier;
-  for (int i = 0; i < 1000; ++i) barrier.wait(1);
-  SUCCEED();
-}
+// A team of one (every pass at 1 thread) returns at once, round after round; a wait that blocked
+// would hang the test until ctest's timeout fails it.
+TEST(SpinBarrier, OneThreadNeverWaits) { check_rounds(1, 1000); }
 
 }  // namespace
