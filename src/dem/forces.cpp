@@ -4,15 +4,16 @@
 //
 // Shape of the pass: one OpenMP parallel region per step, or one for a run of steps
 // (integrate_steps, which Simulation::run() uses), with a spinning barrier (spin_barrier.hpp)
-// between the sweeps and the waiting balls, and between passes. The kernel reads each ball's state
-// from one record per ball (BallState: two cache lines per partner, not five arrays); the
-// records are copied from the particles only when the last pass did not leave them current
-// (ForceScratch::state_current). The balls are cut into fixed blocks of 128, and each thread
-// takes a contiguous run of blocks with its share of the pairs (shares that follow the threads'
-// measured speeds, thread_balance.hpp, so that a slower or busier core gets fewer). A thread
-// first finds the wall contacts of its run's balls (each wall's candidates in fixed chunks: the
-// shape's geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record
-// per candidate (WallShare). Then it sweeps its blocks; for each block:
+// between passes. The kernel reads each ball's state from one record per ball (BallState: two
+// cache lines per partner, not five arrays); the records are copied from the particles only when
+// the last pass did not leave them current (ForceScratch::state_current). The balls are cut into
+// fixed blocks of 128, and each thread takes a contiguous run of blocks with its share of the
+// pairs (shares that follow the threads' measured speeds, thread_balance.hpp, so that a slower or
+// busier core gets fewer). A thread first evaluates its crossing pairs, those whose partner is in
+// a later thread's run, and adds them to those partners' sums (see run_pass_thread). Then it finds
+// the wall contacts of its run's balls (each wall's candidates in fixed chunks: the shape's
+// geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record per
+// candidate (WallShare), and sweeps its blocks; for each block:
 //  1. its near pairs (those its balls own that may touch, NearPairs), in fixed chunks of 128:
 //     the contact law on SIMD lanes, 2 x 8 pairs at a time (new shear history, force, n x F,
 //     both arms), then each pair added to its two balls' running sums, one SIMD multiply-add per
@@ -23,22 +24,19 @@
 //     written only when someone reads them (sync_particles(), ForceScratch::particles_behind).
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
-// sweep has passed it, every pair that reads it being done. The exception is the first balls of
-// a thread's run that an earlier thread's pairs still read: their pairs are stored (PairShare)
-// instead, and after one barrier all threads sum them and their wall records, in the same order,
-// and move them. Only the thread that owns a ball's block writes its
-// sum, so there are no locks, atomics or per-thread copies of the forces.
+// sweep has passed it, every pair that reads it being done (an earlier thread's sweep reads a copy
+// of it). Only one thread writes a ball's sum at a time, in that order, so there are no locks,
+// atomics or per-thread copies of the forces.
 //
-// Determinism: both ways of summing perform the same operations in the same order, fixed by the
-// lists alone, with the same roundings (the SIMD sums are multiply-adds lane by lane, as the
-// scalar ones), and a pair's arithmetic depends only on its inputs; so 1 and N threads give
-// bitwise equal results, whatever the split between threads (which follows their timings, so
-// differs from run to run). Every pair and wall candidate goes through the same SIMD
-// instructions (a short group fills its spare lanes with copies), and blocks, chunks and so the
-// lane each takes are fixed, not per thread. A ball
-// moves on lanes or alone depending on where a thread's range starts; both forms are one
-// template (leapfrog.hpp) and round alike (ThreadDeterminism checks it, also for splits moved
-// every step).
+// Determinism: every sum takes the same terms in the same order, fixed by the lists alone, with
+// the same roundings (the partner half of a crossing pair is added as the sweep would add it), and
+// a pair's arithmetic depends only on its inputs; so 1 and N threads give bitwise equal results,
+// whatever the split between threads (which follows their timings, so differs from run to run).
+// Every pair and wall candidate goes through the same SIMD instructions, lane by lane alike (a
+// short group fills its spare lanes with copies), so a crossing pair evaluated again in a
+// gathered chunk gives the same bits as in its block. A ball moves on lanes or alone depending on
+// where a thread's range starts; both forms are one template (leapfrog.hpp) and round alike
+// (ThreadDeterminism checks it, also for splits moved every step).
 #include <immintrin.h>
 #include <omp.h>
 
@@ -64,30 +62,6 @@ namespace {
 
 constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (about 500 pairs)
 
-// t + m a with one rounding per component where the hardware fuses multiply and add, so that
-// the result does not depend on where the compiler chooses to fuse (it may differ between two
-// inlined copies of the same expression).
-inline void add_scaled(Vec3& t, const Vec3& m, double a) {
-#ifdef __FMA__
-  t = {std::fma(m.x, a, t.x), std::fma(m.y, a, t.y), std::fma(m.z, a, t.z)};
-#else
-  t += m * a;
-#endif
-}
-
-// The two halves of a pair's contribution to a ball's sum (force f, torque t; the arm is the
-// ball's radius minus half the overlap); used where a sum is taken from stored records. The
-// sweep's SIMD form (add_record) rounds alike.
-inline void take_as_owner(Vec3& f, Vec3& t, const Vec3& force, const Vec3& moment, double arm) {
-  f += force;
-  add_scaled(t, moment, arm);
-}
-inline void take_as_partner(Vec3& f, Vec3& t, const Vec3& force, const Vec3& moment,
-                            double arm) {
-  f -= force;
-  add_scaled(t, moment, arm);
-}
-
 // A chunk of pairs: their results, as the lane kernel leaves them for take_chunk(). Fixed size,
 // so that chunks start at fixed pairs (see Determinism above) and fit in the L1 cache.
 constexpr std::int64_t kChunk = 128;
@@ -98,11 +72,13 @@ struct alignas(64) PairChunk {
   double arm_i[kChunk], arm_j[kChunk];        // each ball's radius minus half the overlap, m
 };
 
-// Copies balls [begin, end) into the state records the kernels read; widens `range` to their
-// masses.
-void snapshot_balls(const Particles& p, BallState* __restrict state, std::size_t begin,
-                    std::size_t end, MassRange& range) {
+// Copies balls [begin, end) into the state records the kernels read, and their materials;
+// widens `range` to their masses.
+void snapshot_balls(const Particles& p, BallState* __restrict state,
+                    std::uint16_t* __restrict material, std::size_t begin, std::size_t end,
+                    MassRange& range) {
   for (std::size_t i = begin; i < end; ++i) {
+    material[i] = p.material[i];
     range.inv_lo = std::min(range.inv_lo, p.inv_mass_per_kg[i]);
     range.inv_hi = std::max(range.inv_hi, p.inv_mass_per_kg[i]);
     range.lo = std::min(range.lo, p.mass_kg[i]);
@@ -368,9 +344,9 @@ template <bool kUniform, bool kUniformMass>
 }
 
 // A pair's record is force (3), moment (3), the owner's arm, the partner's arm. Returns the sum
-// `total` (a BallSum's lanes) with the record added as take_as_owner() would add it (the force as
-// it is, the moment times the arm) or, with kPartner, as take_as_partner() would (the force
-// negated).
+// `total` (a BallSum's lanes) with the record added as the owner takes it (the force as it is, the
+// torque the moment times the owner's arm, one rounding each where the hardware fuses multiply and
+// add) or, with kPartner, as the partner does (the force negated, the partner's arm).
 template <bool kPartner>
 [[gnu::always_inline]] inline Lanes with_record(Lanes total, Lanes record) {
   constexpr std::int64_t arm = kPartner ? 7 : 6;
@@ -393,66 +369,64 @@ template <bool kPartner>
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
-// A pair's record (force, moment, arms: PairShare's layout) into its share, streamed past the
-// caches. Shares are read after the barrier by whichever thread sums the waiting ball, often on
-// the other core, which still holds the line from the last pass: a plain store first had to take
-// the line back from there (measured at 2 threads, interleaved pairs of runs: 2-3 % more
-// particle-steps/s, same bits; streaming the waiting balls' records as well gained nothing).
-[[gnu::always_inline]] inline void stream_share(PairShare& share, Lanes record) {
-  static_assert(sizeof(PairShare) == sizeof(Lanes) && alignof(PairShare) == sizeof(Lanes));
-#if defined(__AVX512F__)
-  _mm512_stream_pd(reinterpret_cast<double*>(&share), record);
-#else
-  __builtin_memcpy(static_cast<void*>(&share), &record, sizeof(Lanes));
-#endif
-}
-// Streamed stores are weakly ordered: this thread's reach memory before the barrier that lets
-// other threads read them.
-[[gnu::always_inline]] inline void order_streamed_shares() {
-#if defined(__AVX512F__)
-  _mm_sfence();
-#endif
+// The chunk's columns as pair records, record[l] for pair q0 + l (an 8 x 8 transpose).
+[[gnu::always_inline]] inline void chunk_records(const PairChunk* __restrict pk, std::int64_t q0,
+                                                 Lanes record[kLanes]) {
+  Lanes rows[8];
+  const double* fields[8] = {pk->fx, pk->fy, pk->fz, pk->mx, pk->my, pk->mz, pk->arm_i, pk->arm_j};
+  for (int k = 0; k < 8; ++k) __builtin_memcpy(&rows[k], fields[k] + q0, sizeof(Lanes));
+  pair_records(rows, record);
 }
 
 // Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
 // adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
-// record (an 8 x 8 transpose of the chunk's columns), in place of scalar sums with a loop per
-// owner (measured: 13 % more particle-steps/s overall). A ball outside [sum_begin, sum_end)
-// is summed later from records instead (it is still read by another thread's pairs, or it is
-// another thread's), so such pairs are stored as PairShare (at their index in the list, pair[k]).
+// record, in place of scalar sums with a loop per owner (measured: 13 % more particle-steps/s
+// overall). The owners are this thread's. A partner at or past sum_end is in a later thread's run
+// (the slot of its copy, see run_pass_thread): its sum has had the pair already (take_crossing).
 [[gnu::noinline]] void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
-                                  const std::uint32_t* __restrict partner,
-                                  const std::uint32_t* __restrict pair, BallSum* __restrict sum,
-                                  PairShare* __restrict share, std::uint32_t sum_begin,
+                                  const std::uint32_t* __restrict partner, BallSum* __restrict sum,
                                   std::uint32_t sum_end, std::int64_t first, std::int64_t count) {
-  BallSum unused[2];
+  BallSum unused;
   std::uint32_t run_owner = std::numeric_limits<std::uint32_t>::max();
   Lanes run_total{};
   for (std::int64_t q0 = 0; q0 < count; q0 += kLanes) {
-    Lanes rows[8], record[kLanes];
-    const double* fields[8] = {pk->fx, pk->fy, pk->fz, pk->mx, pk->my, pk->mz, pk->arm_i, pk->arm_j};
-    for (int k = 0; k < 8; ++k) __builtin_memcpy(&rows[k], fields[k] + q0, sizeof(Lanes));
-    pair_records(rows, record);
+    Lanes record[kLanes];
+    chunk_records(pk, q0, record);
     const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q0));
 #pragma GCC unroll 8
     for (int l = 0; l < kLanes; ++l) {
       if (l >= valid) break;
-      const std::int64_t q = q0 + l, k = first + q;
+      const std::int64_t k = first + q0 + l;
       const std::uint32_t i = owner[k], j = partner[k];
-      const bool keep_i = i >= sum_begin;  // i < sum_end: this thread's owners only
-      const bool keep_j = j >= sum_begin && j < sum_end;
-      if (keep_j) store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
+      if (j < sum_end) store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
       // The owner's running sum stays in a register while its pairs last and is stored after
       // each one, so that the next pair never waits for a store to reach a load (measured: a
-      // load and a store per pair through memory took 14 % longer overall). A load or store
-      // that is not needed goes to `unused`.
+      // load and a store per pair through memory took 14 % longer overall). A load that is not
+      // needed reads `unused`.
       const bool same = i == run_owner;
-      const Lanes loaded = load_sum(same ? unused[0] : sum[i]);
+      const Lanes loaded = load_sum(same ? unused : sum[i]);
       const LaneMask keep_run = LaneMask{} - static_cast<std::int64_t>(same);
       run_total = with_record<false>(keep_run ? run_total : loaded, record[l]);
-      store_sum(keep_i ? sum[i] : unused[1], run_total);
+      store_sum(sum[i], run_total);
       run_owner = i;
-      if (!(keep_i && keep_j)) stream_share(share[pair[k]], record[l]);
+    }
+  }
+}
+
+// The partners' halves of `count` crossing pairs (a thread's pairs whose partner is in a later
+// thread's run), gathered in list order into a chunk: added to the partners' sums in that order,
+// each as take_chunk() adds it, so that a sum receives the same terms in the same order as when
+// one thread sweeps all pairs.
+[[gnu::noinline]] void take_crossing(const PairChunk* __restrict pk,
+                                     const std::uint32_t* __restrict partner,
+                                     BallSum* __restrict sum, std::int64_t count) {
+  for (std::int64_t q0 = 0; q0 < count; q0 += kLanes) {
+    Lanes record[kLanes];
+    chunk_records(pk, q0, record);
+    const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q0));
+    for (int l = 0; l < valid; ++l) {
+      const std::uint32_t j = partner[q0 + l];
+      store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
     }
   }
 }
@@ -606,22 +580,20 @@ template <class Shape, bool kUniform, bool kUniformMass>
 }
 
 // Adds a wall's touching candidates [first, end) (their records, wall_lanes()) to their balls'
-// sums, one SIMD add each (the force and torque lanes; as f += force, t += torque would), except
-// balls below sum_begin (summed later from the records), and to the wall's load.
+// sums, one SIMD add each (the force and torque lanes; as f += force, t += torque would), and to
+// the wall's load.
 void take_wall_records(const WallShare* __restrict share, const std::uint32_t* __restrict ball,
                        const PairConstants* per_material, const std::uint16_t* material,
-                       BallSum* __restrict sum, std::uint32_t sum_begin, std::int64_t first,
+                       BallSum* __restrict sum, std::int64_t first,
                        std::int64_t end, WallLoad& load) {
   const Lanes force_and_torque{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0};
   for (std::int64_t k = first; k < end; ++k) {
     const WallShare& s = share[k];
     if (s.touching == 0.0) continue;
     const std::uint32_t i = ball[k];
-    if (i >= sum_begin) {
-      Lanes record;
-      __builtin_memcpy(&record, &s, sizeof(Lanes));
-      store_sum(sum[i], multiply_add(record, force_and_torque, load_sum(sum[i])));
-    }
+    Lanes record;
+    __builtin_memcpy(&record, &s, sizeof(Lanes));
+    store_sum(sum[i], multiply_add(record, force_and_torque, load_sum(sum[i])));
     load.force_N -= s.force_N;
     load.normal_force_sum_N += s.normal_force_N;
     load.stiffness_sum_N_per_m += per_material[material[i]].kn;
@@ -700,48 +672,6 @@ using Moved = PassDisplacement;
   return moved;
 }
 
-// Balls [begin, end) summed from the stored records, after the barrier: partner pairs in
-// reverse-list order, then own pairs in list order, then touching wall candidates in wall order
-// (the order a sum receives them in the sweep), then as finish_balls().
-Moved finish_waiting_balls(const Particles& p, const NeighborList& nl, const NearPairs& near,
-                           BallSum* sum, BallState* state, const PairShare* share,
-                           const WallShare* wall_share, const LeapfrogSettings* move,
-                           std::uint32_t begin, std::uint32_t end) {
-  constexpr std::uint32_t kAhead = 4;
-  for (std::uint32_t i = begin; i < end; ++i) {
-    Vec3 f, t;
-    // The records are scattered and often written by another core: asked for four balls ahead
-    // (measured: the phase after the barrier took 20 instead of 28 us a step at 2 threads).
-    if (i + kAhead < end) {
-      const std::uint32_t* ahead = nl.reverse_offset.data() + i + kAhead;
-      for (std::uint32_t q = ahead[0]; q < ahead[1]; ++q) {
-        __builtin_prefetch(&share[nl.reverse_pair[q]]);
-      }
-      __builtin_prefetch(&share[nl.offset[i + kAhead]]);
-    }
-    // Far pairs were not evaluated (their records are stale); their forces are zero.
-    for (std::uint32_t q = nl.reverse_offset[i]; q < nl.reverse_offset[i + 1]; ++q) {
-      const std::uint32_t k = nl.reverse_pair[q];
-      if (!near.is_near[k]) continue;
-      const PairShare& s = share[k];
-      take_as_partner(f, t, s.force_N, s.moment_N, s.partner_arm_m);
-    }
-    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      if (!near.is_near[k]) continue;
-      const PairShare& s = share[k];
-      take_as_owner(f, t, s.force_N, s.moment_N, s.owner_arm_m);
-    }
-    for (std::uint32_t q = nl.wall_slot_offset[i]; q < nl.wall_slot_offset[i + 1]; ++q) {
-      const WallShare& s = wall_share[nl.wall_slot[q]];
-      if (s.touching == 0.0) continue;
-      f += s.force_N;
-      t += s.torque_N_m;
-    }
-    sum[i] = BallSum{f, t};
-  }
-  return finish_balls(p, nl, near.position_m.data(), sum, state, move, begin, end);
-}
-
 // Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
 // 1) + b] is the first candidate of wall w whose ball is in block b or later (candidate lists are
 // in ball order).
@@ -777,9 +707,9 @@ std::uint32_t pass_barrier_spins(ForceScratch& scratch) {
 constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
 
 // One pass, in three parts so that a single parallel region can hold many passes
-// (integrate_steps): the set-up by one thread (make_pass_plan), then each thread's sweep and its
-// part of the waiting balls (run_pass_thread), then the totals by one thread once all are done
-// (finish_pass). The plan holds what all threads read.
+// (integrate_steps): the set-up by one thread (make_pass_plan), then each thread's crossing pairs
+// and sweep (run_pass_thread), then the totals by one thread once all are done (finish_pass).
+// The plan holds what all threads read.
 struct PassPlan {
   const MaterialTable* mt = nullptr;
   const LeapfrogSettings* move = nullptr;  // null: forces only
@@ -788,13 +718,18 @@ struct PassPlan {
   bool records_current = false;            // false: the sweeps first copy the balls' state
   bool uniform = false;                    // one material
   MassRange known;                         // the masses' range, when the records are current
+  // Per thread, the slots for the copies of the balls its pairs reach beyond its run: as many as
+  // the near pairs of any block's predecessors reach past its first ball.
+  std::uint32_t copy_width = 0;
+  std::uint64_t number = 0;                // this pass's number, for the crossing_done flags
+  std::uint32_t spins = SpinBarrier::kDefaultSpinsBeforeYield;  // before a waiting thread yields
 };
 
 // The records are still those the last pass left (each ball's state written as it moved),
 // unless the balls were reordered or touched since.
 bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& scratch) {
   return scratch.state_current && scratch.state_build == nl.rebuild_count() &&
-         scratch.ball_state.size() == n;
+         scratch.state_balls == n;
 }
 
 // True when the pass's set-up has no parallel work of its own (a sort of the near pairs, and the
@@ -803,8 +738,7 @@ bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& 
 bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch) {
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) return false;
-  return records_current(n, nl, scratch) && scratch.near.valid_for(nl, kBallBlock) &&
-         scratch.pair_share.size() >= nl.partner.size();
+  return records_current(n, nl, scratch) && scratch.near.valid_for(nl, kBallBlock);
 }
 
 PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
@@ -835,12 +769,11 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
     sync_particles(p, scratch);  // the sort reads the positions
     near.sort_out(p, nl, kBallBlock, scratch.near_margin_of_skin * nl.skin_m());
   }
-  // Read only where written in the same pass, so kept across passes without copying: grown (with
-  // an eighth to spare, as the list grows a little at most rebuilds) only when too small.
-  // (Measured: growing it by resize() took 9 ms, copying 3 MB and touching 6 MB afresh.)
-  if (scratch.pair_share.size() < nl.partner.size()) {
-    scratch.pair_share.clear();
-    scratch.pair_share.resize(nl.partner.size() + nl.partner.size() / 8);
+  for (std::size_t b = 0; b <= blocks; ++b) {
+    const auto first = static_cast<std::uint32_t>(std::min(n, b * kBallBlock));
+    if (near.block_reach[b] > first) {
+      plan.copy_width = std::max(plan.copy_width, near.block_reach[b] - first);
+    }
   }
   scratch.wall_share.resize(nl.wall_slot.size());
   scratch.wall_block_load.assign(walls.size() * blocks, WallLoad{});
@@ -860,8 +793,20 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
   const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
   scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
   scratch.state_current = false;
-  scratch.ball_state.resize(n);
-  scratch.waiting.assign(2 * max_threads, 0);  // per thread: its first ball, its wait end
+  // The balls' records and then each thread's copies; grown with some to spare, as the copies'
+  // width changes a little with each sort of the near pairs (resizing keeps the records).
+  const std::size_t slots = n + max_threads * plan.copy_width;
+  if (scratch.ball_state.size() < slots) {
+    scratch.ball_state.resize(slots + slots / 16);
+    scratch.ball_material.resize(scratch.ball_state.size());
+  }
+  scratch.state_balls = n;
+  if (scratch.sweep_partner.size() < near.pair.size()) {
+    scratch.sweep_partner.resize(near.pair.size() + near.pair.size() / 8);
+  }
+  scratch.crossing_done.ensure(max_threads);
+  plan.number = ++scratch.passes;
+  plan.spins = pass_barrier_spins(scratch);
   scratch.thread_seconds.assign(max_threads, 0.0);
   scratch.thread_pairs.assign(max_threads, 0);
   scratch.thread_moved.assign(max_threads, Moved{});
@@ -872,7 +817,21 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
 }
 
 // Thread `me` of `threads` (every thread of the region calls it, with the same `barrier`): its
-// run's walls, its sweep and its part of the waiting balls.
+// crossing pairs, its run's walls and its sweep.
+//
+// The runs are contiguous, in ball order, so a thread's pairs (owner in its run, partner further
+// on) can reach into later threads' runs but never into earlier ones: those are its crossing
+// pairs, a few hundred at the boundary. Their partners' sums must receive them before anything of
+// the partner's own thread (their owners come first in the sweep order), and the partners may not
+// move before the pairs have read them. So each thread but the last first takes copies of the
+// balls its pairs reach beyond its run (into slots after the balls' records), evaluates its
+// crossing pairs on its own (a gathered chunk, the shear histories left as they are) and adds their
+// partners' halves to those sums, then raises its flag. A thread sweeps once the flag of the
+// thread before it is up, if that one's pairs reach its run. The earlier thread's sweep evaluates
+// the crossing pairs again, for its owners' sums and the histories, from the copies (through
+// sweep_partner): the same inputs, so the same bits, while the partners may already have moved.
+// Where runs are shorter than the pairs' reach, the crossing pairs of two threads reach the same
+// balls: the later thread then takes its turn after the earlier one (a chain of flags).
 void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls,
                      NeighborList& nl, ForceScratch& scratch, std::size_t me, std::size_t threads,
                      SpinBarrier& barrier) {
@@ -884,18 +843,16 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const bool uniform = plan.uniform;
   NearPairs& near = scratch.near;
   Vec3* shear = near.shear.data();  // the near pairs' histories, live from this pass on
-  PairShare* share = scratch.pair_share.data();
   BallSum* sum = scratch.ball_sum.data();
   // The kernel's pairs: the near ones (NearPairs), and per block of balls where they start.
   const std::uint32_t* owner = near.owner.data();
   const std::uint32_t* partner = near.partner.data();
-  const std::uint32_t* pair = near.pair.data();
   const std::uint32_t* block_first = near.block_first.data();
+  const std::uint32_t* reach = near.block_reach.data();
   const Vec3* near_position = near.position_m.data();
-  const std::uint16_t* material = p.material.data();
+  std::uint16_t* material = scratch.ball_material.data();
   WallShare* wall_share = scratch.wall_share.data();
   BallState* state = scratch.ball_state.data();
-  std::uint32_t* waiting = scratch.waiting.data();
   const auto u32 = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
 
   Moved moved;
@@ -909,7 +866,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   MassRange range = plan.known;
   if (!plan.records_current) {
     const std::size_t b0 = blocks * me / threads, b1 = blocks * (me + 1) / threads;
-    snapshot_balls(p, state, std::min(n, b0 * kBallBlock), std::min(n, b1 * kBallBlock), range);
+    snapshot_balls(p, state, material, std::min(n, b0 * kBallBlock),
+                   std::min(n, b1 * kBallBlock), range);
     scratch.thread_mass_range[me] = range;
     barrier.wait(u32(threads));
     for (std::size_t t = 0; t < threads; ++t) {
@@ -922,6 +880,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const double sqrt_m_eff = std::sqrt(1.0 / (range.inv_lo + range.inv_lo));
   const bool uniform_wall_mass = range.lo == range.hi;
   const double sqrt_wall_m_eff = std::sqrt(range.lo);
+  const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
+                              : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
   // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
   // work): equal shares, or those rebalance_shares() left.
   const bool by_share = scratch.thread_share.size() == threads;
@@ -954,13 +914,56 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   WallChunk* wall_chunk = reinterpret_cast<WallChunk*>(base + sizeof(PairChunk) / sizeof(double));
   const std::uint32_t first_ball = u32(std::min(n, b_begin * kBallBlock));
   const std::uint32_t end_ball = u32(std::min(n, b_end * kBallBlock));
-  // Balls of this run still read by earlier threads' pairs: they wait for the barrier.
-  const std::uint32_t wait_end =
-      me == 0 ? first_ball : std::clamp(near.block_reach[b_begin], first_ball, end_ball);
+  // How far the pairs of earlier runs reach (block_reach[0] is 0), and those up to this run's end.
+  const std::uint32_t reach_before = reach[b_begin], reach_after = reach[b_end];
+  // This run's balls [first_ball, received_end) have had earlier threads' crossing pairs.
+  const std::uint32_t received_end = std::clamp(reach_before, first_ball, end_ball);
   const double sweep_start = threads > 1 ? omp_get_wtime() : 0.0;
-  // First the ball-wall contacts of this run's balls, all at time t (none has moved yet), into
-  // their records: a wall's candidates of the whole run in full chunks, since a block holds
-  // only a few of them (measured: the walls' share of the pass fell from 7 % to ...).
+  double waited = 0.0;
+  const auto wait_for = [&](std::size_t thread) {
+    const double t0 = omp_get_wtime();
+    scratch.crossing_done.wait(thread, plan.number, plan.spins);
+    waited += omp_get_wtime() - t0;
+  };
+  // The crossing pairs, and the partners as this thread's sweep reads them from block b_cross on.
+  std::size_t b_cross = b_end;
+  std::uint32_t* sweep_partner = scratch.sweep_partner.data();
+  if (me + 1 < threads) {
+    if (reach_before > end_ball) wait_for(me - 1);  // the earlier crossing pairs reach past us
+    const std::uint32_t copied = reach_after > end_ball ? reach_after - end_ball : 0;
+    const std::uint32_t slot = u32(n + me * plan.copy_width);  // of ball end_ball's copy
+    for (std::uint32_t c = 0; c < copied; ++c) {
+      state[slot + c] = state[end_ball + c];
+      material[slot + c] = material[end_ball + c];
+    }
+    for (std::uint32_t j = std::max(end_ball, reach_before); j < reach_after; ++j) {
+      store_sum(sum[j], Lanes{});  // not yet reached by an earlier thread's crossing pairs
+    }
+    while (b_cross > b_begin && reach[b_cross] > end_ball) --b_cross;
+    std::uint32_t gathered_owner[kChunk], gathered_partner[kChunk];
+    Vec3 gathered_shear[kChunk];  // the kernel's new histories land here, unused
+    std::int64_t gathered = 0;
+    const auto take_gathered = [&] {
+      kernel(state, gathered_owner, gathered_partner, material, mt, dt, sqrt_m_eff,
+             gathered_shear, chunk, 0, gathered);
+      take_crossing(chunk, gathered_partner, sum, gathered);
+      gathered = 0;
+    };
+    for (std::uint32_t k = block_first[b_cross]; k < block_first[b_end]; ++k) {
+      const std::uint32_t j = partner[k];
+      sweep_partner[k] = j < end_ball ? j : slot + (j - end_ball);
+      if (j < end_ball) continue;
+      gathered_owner[gathered] = owner[k];
+      gathered_partner[gathered] = j;
+      gathered_shear[gathered] = shear[k];
+      if (++gathered == kChunk) take_gathered();
+    }
+    if (gathered > 0) take_gathered();
+    scratch.crossing_done.raise(me, plan.number);
+  }
+  // The ball-wall contacts of this run's balls, all at time t (none has moved yet), into their
+  // records: a wall's candidates of the whole run in full chunks, since a block holds only a few
+  // of them (measured: the walls' share of the pass fell from 7 % to ...).
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
     WallCandidates& cand = nl.walls[w];
@@ -970,68 +973,46 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
       std::visit([&](const auto& shape) {
         using Shape = std::decay_t<decltype(shape)>;
-        const auto kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
-                                                         : wall_lanes<Shape, true, false>)
-                                    : (uniform_wall_mass ? wall_lanes<Shape, false, true>
-                                                         : wall_lanes<Shape, false, false>);
-        kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
-               cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
-               std::min(hi, c0 + kWallChunk));
+        const auto wall_kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
+                                                              : wall_lanes<Shape, true, false>)
+                                         : (uniform_wall_mass ? wall_lanes<Shape, false, true>
+                                                              : wall_lanes<Shape, false, false>);
+        wall_kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
+                    cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
+                    std::min(hi, c0 + kWallChunk));
       }, walls[w].shape);
     }
   }
-  // The sums this thread adds to directly, [wait_end, end_ball), are cleared just ahead of the
-  // sweep: before block b, up to the furthest ball its pairs reach and its own last ball (so the
-  // line is still in the cache when the first contribution arrives, and until then the sum
-  // keeps the ball's last force).
-  std::uint32_t cleared = wait_end;
-  const std::uint32_t* reach = near.block_reach.data();
+  if (received_end > first_ball) wait_for(me - 1);
+  // The other sums, [received_end, end_ball), are cleared just ahead of the sweep: before block
+  // b, up to the furthest ball its pairs reach and its own last ball (so the line is still in the
+  // cache when the first contribution arrives, and until then the sum keeps the ball's last
+  // force).
+  std::uint32_t cleared = received_end;
   for (std::size_t b = b_begin; b < b_end; ++b) {
     const std::uint32_t b0 = u32(b * kBallBlock);
     const std::uint32_t b1 = u32(std::min(n, b * kBallBlock + kBallBlock));
     const std::uint32_t clear_to = std::min(end_ball, std::max(b1, reach[b + 1]));
     for (; cleared < clear_to; ++cleared) store_sum(sum[cleared], Lanes{});
+    const std::uint32_t* block_partner = b >= b_cross ? sweep_partner : partner;
     for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
       const std::int64_t count = std::min(kChunk, k1 - k0);
-      const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
-                                  : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-      kernel(state, owner, partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
-      take_chunk(chunk, owner, partner, pair, sum, share, wait_end, end_ball, k0, count);
+      kernel(state, owner, block_partner, material, mt, dt, sqrt_m_eff, shear, chunk, k0, count);
+      take_chunk(chunk, owner, block_partner, sum, end_ball, k0, count);
     }
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
       WallLoad load;
       take_wall_records(wall_share + nl.wall_first_slot[w], nl.walls[w].ball.data(),
-                        scratch.wall_constants.data() + w * mt.size(), material, sum, wait_end,
-                        first[b], first[b + 1], load);
+                        scratch.wall_constants.data() + w * mt.size(), material, sum, first[b],
+                        first[b + 1], load);
       scratch.wall_block_load[w * blocks + b] = load;
     }
-    if (b1 > wait_end) {
-      note(finish_balls(p, nl, near_position, sum, state, move, std::max(b0, wait_end), b1));
-    }
+    note(finish_balls(p, nl, near_position, sum, state, move, b0, b1));
   }
   if (threads > 1) {
-    scratch.thread_seconds[me] = omp_get_wtime() - sweep_start;
+    scratch.thread_seconds[me] = omp_get_wtime() - sweep_start - waited;
     scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
-  }
-  order_streamed_shares();
-  waiting[2 * me] = first_ball;
-  waiting[2 * me + 1] = wait_end;
-  barrier.wait(u32(threads));
-  // All threads share the waiting balls of all runs (each ball is independent by now).
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < threads; ++r) total += waiting[2 * r + 1] - waiting[2 * r];
-  const std::size_t share_begin = total * me / threads, share_end = total * (me + 1) / threads;
-  std::size_t seen = 0;
-  for (std::size_t r = 0; r < threads; ++r) {
-    const std::size_t begin = std::max(share_begin, seen),
-                      end = std::min(share_end, seen + waiting[2 * r + 1] - waiting[2 * r]);
-    if (end > begin) {
-      const std::uint32_t base_ball = waiting[2 * r] - u32(seen);
-      note(finish_waiting_balls(p, nl, near, sum, state, share, wall_share, move,
-                                base_ball + u32(begin), base_ball + u32(end)));
-    }
-    seen += waiting[2 * r + 1] - waiting[2 * r];
   }
   scratch.thread_moved[me] = moved;
   // Every thread's range is the whole one; the pass read its own copy (plan.known).
@@ -1100,7 +1081,7 @@ void sync_particles(Particles& p, ForceScratch& scratch) {
   const std::size_t n = p.size();
   const BallState* state = scratch.ball_state.data();
   const BallSum* sum = scratch.ball_sum.data();
-  if (scratch.ball_state.size() != n || scratch.ball_sum.size() != n) {
+  if (scratch.state_balls != n || scratch.ball_state.size() < n || scratch.ball_sum.size() != n) {
     throw std::logic_error("sync_particles: the force pass's records do not match the particles");
   }
 #pragma omp parallel for schedule(static)

@@ -11,6 +11,7 @@
 #include "dem/near_pairs.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
+#include "dem/spin_barrier.hpp"
 #include "dem/walls.hpp"
 
 namespace dem {
@@ -19,16 +20,6 @@ struct SimulationSettings {
   double dt_s = 1.0e-6;
   Vec3 gravity_m_s2;
   double skin_m = 0.0;  // neighbour skin; 0 means 10 % of the largest ball diameter
-};
-
-// One pair's result, read back by both of its balls when they sum their forces (one cache line,
-// so that the partner's read touches one line). The torque on either ball is moment_N times its
-// arm, the ball's radius minus half the overlap.
-struct alignas(64) PairShare {
-  Vec3 force_N;   // on the owner i; the partner j gets the opposite
-  Vec3 moment_N;  // n x F, n the unit normal i -> j, F the force on i (0 for an open pair)
-  double owner_arm_m = 0.0;    // r_i - overlap / 2
-  double partner_arm_m = 0.0;  // r_j - overlap / 2
 };
 
 // A ball's state at the start of the force pass, as the pair kernel reads it: position and
@@ -72,12 +63,14 @@ struct PassDisplacement {
 
 // Scratch of the force pass, kept between steps to avoid allocation.
 struct ForceScratch {
-  std::vector<BallState> ball_state;        // one per ball
+  // One per ball (state_balls of them), then per thread of the last pass copy_width slots: the
+  // copies of the balls that its pairs read in later threads' runs (forces.cpp, run_pass_thread).
+  std::vector<BallState> ball_state;
+  std::vector<std::uint16_t> ball_material;  // the material of each of ball_state's records
+  std::size_t state_balls = 0;
   // One sum per ball: between passes it holds the ball's force and torque from the last pass (see
   // particles_behind); a pass clears each sum shortly before its first contribution arrives.
   std::vector<BallSum> ball_sum;
-  std::vector<PairShare> pair_share;        // one per pair (or more); written only where a
-                                            // thread's sums cannot take the pair directly
   std::vector<double> pair_pack;            // per thread: the packed inputs of one block of pairs
   std::vector<WallShare> wall_share;        // one per wall candidate (NeighborList::wall_slot)
   std::vector<WallLoad> wall_block_load;    // per wall and block of balls
@@ -87,7 +80,11 @@ struct ForceScratch {
   double near_margin_of_skin = 0.125;  // NearPairs::margin_m as a fraction of the skin
   // Where each wall's candidates of each block of balls start (remade after each rebuild).
   std::vector<std::uint32_t> wall_block_first;
-  std::vector<std::uint32_t> waiting;  // per thread: the balls summed after the barrier
+  // Per near pair, at a thread's last blocks: the partner as the sweep reads it (the slot of its
+  // copy where the partner is in a later thread's run).
+  std::vector<std::uint32_t> sweep_partner;
+  SpinFlags crossing_done;  // per thread: the last pass whose crossing pairs it has summed
+  std::uint64_t passes = 0;
   std::size_t layout_build = static_cast<std::size_t>(-1);
   const std::uint32_t* layout_partner = nullptr;
   // ball_state as the last pass left it: each ball's record written as it moved, so that the next

@@ -1,5 +1,6 @@
 // SpinBarrier: a barrier for the threads of one OpenMP region that waits by spinning on a shared
-// counter and never enters the kernel while the wait is short.
+// counter and never enters the kernel while the wait is short. SpinFlags: one flag per thread, for
+// one thread to wait on another's part of a pass in the same way.
 //
 // Why not `#pragma omp barrier`: libgomp's barrier makes a futex_wake system call on every pass,
 // from the last thread to arrive, whether or not a thread sleeps. On a virtual machine a system
@@ -14,7 +15,9 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -22,6 +25,13 @@
 #endif
 
 namespace dem {
+
+// Waits by spinning, then by yielding the core (see above).
+inline void spin_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#endif
+}
 
 class SpinBarrier {
  public:
@@ -43,7 +53,7 @@ class SpinBarrier {
     }
     for (std::uint32_t spins = 0; generation_.load(std::memory_order_acquire) == generation;) {
       if (++spins < spins_before_yield_) {
-        pause();
+        spin_pause();
       } else {
         std::this_thread::yield();
       }
@@ -51,15 +61,53 @@ class SpinBarrier {
   }
 
  private:
-  static void pause() {
-#if defined(__x86_64__) || defined(__i386__)
-    _mm_pause();
-#endif
-  }
   // Each on its own cache line: the arrivals write one, the waiters read the other.
   alignas(64) std::atomic<std::uint32_t> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
   std::uint32_t spins_before_yield_ = kDefaultSpinsBeforeYield;
+};
+
+// A flag per thread that holds the number of the last pass in which that thread finished the part
+// that others wait for: raise() publishes everything the thread wrote before it, and wait() returns
+// once the flag has reached the pass, with those writes visible. The numbers only grow, so a flag
+// is never reset. Copies start without flags: they belong to the passes being run, not to the
+// state being copied (ensure() makes them again, at zero).
+class SpinFlags {
+ public:
+  SpinFlags() = default;
+  SpinFlags(const SpinFlags&) {}
+  SpinFlags& operator=(const SpinFlags&) {
+    flags_.reset();
+    count_ = 0;
+    return *this;
+  }
+
+  // At least `threads` flags (not to be called while a thread may use them).
+  void ensure(std::size_t threads) {
+    if (threads <= count_) return;
+    flags_ = std::make_unique<Flag[]>(threads);
+    count_ = threads;
+  }
+  void raise(std::size_t thread, std::uint64_t pass) {
+    flags_[thread].value.store(pass, std::memory_order_release);
+  }
+  void wait(std::size_t thread, std::uint64_t pass, std::uint32_t spins_before_yield) const {
+    const std::atomic<std::uint64_t>& flag = flags_[thread].value;
+    for (std::uint32_t spins = 0; flag.load(std::memory_order_acquire) < pass;) {
+      if (++spins < spins_before_yield) {
+        spin_pause();
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+ private:
+  struct alignas(64) Flag {  // each on its own cache line
+    std::atomic<std::uint64_t> value{0};
+  };
+  std::unique_ptr<Flag[]> flags_;
+  std::size_t count_ = 0;
 };
 
 }  // namespace dem
