@@ -940,23 +940,28 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
       store_sum(sum[j], Lanes{});  // not yet reached by an earlier thread's crossing pairs
     }
     while (b_cross > b_begin && reach[b_cross] > end_ball) --b_cross;
-    std::uint32_t gathered_owner[kChunk], gathered_partner[kChunk];
-    Vec3 gathered_shear[kChunk];  // the kernel's new histories land here, unused
+    // Gathered without a branch on the partner (about half the scanned pairs cross): each pair
+    // is written at the next free place, which only a crossing pair takes.
+    std::uint32_t gathered_owner[kChunk + 1], gathered_slot[kChunk + 1], gathered_partner[kChunk + 1];
+    Vec3 gathered_shear[kChunk + 1];  // the kernel's new histories land here, unused
     std::int64_t gathered = 0;
     const auto take_gathered = [&] {
-      kernel(state, gathered_owner, gathered_partner, material, mt, dt, sqrt_m_eff,
-             gathered_shear, chunk, 0, gathered);
+      kernel(state, gathered_owner, gathered_slot, material, mt, dt, sqrt_m_eff, gathered_shear,
+             chunk, 0, gathered);
       take_crossing(chunk, gathered_partner, sum, gathered);
       gathered = 0;
     };
     for (std::uint32_t k = block_first[b_cross]; k < block_first[b_end]; ++k) {
       const std::uint32_t j = partner[k];
-      sweep_partner[k] = j < end_ball ? j : slot + (j - end_ball);
-      if (j < end_ball) continue;
+      const bool crossing = j >= end_ball;
+      const std::uint32_t read_at = crossing ? slot + (j - end_ball) : j;
+      sweep_partner[k] = read_at;
       gathered_owner[gathered] = owner[k];
+      gathered_slot[gathered] = read_at;
       gathered_partner[gathered] = j;
       gathered_shear[gathered] = shear[k];
-      if (++gathered == kChunk) take_gathered();
+      gathered += crossing;
+      if (gathered == kChunk) take_gathered();
     }
     if (gathered > 0) take_gathered();
     scratch.crossing_done.raise(me, plan.number);
