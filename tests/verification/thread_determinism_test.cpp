@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -81,6 +82,92 @@ TEST(ThreadDeterminism, AnySplitOfThePairsGivesTheSameBits) {
     }
     ASSERT_EQ(verification::ball_difference(one, two), "")
         << "1 thread and a 2-thread split part at step " << s;
+  }
+}
+
+// A dense block of balls on a floor, each pressed slightly against its lattice neighbours: 20
+// balls along x (the longest axis, so the slowest in memory order) by 24 by 8, so that a slab of
+// cells holds about 190 balls, more than a block of the force pass (128).
+dem::Simulation make_pressed_block() {
+  constexpr double density = 2670.0, stiffness = 1.0e4, spacing = 1.999e-3;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.2e-6, 0.2e-6), speed(-2.0e-3, 2.0e-3);
+  dem::Particles p;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 24; ++j) {
+      for (int k = 0; k < 8; ++k) {
+        p.add(static_cast<std::int64_t>(p.size()),
+              {(i + 0.5) * spacing + jitter(rng), (j + 0.5) * spacing + jitter(rng),
+               1.0e-3 + k * spacing + jitter(rng)},
+              1.0e-3, density, 0, {speed(rng), speed(rng), speed(rng)});
+      }
+    }
+  }
+  std::vector<dem::Wall> walls = {
+      verification::plane_wall("floor", {}, {0.0, 0.0, 1.0}, stiffness, 0.4)};
+  dem::MaterialTable mt({verification::ball_material(density, stiffness, 0.5)},
+                        dem::Damping{0.3, 0.2, 0.0});
+  dem::SimulationSettings settings;
+  settings.dt_s = 0.25 * dem::critical_time_step(p, mt, walls).dt_s;
+  settings.gravity_m_s2 = {0.0, 0.0, -9.81};
+  return dem::Simulation(std::move(p), std::move(mt), std::move(walls), settings);
+}
+
+// More threads than the pass's crossing pairs can keep apart: the pressed block split between 3
+// and 7 threads (7 on this machine's cores too: the waits yield) with shares drawn afresh every
+// step, some so small that a thread has one block or none. An earlier thread's pairs then reach
+// past a short run's end, the crossing pairs of two threads reach the same balls and must be taken
+// in thread order (forces.cpp, run_pass_thread); every step must still give the bits of one
+// thread, through step() and run().
+class ManyThreads : public testing::TestWithParam<int> {};
+
+std::size_t touching_pairs(const dem::Simulation& sim) {
+  const dem::Particles& p = sim.particles();
+  const dem::NeighborList& nl = sim.neighbors();
+  std::size_t touching = 0;
+  for (std::size_t k = 0; k < nl.partner.size(); ++k) {
+    const dem::Vec3 d = p.position_m[nl.partner[k]] - p.position_m[nl.owner[k]];
+    const double reach = p.radius_m[nl.owner[k]] + p.radius_m[nl.partner[k]];
+    touching += dem::dot(d, d) < reach * reach;
+  }
+  return touching;
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, ManyThreads, testing::Values(3, 7),
+                         [](const testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "threads";
+                         });
+
+TEST_P(ManyThreads, ShortAndEmptyRunsGiveTheSameBits) {
+  constexpr std::int64_t steps = 300;
+  const int threads = GetParam();
+  dem::Simulation one = make_pressed_block(), many = make_pressed_block();
+  ASSERT_GT(one.particles().size(), 3000u);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> share(0.0, 1.0);
+  for (std::int64_t s = 1; s <= steps; ++s) {
+    {
+      verification::ThreadCount count(1);
+      one.step();
+    }
+    std::vector<double> shares(static_cast<std::size_t>(threads));
+    for (double& x : shares) x = share(rng) < 0.3 ? 1e-6 : share(rng);
+    many.set_thread_shares(shares);
+    {
+      verification::ThreadCount count(threads);
+      if (s % 2 == 0) {
+        many.step();
+      } else {
+        many.run(1);
+      }
+    }
+    ASSERT_EQ(verification::ball_difference(one, many), "")
+        << "1 and " << threads << " threads part at step " << s;
+    if (s == 1) {
+      // The balls touch one another (the lattice's neighbours, at first), so there are pairs with
+      // forces to cross the threads' boundaries.
+      EXPECT_GT(touching_pairs(one), 2 * one.particles().size());
+    }
   }
 }
 
