@@ -803,7 +803,11 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
   scratch.state_balls = n;
   if (scratch.sweep_partner.size() < near.pair.size()) {
     scratch.sweep_partner.resize(near.pair.size() + near.pair.size() / 8);
+    scratch.crossing_pair.resize(scratch.sweep_partner.size());
   }
+  scratch.reached_ball.resize(max_threads * plan.copy_width);
+  scratch.reach_mark.resize(max_threads * (plan.copy_width + 1));
+  scratch.crossing_layout.resize(max_threads);
   scratch.crossing_done.ensure(max_threads);
   plan.number = ++scratch.passes;
   plan.spins = pass_barrier_spins(scratch);
@@ -930,41 +934,73 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   std::uint32_t* sweep_partner = scratch.sweep_partner.data();
   if (me + 1 < threads) {
     if (reach_before > end_ball) wait_for(me - 1);  // the earlier crossing pairs reach past us
-    const std::uint32_t copied = reach_after > end_ball ? reach_after - end_ball : 0;
     const std::uint32_t slot = u32(n + me * plan.copy_width);  // of ball end_ball's copy
-    for (std::uint32_t c = 0; c < copied; ++c) {
+    while (b_cross > b_begin && reach[b_cross] > end_ball) --b_cross;
+    // Which pairs cross and which balls they reach change only with the near pairs and the run,
+    // which mostly stays from pass to pass: the scan of the run's last blocks for them is kept
+    // (the crossing pairs in crossing_pair from the first pair of block b_cross on, the reached
+    // balls in reached_ball from the thread's first slot on; both fit there).
+    CrossingLayout& layout = scratch.crossing_layout[me];
+    std::uint32_t* crossing = scratch.crossing_pair.data() + block_first[b_cross];
+    std::uint32_t* reached = scratch.reached_ball.data() + me * plan.copy_width;
+    if (layout.sorts != near.sorts || layout.b_begin != b_begin || layout.b_end != b_end ||
+        layout.slot != slot) {
+      // Marks of the reached balls (one spare, written by the pairs that do not cross), the
+      // pairs scanned without a branch on whether they cross (about half do).
+      std::uint8_t* mark = scratch.reach_mark.data() + me * (plan.copy_width + 1);
+      const std::uint32_t width = reach_after > end_ball ? reach_after - end_ball : 0;
+      std::fill(mark, mark + width + 1, std::uint8_t{0});
+      std::uint32_t count = 0;
+      for (std::uint32_t k = block_first[b_cross]; k < block_first[b_end]; ++k) {
+        const std::uint32_t j = partner[k];
+        const bool crosses = j >= end_ball;
+        sweep_partner[k] = crosses ? slot + (j - end_ball) : j;
+        mark[crosses ? j - end_ball : width] = 1;
+        crossing[count] = k;
+        count += crosses;
+      }
+      std::uint32_t copies = 0;
+      for (std::uint32_t c = 0; c < width; ++c) {
+        reached[copies] = c;
+        copies += mark[c];
+      }
+      layout = CrossingLayout{near.sorts, b_begin, b_end, slot, count, copies};
+    }
+    for (std::uint32_t r = 0; r < layout.copies; ++r) {
+      const std::uint32_t c = reached[r];
       state[slot + c] = state[end_ball + c];
       material[slot + c] = material[end_ball + c];
     }
     for (std::uint32_t j = std::max(end_ball, reach_before); j < reach_after; ++j) {
       store_sum(sum[j], Lanes{});  // not yet reached by an earlier thread's crossing pairs
     }
-    while (b_cross > b_begin && reach[b_cross] > end_ball) --b_cross;
-    // Gathered without a branch on the partner (about half the scanned pairs cross): each pair
-    // is written at the next free place, which only a crossing pair takes.
-    std::uint32_t gathered_owner[kChunk + 1], gathered_slot[kChunk + 1], gathered_partner[kChunk + 1];
-    Vec3 gathered_shear[kChunk + 1];  // the kernel's new histories land here, unused
-    std::int64_t gathered = 0;
-    const auto take_gathered = [&] {
+    std::uint32_t gathered_owner[kChunk], gathered_slot[kChunk], gathered_partner[kChunk];
+    Vec3 gathered_shear[kChunk];  // the kernel's new histories land here, unused
+    for (std::uint32_t c0 = 0; c0 < layout.pairs; c0 += kChunk) {
+      const std::uint32_t count = std::min<std::uint32_t>(kChunk, layout.pairs - c0);
+      for (std::uint32_t c = 0; c < count; ++c) {
+        const std::uint32_t k = crossing[c0 + c];
+        gathered_owner[c] = owner[k];
+        gathered_slot[c] = sweep_partner[k];
+        gathered_partner[c] = partner[k];
+        gathered_shear[c] = shear[k];
+      }
       kernel(state, gathered_owner, gathered_slot, material, mt, dt, sqrt_m_eff, gathered_shear,
-             chunk, 0, gathered);
-      take_crossing(chunk, gathered_partner, sum, gathered);
-      gathered = 0;
-    };
-    for (std::uint32_t k = block_first[b_cross]; k < block_first[b_end]; ++k) {
-      const std::uint32_t j = partner[k];
-      const bool crossing = j >= end_ball;
-      const std::uint32_t read_at = crossing ? slot + (j - end_ball) : j;
-      sweep_partner[k] = read_at;
-      gathered_owner[gathered] = owner[k];
-      gathered_slot[gathered] = read_at;
-      gathered_partner[gathered] = j;
-      gathered_shear[gathered] = shear[k];
-      gathered += crossing;
-      if (gathered == kChunk) take_gathered();
+             chunk, 0, count);
+      take_crossing(chunk, gathered_partner, sum, count);
     }
-    if (gathered > 0) take_gathered();
     scratch.crossing_done.raise(me, plan.number);
+  } else {
+    // The last thread scans nothing, and earlier threads may write its blocks' sweep_partner
+    // entries: its kept scan, from a pass where it was not last, is no longer valid. The same
+    // holds for the threads not in this team (where the runtime gave a team smaller than
+    // omp_get_max_threads(); a smaller maximum drops their scans in make_pass_plan).
+    scratch.crossing_layout[me] = CrossingLayout{};
+  }
+  if (me == 0) {
+    for (std::size_t t = threads; t < scratch.crossing_layout.size(); ++t) {
+      scratch.crossing_layout[t] = CrossingLayout{};
+    }
   }
   // The ball-wall contacts of this run's balls, all at time t (none has moved yet), into their
   // records: a wall's candidates of the whole run in full chunks, since a block holds only a few

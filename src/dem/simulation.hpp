@@ -30,6 +30,16 @@ struct alignas(32) BallState {
   double value[12];  // x y z r | vx vy vz 1/m | wx wy wz (pad)
 };
 
+// The crossing pairs a thread found for its run in a pass (ForceScratch::crossing_layout): valid
+// while the near pairs (their sort count), the run and the copies' first slot stay the same.
+struct CrossingLayout {
+  std::uint64_t sorts = static_cast<std::uint64_t>(-1);
+  std::size_t b_begin = 0, b_end = 0;
+  std::uint32_t slot = 0;
+  std::uint32_t pairs = 0;   // crossing pairs
+  std::uint32_t copies = 0;  // balls they reach
+};
+
 // A ball's running sum of its pair forces during the force pass: one cache line, so that the
 // pass adds a pair's force and torque to it with one SIMD instruction.
 struct alignas(64) BallSum {
@@ -83,6 +93,12 @@ struct ForceScratch {
   // Per near pair, at a thread's last blocks: the partner as the sweep reads it (the slot of its
   // copy where the partner is in a later thread's run).
   std::vector<std::uint32_t> sweep_partner;
+  // Per thread: its crossing pairs (at its blocks' places in crossing_pair), the balls they reach
+  // (as offsets from the thread's run end, copy_width places each in reached_ball; reach_mark is
+  // the scan's scratch), and for which near pairs and run they were found.
+  std::vector<std::uint32_t> crossing_pair, reached_ball;
+  std::vector<std::uint8_t> reach_mark;
+  std::vector<CrossingLayout> crossing_layout;
   SpinFlags crossing_done;  // per thread: the last pass whose crossing pairs it has summed
   std::uint64_t passes = 0;
   std::size_t layout_build = static_cast<std::size_t>(-1);

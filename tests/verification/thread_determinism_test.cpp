@@ -85,13 +85,16 @@ TEST(ThreadDeterminism, AnySplitOfThePairsGivesTheSameBits) {
   }
 }
 
-// A dense block of balls on a floor, each pressed slightly against its lattice neighbours: 20
-// balls along x (the longest axis, so the slowest in memory order) by 24 by 8, so that a slab of
-// cells holds about 190 balls, more than a block of the force pass (128).
-dem::Simulation make_pressed_block() {
-  constexpr double density = 2670.0, stiffness = 1.0e4, spacing = 1.999e-3;
+// A dense block of balls on a floor, each pressed against its lattice neighbours by `overlap_m`:
+// 20 balls along x (the longest axis, so the slowest in memory order) by 24 by 8, so that a slab
+// of cells holds about 190 balls, more than a block of the force pass (128). The positions are
+// jittered by up to `jitter_m` and the velocities drawn up to `speed_m_s`.
+dem::Simulation make_pressed_block(double overlap_m = 1.0e-6, double jitter_m = 0.2e-6,
+                                   double speed_m_s = 2.0e-3) {
+  constexpr double density = 2670.0, stiffness = 1.0e4;
+  const double spacing = 2.0e-3 - overlap_m;
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> jitter(-0.2e-6, 0.2e-6), speed(-2.0e-3, 2.0e-3);
+  std::uniform_real_distribution<double> jitter(-jitter_m, jitter_m), speed(-speed_m_s, speed_m_s);
   dem::Particles p;
   for (int i = 0; i < 20; ++i) {
     for (int j = 0; j < 24; ++j) {
@@ -113,12 +116,14 @@ dem::Simulation make_pressed_block() {
   return dem::Simulation(std::move(p), std::move(mt), std::move(walls), settings);
 }
 
-// More threads than the pass's crossing pairs can keep apart: the pressed block split between 3
-// and 7 threads (7 on this machine's cores too: the waits yield) with shares drawn afresh every
-// step, some so small that a thread has one block or none. An earlier thread's pairs then reach
-// past a short run's end, the crossing pairs of two threads reach the same balls and must be taken
-// in thread order (forces.cpp, run_pass_thread); every step must still give the bits of one
-// thread, through step() and run().
+// More threads than the pass's crossing pairs can keep apart: the pressed block split between up
+// to 3 and up to 7 threads (7 on this machine's cores too: the waits yield), the thread count and
+// the shares drawn afresh every step, some shares so small that a thread has one block or none.
+// An earlier thread's pairs then reach past a short run's end, the crossing pairs of two threads
+// reach the same balls and must be taken in thread order, and the scans of the crossing pairs
+// that the threads keep from pass to pass must be made again when another thread wrote over them
+// (forces.cpp, run_pass_thread); every step must still give the bits of one thread, through
+// step() and run().
 class ManyThreads : public testing::TestWithParam<int> {};
 
 std::size_t touching_pairs(const dem::Simulation& sim) {
@@ -145,16 +150,19 @@ TEST_P(ManyThreads, ShortAndEmptyRunsGiveTheSameBits) {
   ASSERT_GT(one.particles().size(), 3000u);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> share(0.0, 1.0);
+  std::uniform_int_distribution<int> team(1, threads);
   for (std::int64_t s = 1; s <= steps; ++s) {
     {
       verification::ThreadCount count(1);
       one.step();
     }
-    std::vector<double> shares(static_cast<std::size_t>(threads));
+    // Mostly the full team, as a run has it; now and then fewer threads.
+    const int used = share(rng) < 0.6 ? threads : team(rng);
+    std::vector<double> shares(static_cast<std::size_t>(used));
     for (double& x : shares) x = share(rng) < 0.3 ? 1e-6 : share(rng);
     many.set_thread_shares(shares);
     {
-      verification::ThreadCount count(threads);
+      verification::ThreadCount count(used);
       if (s % 2 == 0) {
         many.step();
       } else {
@@ -162,12 +170,40 @@ TEST_P(ManyThreads, ShortAndEmptyRunsGiveTheSameBits) {
       }
     }
     ASSERT_EQ(verification::ball_difference(one, many), "")
-        << "1 and " << threads << " threads part at step " << s;
+        << "1 and " << used << " threads part at step " << s;
     if (s == 1) {
       // The balls touch one another (the lattice's neighbours, at first), so there are pairs with
       // forces to cross the threads' boundaries.
       EXPECT_GT(touching_pairs(one), 2 * one.particles().size());
     }
+  }
+}
+
+// Each thread keeps its scan of the crossing pairs while the near pairs and its run stay the same
+// (forces.cpp, run_pass_thread); a pass with a smaller team, in which another thread's scan wrote
+// over that thread's blocks, must not leave it a stale scan. Here the team and the shares cycle
+// through such passes: 3 threads, then 2 with thread 0's run reaching to where thread 1's ended
+// (thread 1 is then the last, which scans nothing), then the 3 threads with the same runs as
+// before; then 1 thread, and 4.
+TEST(ThreadDeterminism, KeptScansOfTheCrossingPairsSurviveChangesOfTheTeam) {
+  // At rest under gravity, the vertical neighbours touching: few sorts of the near pairs, so that
+  // the scans are kept.
+  dem::Simulation one = make_pressed_block(1.0e-7, 0.0, 0.0), many = make_pressed_block(1.0e-7, 0.0, 0.0);
+  const std::vector<std::vector<double>> cycle = {
+      {0.5, 0.25, 0.25}, {0.75, 0.25}, {0.5, 0.25, 0.25}, {1.0}, {0.25, 0.25, 0.25, 0.25}};
+  for (std::int64_t s = 1; s <= 200; ++s) {
+    {
+      verification::ThreadCount count(1);
+      one.step();
+    }
+    const std::vector<double>& shares = cycle[static_cast<std::size_t>(s) % cycle.size()];
+    many.set_thread_shares(shares);
+    {
+      verification::ThreadCount count(static_cast<int>(shares.size()));
+      many.run(1);
+    }
+    ASSERT_EQ(verification::ball_difference(one, many), "")
+        << "1 and " << shares.size() << " threads part at step " << s;
   }
 }
 
