@@ -994,12 +994,17 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     // The last thread scans nothing, and earlier threads may write its blocks' sweep_partner
     // entries: its kept scan, from a pass where it was not last, is no longer valid. The same
     // holds for the threads not in this team (where the runtime gave a team smaller than
-    // omp_get_max_threads(); a smaller maximum drops their scans in make_pass_plan).
-    scratch.crossing_layout[me] = CrossingLayout{};
+    // omp_get_max_threads(); a smaller maximum drops their scans in make_pass_plan). (Written
+    // only when there is a scan to drop: the layouts share cache lines.)
+    if (scratch.crossing_layout[me].sorts != CrossingLayout{}.sorts) {
+      scratch.crossing_layout[me] = CrossingLayout{};
+    }
   }
   if (me == 0) {
     for (std::size_t t = threads; t < scratch.crossing_layout.size(); ++t) {
-      scratch.crossing_layout[t] = CrossingLayout{};
+      if (scratch.crossing_layout[t].sorts != CrossingLayout{}.sorts) {
+        scratch.crossing_layout[t] = CrossingLayout{};
+      }
     }
   }
   // The ball-wall contacts of this run's balls, all at time t (none has moved yet), into their

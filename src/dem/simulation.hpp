@@ -73,8 +73,8 @@ struct PassDisplacement {
 
 // Scratch of the force pass, kept between steps to avoid allocation.
 struct ForceScratch {
-  // One per ball (state_balls of them), then per thread of the last pass copy_width slots: the
-  // copies of the balls that its pairs read in later threads' runs (forces.cpp, run_pass_thread).
+  // One per ball (state_balls of them), then per thread the slots for the copies of the balls
+  // that its pairs read in later threads' runs (forces.cpp, PassPlan::copy_width).
   std::vector<BallState> ball_state;
   std::vector<std::uint16_t> ball_material;  // the material of each of ball_state's records
   std::size_t state_balls = 0;
