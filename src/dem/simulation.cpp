@@ -138,6 +138,7 @@ std::size_t Simulation::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.ball_state) +
          bytes(scratch_.ball_material) + bytes(scratch_.ball_sum) + bytes(scratch_.sweep_partner) +
+         bytes(scratch_.crossing_pair) + bytes(scratch_.reached_ball) + bytes(scratch_.reach_mark) +
          bytes(scratch_.pair_pack) + bytes(scratch_.wall_share) + bytes(scratch_.wall_block_load) +
          bytes(scratch_.wall_constants) + bytes(scratch_.wall_block_first) +
          scratch_.near.memory_bytes();
