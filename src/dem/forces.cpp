@@ -719,7 +719,7 @@ struct PassPlan {
   bool uniform = false;                    // one material
   MassRange known;                         // the masses' range, when the records are current
   // Per thread, the slots for the copies of the balls its pairs reach beyond its run: as many as
-  // the near pairs of any block's predecessors reach past its first ball.
+  // the near pairs of any block's predecessors reach past its first ball (found by the sort).
   std::uint32_t copy_width = 0;
   std::uint64_t number = 0;                // this pass's number, for the crossing_done flags
   std::uint32_t spins = SpinBarrier::kDefaultSpinsBeforeYield;  // before a waiting thread yields
@@ -769,12 +769,7 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
     sync_particles(p, scratch);  // the sort reads the positions
     near.sort_out(p, nl, kBallBlock, scratch.near_margin_of_skin * nl.skin_m());
   }
-  for (std::size_t b = 0; b <= blocks; ++b) {
-    const auto first = static_cast<std::uint32_t>(std::min(n, b * kBallBlock));
-    if (near.block_reach[b] > first) {
-      plan.copy_width = std::max(plan.copy_width, near.block_reach[b] - first);
-    }
-  }
+  plan.copy_width = near.reach_past_block;
   scratch.wall_share.resize(nl.wall_slot.size());
   scratch.wall_block_load.assign(walls.size() * blocks, WallLoad{});
   // Ball-wall constants depend on the wall and the ball's material only: made once per pass.

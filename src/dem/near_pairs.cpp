@@ -60,9 +60,14 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
     {
       // count[b + 1] becomes the first near pair of block b + 1; furthest[b + 1], the reach of the
       // blocks before it.
+      reach_past_block = 0;
       for (std::size_t b = 0; b < blocks; ++b) {
         count[b + 1] += count[b];
         furthest[b + 1] = std::max(furthest[b + 1], furthest[b]);
+        const auto first = static_cast<std::uint32_t>(std::min(n, (b + 1) * block));
+        if (furthest[b + 1] > first) {
+          reach_past_block = std::max(reach_past_block, furthest[b + 1] - first);
+        }
       }
       total = count[blocks];
       pair.resize(total);

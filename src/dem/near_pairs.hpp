@@ -30,6 +30,9 @@ struct NearPairs {
   // block's owners, and one past the largest partner of any near pair whose owner is in an
   // earlier block (balls below it may still be read by earlier blocks).
   std::vector<std::uint32_t> block_first, block_reach;
+  // The most that any block's predecessors reach past its first ball (block_reach[b] minus the
+  // block's first ball, at most): how many balls of a later run one run's pairs can read.
+  std::uint32_t reach_past_block = 0;
   std::vector<std::uint8_t> is_near;  // per pair of the list: 1 for a near pair
   std::vector<Vec3> position_m;       // per ball: where it was when the pairs were sorted out
   double margin_m = 0.0;              // a pair is near when its gap is below this
