@@ -604,8 +604,8 @@ void take_wall_records(const WallShare* __restrict share, const std::uint32_t* _
 // Balls [begin, end) whose sums are complete (each stays as the ball's force and torque): with
 // `move`, each takes its leapfrog step from its record and writes the record back; eight balls at
 // a time on SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one.
-// Returns the largest squared displacements since the last build and since the near pairs were
-// sorted out.
+// Returns the largest squared displacements since the last build, since the near pairs were
+// sorted out and in this step.
 using Moved = PassDisplacement;
 [[gnu::noinline]] Moved finish_balls(const Particles& p, const NeighborList& nl,
                                      const Vec3* __restrict near_position,
@@ -614,7 +614,7 @@ using Moved = PassDisplacement;
                                      std::uint32_t end) {
   if (!move) return {};
   const Lanes zero{};
-  Lanes max_d2_lanes = zero, max_near_lanes = zero;
+  Lanes max_d2_lanes = zero, max_near_lanes = zero, max_v2_lanes = zero;
   std::uint32_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
     Lanes sums[kLanes], rows[kLanes];
@@ -637,6 +637,8 @@ using Moved = PassDisplacement;
     const Vector3<Lanes> from_near = x - load_vec3s(&near_position[i].x);
     const Lanes near_d2 = dot(from_near, from_near);
     max_near_lanes = select(max_near_lanes < near_d2, near_d2, max_near_lanes);
+    const Lanes v2 = dot(v, v);
+    max_v2_lanes = select(max_v2_lanes < v2, v2, max_v2_lanes);
     // The balls' records for the next pass (radius and 1/m as they were).
     Lanes record[kLanes];
     const Lanes motion[8] = {x.x, x.y, x.z, xr[3], v.x, v.y, v.z, vm[3]};
@@ -651,9 +653,11 @@ using Moved = PassDisplacement;
     }
   }
   Moved moved;
+  double max_v2 = 0.0;
   for (int l = 0; l < kLanes; ++l) {
     moved.since_build_m2 = std::max(moved.since_build_m2, max_d2_lanes[l]);
     moved.since_near_m2 = std::max(moved.since_near_m2, max_near_lanes[l]);
+    max_v2 = std::max(max_v2, max_v2_lanes[l]);
   }
   for (std::uint32_t k = i; k < end; ++k) {
     double* r = state[k].value;
@@ -668,7 +672,10 @@ using Moved = PassDisplacement;
     moved.since_build_m2 = std::max(moved.since_build_m2, d2);
     moved.since_near_m2 =
         std::max(moved.since_near_m2, norm2(Vec3{x.x, x.y, x.z} - near_position[k]));
+    max_v2 = std::max(max_v2, v.x * v.x + v.y * v.y + v.z * v.z);
   }
+  // x moved by v dt in the step (v the new half-step velocity).
+  moved.step_m2 = max_v2 * move->dt_s * move->dt_s;
   return moved;
 }
 
@@ -721,9 +728,43 @@ struct PassPlan {
   // Per thread, the slots for the copies of the balls its pairs reach beyond its run: as many as
   // the near pairs of any block's predecessors reach past its first ball (found by the sort).
   std::uint32_t copy_width = 0;
-  std::uint64_t number = 0;                // this pass's number, for the crossing_done flags
+  std::uint64_t number = 0;                // this pass's number, for the threads' flags
   std::uint32_t spins = SpinBarrier::kDefaultSpinsBeforeYield;  // before a waiting thread yields
+  std::vector<double> share;               // each thread's fraction of the pairs (empty: equal)
+  std::vector<WallShape> shape;            // the walls where they are at this pass
+  // In a run of passes with no barrier between them (integrate_steps): the pass before (its
+  // number; 0 when there is none, or when it ended before this one began) and its shares, whose
+  // sweeps may still be under way as this pass starts.
+  std::uint64_t previous = 0;
+  std::vector<double> previous_share;
+  std::size_t parity = 0;                  // which half of the per-pass arrays is this pass's
+  std::size_t slots = 0;                   // threads the per-thread arrays have room for
 };
+
+// The first block of thread `thread`'s run of `threads`: contiguous runs of blocks, each with its
+// share of the pairs (the pairs are the work), equal shares unless `share` has one per thread.
+std::size_t run_start(const std::vector<double>& share, const std::uint32_t* block_first,
+                      std::size_t blocks, std::size_t thread, std::size_t threads) {
+  if (thread == 0) return 0;
+  if (thread >= threads) return blocks;
+  double before = static_cast<double>(thread) / static_cast<double>(threads);
+  if (share.size() == threads) {
+    before = 0.0;
+    for (std::size_t t = 0; t < thread; ++t) before += share[t];
+  }
+  const auto target = static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
+  std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (block_first[mid] < target) lo = mid + 1; else hi = mid;
+  }
+  // The block edge nearest the target: always the one at or past it gave the earlier thread up
+  // to a block more than its share, half a block on average, and the shares, which follow the
+  // threads' speeds (pairs per second), do not make up for it (measured: thread 0's sweep 3.5
+  // us longer than thread 1's on average, of about 240).
+  if (lo > 0 && target - block_first[lo - 1] < block_first[lo] - target) --lo;
+  return lo;
+}
 
 // The records are still those the last pass left (each ball's state written as it moved),
 // unless the balls were reordered or touched since.
@@ -734,24 +775,43 @@ bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& 
 
 // True when the pass's set-up has no parallel work of its own (a sort of the near pairs, and the
 // copy of the positions before it) and nothing in it can throw: then a pass may be made inside a
-// parallel region, its set-up on one thread.
-bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch) {
+// parallel region, its set-up on one thread. `ahead_m`: also once every ball has moved that much
+// further. `after_pass_in_team`: the pass follows one of the same run, which leaves the records
+// current.
+bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch,
+                        double ahead_m = 0.0, bool after_pass_in_team = false) {
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) return false;
-  return records_current(n, nl, scratch) && scratch.near.valid_for(nl, kBallBlock);
+  return (after_pass_in_team || records_current(n, nl, scratch)) &&
+         scratch.near.valid_for(nl, kBallBlock, ahead_m);
 }
 
-PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                        NeighborList& nl, double dt, ForceScratch& scratch,
-                        const LeapfrogSettings* move) {
-  PassPlan plan;
+// Sets `plan` up for the next pass (its vectors keep their storage). With `previous`, the pass
+// follows that one in the same run of passes (integrate_steps), whose sweeps may still be going
+// on: it then writes nothing that they read, and the pass is pass_ready_in_team().
+void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
+                    NeighborList& nl, double dt, ForceScratch& scratch,
+                    const LeapfrogSettings* move, PassPlan& plan, const PassPlan* previous) {
   plan.mt = &mt;
   plan.move = move;
   plan.dt = dt;
+  plan.n = plan.blocks = 0;
+  plan.records_current = false;
+  plan.uniform = false;
+  plan.copy_width = 0;
+  plan.previous = previous ? previous->number : 0;
+  if (previous) {
+    plan.previous_share.assign(previous->share.begin(), previous->share.end());
+  } else {
+    plan.previous_share.clear();
+  }
+  plan.share.assign(scratch.thread_share.begin(), scratch.thread_share.end());
+  plan.shape.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) plan.shape[w] = walls[w].shape;
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) {
     for (Wall& w : walls) w.load = WallLoad{};
-    return plan;
+    return;
   }
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
   plan.n = n;
@@ -760,7 +820,7 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);
   }
-  plan.records_current = records_current(n, nl, scratch);
+  plan.records_current = previous != nullptr || records_current(n, nl, scratch);
   if (!plan.records_current && scratch.particles_behind) {
     throw std::logic_error("force pass: the particles lag records that are no longer current");
   }
@@ -771,21 +831,28 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
   }
   plan.copy_width = near.reach_past_block;
   scratch.wall_share.resize(nl.wall_slot.size());
-  scratch.wall_block_load.assign(walls.size() * blocks, WallLoad{});
-  // Ball-wall constants depend on the wall and the ball's material only: made once per pass.
-  scratch.wall_constants.resize(walls.size() * mt.size());
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    for (std::uint16_t m = 0; m < mt.size(); ++m) {
-      scratch.wall_constants[w * mt.size() + m] =
-          mt.wall_pair(m, walls[w].normal_stiffness_N_per_m, walls[w].shear_stiffness_N_per_m,
-                       walls[w].friction);
+  // Every block's entry is written by its thread in each pass (two passes' worth).
+  scratch.wall_block_load.resize(2 * walls.size() * blocks);
+  // Ball-wall constants depend on the wall and the ball's material only: made once per pass, or
+  // once per run of passes (its materials and walls' stiffnesses stay; the pass before reads them).
+  if (!previous) {
+    scratch.wall_constants.resize(walls.size() * mt.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      for (std::uint16_t m = 0; m < mt.size(); ++m) {
+        scratch.wall_constants[w * mt.size() + m] =
+            mt.wall_pair(m, walls[w].normal_stiffness_N_per_m, walls[w].shear_stiffness_N_per_m,
+                         walls[w].friction);
+      }
     }
   }
   plan.uniform = mt.size() == 1;
   // The sums hold the last pass's forces; the sweep clears each one before it first adds to it.
   if (scratch.ball_sum.size() != n) scratch.ball_sum.assign(n, BallSum{});
-  // One pair chunk and one wall chunk per thread.
-  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  // One pair chunk and one wall chunk per thread. A run of passes keeps the first one's count
+  // (nothing may be reallocated under the pass before).
+  const std::size_t max_threads =
+      previous ? previous->slots : static_cast<std::size_t>(omp_get_max_threads());
+  plan.slots = max_threads;
   scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
   scratch.state_current = false;
   // The balls' records and then each thread's copies; grown with some to spare, as the copies'
@@ -804,15 +871,19 @@ PassPlan make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>
   scratch.reach_mark.resize(max_threads * (plan.copy_width + 1));
   scratch.crossing_layout.resize(max_threads);
   scratch.crossing_done.ensure(max_threads);
+  scratch.progress.ensure(max_threads);
+  scratch.pass_done.ensure(max_threads);
   plan.number = ++scratch.passes;
+  plan.parity = plan.number % 2;
   plan.spins = pass_barrier_spins(scratch);
-  scratch.thread_seconds.assign(max_threads, 0.0);
-  scratch.thread_pairs.assign(max_threads, 0);
-  scratch.thread_moved.assign(max_threads, Moved{});
+  // Each thread of the team writes its own entries in every pass; finish_pass reads the team's.
+  scratch.thread_seconds.resize(2 * max_threads);
+  scratch.thread_end_s.resize(2 * max_threads);
+  scratch.thread_pairs.resize(2 * max_threads);
+  scratch.thread_moved.resize(2 * max_threads);
   scratch.thread_mass_range.resize(max_threads);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   plan.known = plan.records_current ? scratch.mass_range : MassRange{kInf, -kInf, kInf, -kInf};
-  return plan;
 }
 
 // Thread `me` of `threads` (every thread of the region calls it, with the same `barrier`): its
@@ -858,6 +929,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const auto note = [&](const Moved& m) {
     moved.since_build_m2 = std::max(moved.since_build_m2, m.since_build_m2);
     moved.since_near_m2 = std::max(moved.since_near_m2, m.since_near_m2);
+    moved.step_m2 = std::max(moved.step_m2, m.step_m2);
   };
   // The balls at time t, in the records the pair kernel reads; the sweep then moves them. Each
   // thread copies a fixed part, and all take the masses' range from every part (min and max give
@@ -881,30 +953,9 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const double sqrt_wall_m_eff = std::sqrt(range.lo);
   const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
                               : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-  // Contiguous runs of blocks, each with its thread's share of the pairs (the pairs are the
-  // work): equal shares, or those rebalance_shares() left.
-  const bool by_share = scratch.thread_share.size() == threads;
+  const std::uint32_t* pairs_first = block_first;
   const auto run_start = [&](std::size_t thread) {
-    if (thread == 0) return std::size_t{0};
-    if (thread >= threads) return blocks;
-    double before = static_cast<double>(thread) / static_cast<double>(threads);
-    if (by_share) {
-      before = 0.0;
-      for (std::size_t t = 0; t < thread; ++t) before += scratch.thread_share[t];
-    }
-    const auto target =
-        static_cast<std::uint64_t>(static_cast<double>(block_first[blocks]) * before);
-    std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (block_first[mid] < target) lo = mid + 1; else hi = mid;
-    }
-    // The block edge nearest the target: always the one at or past it gave the earlier thread up
-    // to a block more than its share, half a block on average, and the shares, which follow the
-    // threads' speeds (pairs per second), do not make up for it (measured: thread 0's sweep 3.5
-    // us longer than thread 1's on average, of about 240).
-    if (lo > 0 && target - block_first[lo - 1] < block_first[lo] - target) --lo;
-    return lo;
+    return dem::run_start(plan.share, pairs_first, blocks, thread, threads);
   };
   const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
   double* base = scratch.pair_pack.data() + me * kScratchDoubles;
@@ -924,6 +975,29 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     scratch.crossing_done.wait(thread, plan.number, plan.spins);
     waited += omp_get_wtime() - t0;
   };
+  const std::uint64_t progress_base = plan.number << 32;
+  scratch.progress.raise(me, progress_base + b_begin);
+  if (plan.previous != 0 && threads > 1) {
+    // The pass before may still be under way in other threads (integrate_steps). A thread takes
+    // its turn after the earlier threads' crossing pairs of this pass, so after their whole pass
+    // before; and before it touches a ball that a later thread had in the pass before (in its run
+    // or as the partner of a crossing pair), that thread's sweep must have passed the ball. Both
+    // ways, what a thread writes in this pass is then no longer read by the pass before.
+    const double t0 = omp_get_wtime();
+    if (me > 0) scratch.crossing_done.wait(me - 1, plan.number, plan.spins);
+    const std::size_t reached_block =
+        (std::max<std::size_t>(std::min(n, b_end * kBallBlock), reach[b_end]) + kBallBlock - 1) /
+        kBallBlock;
+    const std::size_t needed = std::max(b_end, reached_block);
+    const std::uint64_t before_base = plan.previous << 32;
+    for (std::size_t u = me + 1; u < threads; ++u) {
+      const std::size_t u_begin = dem::run_start(plan.previous_share, pairs_first, blocks, u, threads);
+      if (u_begin >= needed) break;
+      const std::size_t u_end = dem::run_start(plan.previous_share, pairs_first, blocks, u + 1, threads);
+      scratch.progress.wait(u, before_base + std::min(needed, u_end), plan.spins);
+    }
+    waited += omp_get_wtime() - t0;
+  }
   // The crossing pairs, and the partners as this thread's sweep reads them from block b_cross on.
   std::size_t b_cross = b_end;
   std::uint32_t* sweep_partner = scratch.sweep_partner.data();
@@ -1012,7 +1086,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     WallShare* w_share = wall_share + nl.wall_first_slot[w];
     const std::int64_t lo = first[b_begin], hi = first[b_end];
     for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
-      std::visit([&](const auto& shape) {
+      std::visit([&](const auto& shape) {  // the plan's copy: the walls move on between passes
         using Shape = std::decay_t<decltype(shape)>;
         const auto wall_kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
                                                               : wall_lanes<Shape, true, false>)
@@ -1021,7 +1095,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
         wall_kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
                     cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
                     std::min(hi, c0 + kWallChunk));
-      }, walls[w].shape);
+      }, plan.shape[w]);
     }
   }
   if (received_end > first_ball) wait_for(me - 1);
@@ -1047,28 +1121,36 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
       take_wall_records(wall_share + nl.wall_first_slot[w], nl.walls[w].ball.data(),
                         scratch.wall_constants.data() + w * mt.size(), material, sum, first[b],
                         first[b + 1], load);
-      scratch.wall_block_load[w * blocks + b] = load;
+      scratch.wall_block_load[(plan.parity * walls.size() + w) * blocks + b] = load;
     }
     note(finish_balls(p, nl, near_position, sum, state, move, b0, b1));
+    scratch.progress.raise(me, progress_base + b + 1);
   }
+  const std::size_t slot_of_me = plan.parity * plan.slots + me;
   if (threads > 1) {
-    scratch.thread_seconds[me] = omp_get_wtime() - sweep_start - waited;
-    scratch.thread_pairs[me] = block_first[b_end] - block_first[b_begin];
+    const double end = omp_get_wtime();
+    scratch.thread_seconds[slot_of_me] = end - sweep_start - waited;
+    scratch.thread_end_s[slot_of_me] = end;
+    scratch.thread_pairs[slot_of_me] = block_first[b_end] - block_first[b_begin];
   }
-  scratch.thread_moved[me] = moved;
+  scratch.thread_moved[slot_of_me] = moved;
   // Every thread's range is the whole one; the pass read its own copy (plan.known).
   if (me == 0) scratch.mass_range = range;
+  scratch.pass_done.raise(me, plan.number);
 }
 
 // After every thread's run_pass_thread() (`threads` of them): the flags, the shares, the walls'
-// loads. Returns the largest squared displacement since the last build (0 without move).
-double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& nl,
-                   ForceScratch& scratch, std::size_t threads) {
-  if (plan.n == 0) return 0.0;
+// loads. Returns how far the balls moved (zeros without move).
+Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& nl,
+                  ForceScratch& scratch, std::size_t threads) {
+  if (plan.n == 0) return {};
+  const std::size_t at = plan.parity * plan.slots;
   Moved moved;
   for (std::size_t t = 0; t < threads; ++t) {
-    moved.since_build_m2 = std::max(moved.since_build_m2, scratch.thread_moved[t].since_build_m2);
-    moved.since_near_m2 = std::max(moved.since_near_m2, scratch.thread_moved[t].since_near_m2);
+    const Moved& m = scratch.thread_moved[at + t];
+    moved.since_build_m2 = std::max(moved.since_build_m2, m.since_build_m2);
+    moved.since_near_m2 = std::max(moved.since_near_m2, m.since_near_m2);
+    moved.step_m2 = std::max(moved.step_m2, m.step_m2);
   }
   // Every ball has now written its record at t + dt (or, without move, the records still hold t).
   NearPairs& near = scratch.near;
@@ -1076,16 +1158,36 @@ double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList&
   scratch.state_build = nl.rebuild_count();
   scratch.particles_behind = true;
   near.live = true;
-  if (plan.move) near.moved_m = std::sqrt(moved.since_near_m2);
+  if (plan.move) {
+    near.moved_m = std::sqrt(moved.since_near_m2);
+    scratch.last_step_m = std::sqrt(moved.step_m2);
+  }
   if (threads > 1 && !scratch.shares_fixed) {
-    rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data(), threads},
-                     {scratch.thread_seconds.data(), threads});
+    double* seconds = scratch.thread_seconds.data() + at;
+    if (plan.previous != 0) {
+      // With no barrier between passes, each thread may lag the one before it, by at most about
+      // a pass over the team: the shares aim at equal speeds and at lags spread evenly within
+      // that (a thread further behind counts as slower in proportion), so that the step-to-step
+      // spread of the sweeps' times is taken up by the lags instead of by waits.
+      constexpr double kLagGain = 0.2;
+      const double* end = scratch.thread_end_s.data() + at;
+      double mean = 0.0;
+      for (std::size_t t = 0; t < threads; ++t) mean += seconds[t];
+      const double gap = mean / static_cast<double>(threads) / (2.0 * static_cast<double>(threads - 1));
+      for (std::size_t t = 1; t < threads; ++t) {
+        const double off = end[t] - end[0] - static_cast<double>(t) * gap;
+        seconds[t] = std::max(0.5 * seconds[t], seconds[t] + kLagGain * off);
+      }
+    }
+    rebalance_shares(scratch.thread_share, {scratch.thread_pairs.data() + at, threads},
+                     {seconds, threads});
   }
   const std::size_t blocks = plan.blocks;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
+    const WallLoad* block_load = scratch.wall_block_load.data() + (plan.parity * walls.size() + w) * blocks;
     for (std::size_t b = 0; b < blocks; ++b) {
-      const WallLoad& l = scratch.wall_block_load[w * blocks + b];
+      const WallLoad& l = block_load[b];
       total.force_N += l.force_N;
       total.normal_force_sum_N += l.normal_force_sum_N;
       total.stiffness_sum_N_per_m += l.stiffness_sum_N_per_m;
@@ -1093,7 +1195,7 @@ double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList&
     }
     walls[w].load = total;
   }
-  return moved.since_build_m2;
+  return moved;
 }
 
 // The whole pass in a parallel region of its own; `move` null: forces only. Returns the largest
@@ -1101,7 +1203,8 @@ double finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList&
 double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
                   NeighborList& nl, double dt, ForceScratch& scratch,
                   const LeapfrogSettings* move) {
-  const PassPlan plan = make_pass_plan(p, mt, walls, nl, dt, scratch, move);
+  PassPlan plan;
+  make_pass_plan(p, mt, walls, nl, dt, scratch, move, plan, nullptr);
   if (plan.n == 0) return 0.0;
   SpinBarrier barrier(pass_barrier_spins(scratch));
   std::size_t threads_used = 1;
@@ -1112,7 +1215,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     if (me == 0) threads_used = threads;
     run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
   }
-  return finish_pass(plan, walls, nl, scratch, threads_used);
+  return finish_pass(plan, walls, nl, scratch, threads_used).since_build_m2;
 }
 
 }  // namespace
@@ -1154,50 +1257,81 @@ double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::
 std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
                              NeighborList& nl, const Vec3& gravity_m_s2, double dt,
                              ForceScratch& scratch, std::int64_t max_steps,
-                             const std::function<bool()>& may_step,
-                             const std::function<void(double)>& stepped) {
+                             const std::function<bool(double)>& may_step,
+                             const std::function<void()>& advanced,
+                             const std::function<void(double)>& finished) {
   const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
-  std::int64_t done = 0;
-  bool stop = false;
+  PassPlan plans[2];  // the pass under way and the next; a pass's plan is plans[k % 2]
+  if (max_steps <= 0 || !may_step(0.0) || !pass_ready_in_team(p, nl, scratch)) return 0;
+  make_pass_plan(p, mt, walls, nl, dt, scratch, &move, plans[0], nullptr);
+  const std::uint32_t spins = plans[0].spins;
   std::exception_ptr failure;
-  PassPlan plan;
-  SpinBarrier barrier(pass_barrier_spins(scratch));
-  // Thread 0 alone decides, sets each pass up and takes its totals; the barriers order its writes
-  // before the other threads' reads and theirs before its own. Nothing may leave the region by an
-  // exception: thread 0 catches, stops the loop, and the error is thrown after the region.
+  std::uint64_t last = 0;  // the last pass made (k)
+  std::size_t team = 1;
+  SpinBarrier barrier(spins);
+  // Thread 0 decides, sets each pass up and takes its totals. There is no barrier between passes:
+  // a thread starts pass k + 1 as soon as the threads it depends on are far enough (see
+  // run_pass_thread), so that one thread's slower step is taken up by the lag of the next instead
+  // of by a wait. Thread 0, once its own pass k is done, waits for every thread to have finished
+  // pass k - 1 (so no thread falls more than about a pass behind, and two plans suffice), reports
+  // that pass, calls advanced() for pass k and plans pass k + 1, then raises `plan_ready` with
+  // 2 (k + 1), plus 1 to stop. Whether pass k + 1 may be made depends on how far the balls have
+  // moved by the end of pass k, which thread 0 knows only up to pass k - 1: it looks a step
+  // ahead, by twice the largest step of a ball in pass k - 1, and checks afterwards that the
+  // trigger would have let the pass go (ForceScratch::lookahead_misses). Nothing may leave the
+  // region by an exception: thread 0 catches, stops the loop, and the error is thrown after it.
+  SpinFlags plan_ready;
+  plan_ready.ensure(1);
 #pragma omp parallel
   {
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
-    const auto team = static_cast<std::uint32_t>(threads);
-    for (;;) {
-      if (me == 0 && !stop) {
-        try {
-          stop = done == max_steps || !may_step() || !pass_ready_in_team(p, nl, scratch);
-          if (!stop) plan = make_pass_plan(p, mt, walls, nl, dt, scratch, &move);
-        } catch (...) {
-          failure = std::current_exception();
-          stop = true;
-        }
-      }
-      barrier.wait(team);
-      if (stop) break;
+    for (std::uint64_t k = 0;; ++k) {
+      const PassPlan& plan = plans[k % 2];
       run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
-      barrier.wait(team);
+      bool stop = false;
       if (me == 0) {
         try {
-          const double moved_m2 = finish_pass(plan, walls, nl, scratch, threads);
-          ++done;
-          stepped(std::sqrt(moved_m2));
+          if (k > 0) {
+            const PassPlan& before = plans[(k - 1) % 2];
+            for (std::size_t t = 1; t < threads; ++t) {
+              scratch.pass_done.wait(t, before.number, spins);
+            }
+            finished(std::sqrt(finish_pass(before, walls, nl, scratch, threads).since_build_m2));
+            // Pass k went ahead on the look-ahead: would the trigger, now known, have let it?
+            if (!may_step(0.0) || !pass_ready_in_team(p, nl, scratch)) {
+              ++scratch.lookahead_misses;
+              stop = true;
+            }
+          }
+          advanced();
+          const double ahead_m = 2.0 * scratch.last_step_m;
+          stop = stop || static_cast<std::int64_t>(k) + 1 >= max_steps || !may_step(ahead_m) ||
+                 !pass_ready_in_team(p, nl, scratch, ahead_m, true);
+          if (!stop) {
+            make_pass_plan(p, mt, walls, nl, dt, scratch, &move, plans[(k + 1) % 2], &plan);
+          }
         } catch (...) {
           failure = std::current_exception();
           stop = true;
         }
+        if (stop) {
+          last = k;
+          team = threads;
+        }
+        plan_ready.raise(0, 2 * (k + 1) + (stop ? 1 : 0));
+      } else {
+        // A later value means thread 0 went on to pass k + 1, so did not stop here.
+        stop = plan_ready.wait(0, 2 * (k + 1), spins) == 2 * (k + 1) + 1;
       }
+      if (stop) break;
     }
   }
+  // The last pass, finished by every thread now.
+  const Moved moved = finish_pass(plans[last % 2], walls, nl, scratch, team);
   if (failure) std::rethrow_exception(failure);
-  return done;
+  finished(std::sqrt(moved.since_build_m2));
+  return static_cast<std::int64_t>(last) + 1;
 }
 
 }  // namespace dem

@@ -49,10 +49,11 @@ struct NearPairs {
   std::uint64_t sorts = 0;  // how many times the pairs were sorted out
 
   // True while every pair left out is certainly still open: the same list, and no two balls can
-  // have closed a gap of margin_m (each moved at most moved_m and grew at most growth_m).
-  bool valid_for(const NeighborList& nl, std::uint32_t block) const {
+  // have closed a gap of margin_m (each moved at most moved_m, and `ahead_m` more, and grew at
+  // most growth_m).
+  bool valid_for(const NeighborList& nl, std::uint32_t block, double ahead_m = 0.0) const {
     return current && build == nl.rebuild_count() && list == nl.partner.data() &&
-           block_balls == block && 2.0 * (moved_m + growth_m) < margin_m;
+           block_balls == block && 2.0 * (moved_m + ahead_m + growth_m) < margin_m;
   }
 
   // Sorts the pairs of `nl` out at the balls' present positions (in parallel over blocks of

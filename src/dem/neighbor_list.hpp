@@ -35,9 +35,11 @@ class NeighborList {
   void rebuild(Particles& particles, const std::vector<Wall>& walls);
 
   // True when some pair or ball-wall distance may have shrunk by more than the skin since the
-  // last build (displacement trigger), or when no build was made yet.
-  bool needs_rebuild() const {
-    return !built_ || 2.0 * (max_displacement_m_ + radius_growth_m_) + wall_displacement_m_ >= skin_m_;
+  // last build (displacement trigger), or when no build was made yet; with `ahead_m`, when it
+  // may have once every ball moved that much further.
+  bool needs_rebuild(double ahead_m = 0.0) const {
+    return !built_ || 2.0 * (max_displacement_m_ + ahead_m + radius_growth_m_) +
+                              wall_displacement_m_ >= skin_m_;
   }
   // Fed by the integrator and the wall update after each step.
   void note_max_displacement(double d_m) { max_displacement_m_ = d_m; }

@@ -56,8 +56,7 @@ void Simulation::step() {
   }
 }
 
-void Simulation::end_step(double moved_m) {
-  neighbors_.note_max_displacement(moved_m);
+void Simulation::advance() {
   const double dt = settings_.dt_s;
   if (!walls_.empty()) {
     double moved = 0.0;
@@ -77,9 +76,12 @@ std::int64_t Simulation::run_in_one_region(std::int64_t steps) {
   const std::int64_t done = integrate_steps(
       particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, settings_.dt_s, scratch_,
       steps,
-      [this] { return !neighbors_.needs_rebuild() && neighbors_.walls.size() == walls_.size(); },
+      [this](double ahead_m) {
+        return !neighbors_.needs_rebuild(ahead_m) && neighbors_.walls.size() == walls_.size();
+      },
+      [this] { advance(); },
       [this](double moved_m) {
-        end_step(moved_m);
+        note_moved(moved_m);
         ++shared_region_steps_;
       });
   if (profiling_) {

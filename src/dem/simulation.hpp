@@ -65,10 +65,11 @@ struct alignas(64) WallShare {
 };
 
 // The largest squared distances the balls of one thread's part of a pass moved: since the last
-// neighbour build, and since the near pairs were sorted out (m^2).
+// neighbour build, since the near pairs were sorted out, and in the pass's step (m^2).
 struct PassDisplacement {
   double since_build_m2 = 0.0;
   double since_near_m2 = 0.0;
+  double step_m2 = 0.0;
 };
 
 // Scratch of the force pass, kept between steps to avoid allocation.
@@ -100,7 +101,19 @@ struct ForceScratch {
   std::vector<std::uint8_t> reach_mark;
   std::vector<CrossingLayout> crossing_layout;
   SpinFlags crossing_done;  // per thread: the last pass whose crossing pairs it has summed
+  // Per thread, in a run of passes without a barrier between them (integrate_steps): how far its
+  // sweep has come (pass number << 32, plus the blocks before its next one), and the last pass it
+  // has finished.
+  SpinFlags progress, pass_done;
   std::uint64_t passes = 0;
+  // The largest distance a ball moved in the last moving pass's step, m (integrate_steps looks
+  // one step ahead with it).
+  double last_step_m = 0.0;
+  // Passes that integrate_steps made although the displacement trigger, once the pass before was
+  // known, would have stopped first (its look-ahead fell short): each may part its results from
+  // those of step() by one pass's rebuild or sort. Zero unless a ball's step more than doubles
+  // from one step to the next as a trigger is reached.
+  std::uint64_t lookahead_misses = 0;
   std::size_t layout_build = static_cast<std::size_t>(-1);
   const std::uint32_t* layout_partner = nullptr;
   // ball_state as the last pass left it: each ball's record written as it moved, so that the next
@@ -121,9 +134,11 @@ struct ForceScratch {
   // them as set. The results do not depend on the split (forces.cpp, Determinism).
   std::vector<double> thread_share;
   bool shares_fixed = false;
-  std::vector<double> thread_seconds;       // per thread: its sweep's wall time in the last pass, s
-  std::vector<std::uint32_t> thread_pairs;  // per thread: the pairs of its run in the last pass
-  std::vector<PassDisplacement> thread_moved;  // per thread: how far its balls moved
+  // Per pass parity (a pass's number modulo 2, as two passes may be under way at once) and thread:
+  std::vector<double> thread_seconds;       // its sweep's wall time, s (waits left out)
+  std::vector<double> thread_end_s;         // when it finished the pass (omp_get_wtime()), s
+  std::vector<std::uint32_t> thread_pairs;  // the pairs of its run
+  std::vector<PassDisplacement> thread_moved;  // how far its balls moved
   std::vector<MassRange> thread_mass_range;    // per thread: its balls' masses
   int processors = 0;  // omp_get_num_procs(), counted at the first pass
 };
@@ -154,6 +169,10 @@ class Simulation {
   void run(std::int64_t steps);
   // How many of the steps so far run() made inside shared parallel regions.
   std::int64_t steps_in_shared_regions() const { return shared_region_steps_; }
+  // Steps that run() made in a shared region on a look-ahead that fell short (integrate_steps):
+  // zero unless a ball's step more than doubles from one step to the next just as the rebuild
+  // or near-pair trigger is reached; each may part run() from step() by a step's rebuild or sort.
+  std::uint64_t lookahead_misses() const { return scratch_.lookahead_misses; }
   // Computes contact forces for the current positions without advancing (for diagnostics); the
   // shear history moves on exactly as in a step, so call it only where a step would follow.
   void compute_forces();
@@ -224,8 +243,13 @@ class Simulation {
   // with the particle arrays and the near pairs' histories brought up to date first.
   void rebuild_if_needed();
   // The rest of a step after its force pass (which moved a ball at most `moved_m` since the build):
-  // the rebuild trigger, the walls' motion, the clock.
-  void end_step(double moved_m);
+  // the rebuild trigger (note_moved), the walls' motion and the clock (advance).
+  void end_step(double moved_m) {
+    note_moved(moved_m);
+    advance();
+  }
+  void note_moved(double moved_m) { neighbors_.note_max_displacement(moved_m); }
+  void advance();
   // Steps in one parallel region until `steps` are done or one needs a rebuild or a near-pair
   // sort; returns how many were done.
   std::int64_t run_in_one_region(std::int64_t steps);
@@ -259,20 +283,31 @@ double compute_forces_and_integrate(Particles& particles, const MaterialTable& m
                                     const Vec3& gravity_m_s2, double dt_s, ForceScratch& scratch);
 
 // Up to `max_steps` passes of compute_forces_and_integrate(), one after the other, in a single
-// OpenMP parallel region: a region per step costs a fork and a join, and libgomp's make a system
-// call each, which on a virtual machine cost over a microsecond on the step's critical path.
-// Before each pass one thread asks `may_step()` and stops on false; after each it calls
-// `stepped(displacement)` with the pass's result (m, as compute_forces_and_integrate() returns
-// it); both run on that one thread while the others wait. It also stops before a pass whose set-up
-// has parallel work of its own (the near pairs' sort, a fresh copy of the balls' state), which
-// the next compute_forces_and_integrate() does. Returns the passes made; the results are those
-// of as many calls of compute_forces_and_integrate(), bit for bit. An exception from either
-// function ends the loop and is thrown after the region.
+// OpenMP parallel region with no barrier between them: a region per step costs a fork and a join
+// (libgomp's make a system call each, over a microsecond on a virtual machine), and a barrier per
+// step makes every step wait for its slowest thread. Three calls, all on one thread while the
+// others go on:
+//  - `may_step(ahead_m)` before each pass: may it be made, if every ball may have moved `ahead_m`
+//    further than `finished` has reported? (0 before the first pass; before the others, twice the
+//    largest step of a ball in the last pass reported, as that pass's successor is not reported
+//    yet.) The loop also stops before a pass whose set-up has parallel work of its own (the near
+//    pairs' sort, a fresh copy of the balls' state), which the next
+//    compute_forces_and_integrate() does.
+//  - `advanced()` after each pass, before the next is set up: the walls' motion, the clock.
+//  - `finished(displacement)` once every thread has finished a pass, in order, with its result (m,
+//    as compute_forces_and_integrate() returns it). For every pass but the first, may_step(0)
+//    is then asked again, with advanced() of the pass after it not yet called; false counts a
+//    look-ahead miss (ForceScratch::lookahead_misses) and stops the loop.
+// They may move the walls but not change the balls, materials or stiffnesses. Returns the passes
+// made; the results are those of as many calls of compute_forces_and_integrate(), bit for bit. An
+// exception from a call ends the loop after the pass under way and is thrown once every pass
+// made is finished (the calls stop at the one that threw).
 std::int64_t integrate_steps(Particles& particles, const MaterialTable& materials,
                              std::vector<Wall>& walls, NeighborList& neighbors,
                              const Vec3& gravity_m_s2, double dt_s, ForceScratch& scratch,
-                             std::int64_t max_steps, const std::function<bool()>& may_step,
-                             const std::function<void(double)>& stepped);
+                             std::int64_t max_steps, const std::function<bool(double)>& may_step,
+                             const std::function<void()>& advanced,
+                             const std::function<void(double)>& finished);
 
 // Central-difference update of velocities and positions (gravity and local damping included);
 // returns the largest displacement of a ball since the last neighbour build, m.

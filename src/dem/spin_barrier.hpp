@@ -91,9 +91,12 @@ class SpinFlags {
   void raise(std::size_t thread, std::uint64_t pass) {
     flags_[thread].value.store(pass, std::memory_order_release);
   }
-  void wait(std::size_t thread, std::uint64_t pass, std::uint32_t spins_before_yield) const {
+  // Returns the flag's value then (at least `pass`).
+  std::uint64_t wait(std::size_t thread, std::uint64_t pass, std::uint32_t spins_before_yield) const {
     const std::atomic<std::uint64_t>& flag = flags_[thread].value;
-    for (std::uint32_t spins = 0; flag.load(std::memory_order_acquire) < pass;) {
+    std::uint32_t spins = 0;
+    for (std::uint64_t value;;) {
+      if ((value = flag.load(std::memory_order_acquire)) >= pass) return value;
       if (++spins < spins_before_yield) {
         spin_pause();
       } else {

@@ -179,6 +179,40 @@ TEST_P(ManyThreads, ShortAndEmptyRunsGiveTheSameBits) {
   }
 }
 
+// The same in runs of steps (Simulation::run(), integrate_steps), where no barrier separates the
+// passes and a thread may start a pass while others are still on the one before: with the shares
+// following the threads' speeds (and so moving every pass), and with drawn shares, some runs short
+// or empty, fixed for a whole run of steps.
+TEST_P(ManyThreads, RunsOfStepsWithNoBarrierGiveTheSameBits) {
+  const int threads = GetParam();
+  dem::Simulation one = make_pressed_block(), many = make_pressed_block();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> share(0.0, 1.0);
+  std::int64_t steps = 0;
+  for (int round = 0; round < 8; ++round) {
+    const std::int64_t chunk = 25 + 10 * round;
+    {
+      verification::ThreadCount count(1);
+      for (std::int64_t s = 0; s < chunk; ++s) one.step();
+    }
+    std::vector<double> shares;
+    if (round % 2 == 1) {
+      shares.resize(static_cast<std::size_t>(threads));
+      for (double& x : shares) x = share(rng) < 0.3 ? 1e-6 : share(rng);
+    }
+    many.set_thread_shares(shares);
+    {
+      verification::ThreadCount count(threads);
+      many.run(chunk);
+    }
+    steps += chunk;
+    ASSERT_EQ(verification::ball_difference(one, many), "")
+        << "1 and " << threads << " threads part after " << steps << " steps";
+  }
+  EXPECT_GT(many.steps_in_shared_regions(), steps / 2);
+  EXPECT_EQ(many.lookahead_misses(), 0u);
+}
+
 // Each thread keeps its scan of the crossing pairs while the near pairs and its run stay the same
 // (forces.cpp, run_pass_thread); a pass with a smaller team, in which another thread's scan wrote
 // over that thread's blocks, must not leave it a stale scan. Here the team and the shares cycle
@@ -247,10 +281,12 @@ TEST_P(RunOfSteps, EqualsSingleStepsBitForBit) {
   EXPECT_LT(runs.steps_in_shared_regions(), steps);
   EXPECT_GT(runs.neighbors().rebuild_count(), 2u);
   EXPECT_EQ(runs.neighbors().rebuild_count(), alone.neighbors().rebuild_count());
+  EXPECT_EQ(runs.lookahead_misses(), 0u);
 }
 
-// integrate_steps() itself: it stops when asked to, at max_steps, and an exception from the
-// per-step call leaves the region and reaches the caller, the steps before it kept.
+// integrate_steps() itself: it stops when asked to and at max_steps, reports every pass once all
+// threads are done with it, and an exception from a call leaves the region and reaches the
+// caller, the passes made before it kept.
 TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   dem::Simulation sim = make_falling_column();
   dem::Particles p = sim.particles();
@@ -262,39 +298,61 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   const double dt = sim.settings().dt_s;
   const dem::Vec3 g = sim.settings().gravity_m_s2;
   verification::ThreadCount count(2);
+  const auto yes = [](double) { return true; };
+  int advanced = 0, finished = 0;
+  const auto advance = [&] { ++advanced; };
   // The first pass sorts the near pairs out and copies the balls' state: a pass of its own.
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, [] { return true; },
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance,
                                  [](double) {}), 0);
+  EXPECT_EQ(advanced, 0);
   nl.note_max_displacement(dem::compute_forces_and_integrate(p, mt, walls, nl, g, dt, scratch));
 
-  int calls = 0;
   const auto note = [&](double moved_m) {
     nl.note_max_displacement(moved_m);
-    ++calls;
+    ++finished;
+    // Each pass is reported after its own advance() and before the next one's.
+    EXPECT_TRUE(advanced == finished || advanced == finished + 1) << advanced << " " << finished;
   };
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10,
-                                 [&] { return calls < 3; }, note), 3);
-  EXPECT_EQ(calls, 3);
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 2, [] { return true; }, note), 2);
-  EXPECT_EQ(calls, 5);
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 0, [] { return true; }, note), 0);
-  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, [] { return true; },
+  // may_step() is asked with no look-ahead before the first pass and after each report, and with
+  // one (the balls fall, so each moves) before every later pass.
+  std::vector<double> aheads;
+  const auto fewer_than_3 = [&](double ahead_m) {
+    aheads.push_back(ahead_m);
+    return advanced < 3;
+  };
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, fewer_than_3, advance, note), 3);
+  EXPECT_EQ(advanced, 3);
+  EXPECT_EQ(finished, 3);
+  // Before pass 0; after pass 0 ahead; after passes 1 and 2 without (the check), then ahead.
+  ASSERT_EQ(aheads.size(), 6u);
+  EXPECT_EQ(aheads[0], 0.0);
+  EXPECT_GT(aheads[1], 0.0);
+  EXPECT_EQ(aheads[2], 0.0);
+  EXPECT_GT(aheads[3], 0.0);
+  EXPECT_EQ(scratch.lookahead_misses, 0u);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 2, yes, advance, note), 2);
+  EXPECT_EQ(finished, 5);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 0, yes, advance, note), 0);
+  // Thrown while pass 2 of the run is under way: that pass is still made and finished, but no
+  // longer reported.
+  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance,
                                     [&](double moved_m) {
                                       note(moved_m);
-                                      if (calls == 7) throw std::runtime_error("wall failed");
+                                      if (finished == 7) throw std::runtime_error("wall failed");
                                     }),
                std::runtime_error);
-  EXPECT_EQ(calls, 7);
+  EXPECT_EQ(finished, 7);
+  EXPECT_EQ(advanced, 7);
   EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10,
-                                    [] () -> bool { throw std::runtime_error("check failed"); },
-                                    note),
+                                    [](double) -> bool { throw std::runtime_error("check failed"); },
+                                    advance, note),
                std::runtime_error);
-  EXPECT_EQ(calls, 7);
-  // And the state after all that is the state after as many steps one at a time.
+  EXPECT_EQ(finished, 7);
+  // And the state after all that is the state after as many steps one at a time (1 + 3 + 2 + 3).
   dem::Simulation alone = make_falling_column();
   {
     verification::ThreadCount one(1);
-    for (int s = 0; s < 8; ++s) alone.step();
+    for (int s = 0; s < 9; ++s) alone.step();
   }
   const dem::Particles& a = alone.particles();
   dem::sync_particles(p, scratch);
