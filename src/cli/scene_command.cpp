@@ -144,6 +144,13 @@ int run_scene(const SceneOptions& o) {
   fmt::print(stderr, "scene: done, {} steps in {:.2f} s, {:.3g} particle-steps/s, {} neighbour rebuilds\n",
              cfg.steps, elapsed, cfg.steps * static_cast<double>(sim.particles().size()) / elapsed,
              sim.neighbors().rebuild_count());
+  if (sim.lookahead_misses() > 0) {
+    fmt::print(stderr,
+               "scene: note: {} steps in runs of steps went ahead although the rebuild or near-pair "
+               "trigger would have stopped them (the one-step look-ahead fell short); the results "
+               "may differ from those of single steps by a step's rebuild\n",
+               sim.lookahead_misses());
+  }
   return 0;
 }
 

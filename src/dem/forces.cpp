@@ -3,8 +3,9 @@
 // left for it and, in the time step, moves.
 //
 // Shape of the pass: one OpenMP parallel region per step, or one for a run of steps
-// (integrate_steps, which Simulation::run() uses), with a spinning barrier (spin_barrier.hpp)
-// between passes. The kernel reads each ball's state from one record per ball (BallState: two
+// (integrate_steps, which Simulation::run() uses) with no barrier between the passes: a thread
+// starts its next pass as soon as the threads whose balls it needs are far enough, waiting on
+// their flags (spin_barrier.hpp). The kernel reads each ball's state from one record per ball (BallState: two
 // cache lines per partner, not five arrays); the records are copied from the particles only when
 // the last pass did not leave them current (ForceScratch::state_current). The balls are cut into
 // fixed blocks of 128, and each thread takes a contiguous run of blocks with its share of the

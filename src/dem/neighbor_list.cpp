@@ -9,6 +9,15 @@ namespace dem {
 
 namespace {
 
+// Makes room for n elements, and an eighth more when v must grow. The lists grow a little from
+// build to build while a specimen is pressed; growing them to the exact size took fresh memory at
+// every build, one page fault per 4 KiB page on first touch, on one thread (measured on the
+// LAMMPS workload: clearing the 47,000 pairs' histories took 2.4 ms of a 6-8 ms build).
+template <class T>
+void reserve_with_room(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 8);
+}
+
 // The cells are numbered with the box's longest axis slowest and its shortest fastest, so that a
 // ball's partners in the next slab of cells are as few balls further on in memory as the shape
 // allows: the force pass keeps those balls' sums and records in cache until they move, and the
@@ -138,6 +147,10 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     }
     for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
     const std::size_t pairs = offset[n];
+    reserve_with_room(partner, pairs);
+    reserve_with_room(owner, pairs);
+    reserve_with_room(shear_N, pairs);
+    reserve_with_room(reverse_pair, pairs);
     partner.resize(pairs);
     owner.resize(pairs);
 #pragma omp parallel for schedule(static)
