@@ -1267,7 +1267,8 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   make_pass_plan(p, mt, walls, nl, dt, scratch, &move, plans[0], nullptr);
   const std::uint32_t spins = plans[0].spins;
   std::exception_ptr failure;
-  std::uint64_t last = 0;  // the last pass made (k)
+  std::uint64_t last = 0;      // the last pass made (k)
+  std::uint64_t reported = 0;  // passes 0 .. reported - 1 are finished and reported
   std::size_t team = 1;
   SpinBarrier barrier(spins);
   // Thread 0 decides, sets each pass up and takes its totals. There is no barrier between passes:
@@ -1279,7 +1280,9 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   // 2 (k + 1), plus 1 to stop. Whether pass k + 1 may be made depends on how far the balls have
   // moved by the end of pass k, which thread 0 knows only up to pass k - 1: it looks a step
   // ahead, by twice the largest step of a ball in pass k - 1, and checks afterwards that the
-  // trigger would have let the pass go (ForceScratch::lookahead_misses). Nothing may leave the
+  // trigger would have let the pass go (ForceScratch::lookahead_misses). Where the look-ahead
+  // reaches a trigger, it waits for pass k instead and decides on what that pass left, so that
+  // the region ends only where a step must rebuild or sort. Nothing may leave the
   // region by an exception: thread 0 catches, stops the loop, and the error is thrown after it.
   SpinFlags plan_ready;
   plan_ready.ensure(1);
@@ -1293,12 +1296,16 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
       bool stop = false;
       if (me == 0) {
         try {
-          if (k > 0) {
-            const PassPlan& before = plans[(k - 1) % 2];
-            for (std::size_t t = 1; t < threads; ++t) {
-              scratch.pass_done.wait(t, before.number, spins);
-            }
-            finished(std::sqrt(finish_pass(before, walls, nl, scratch, threads).since_build_m2));
+          // Waits for every thread to finish pass j and reports it.
+          const auto report = [&](std::uint64_t j) {
+            const PassPlan& done = plans[j % 2];
+            for (std::size_t t = 1; t < threads; ++t) scratch.pass_done.wait(t, done.number, spins);
+            const Moved moved = finish_pass(done, walls, nl, scratch, threads);
+            reported = j + 1;  // finished or not, if the call throws
+            finished(std::sqrt(moved.since_build_m2));
+          };
+          if (k > reported) {
+            report(k - 1);
             // Pass k went ahead on the look-ahead: would the trigger, now known, have let it?
             if (!may_step(0.0) || !pass_ready_in_team(p, nl, scratch)) {
               ++scratch.lookahead_misses;
@@ -1306,9 +1313,15 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
             }
           }
           advanced();
-          const double ahead_m = 2.0 * scratch.last_step_m;
-          stop = stop || static_cast<std::int64_t>(k) + 1 >= max_steps || !may_step(ahead_m) ||
-                 !pass_ready_in_team(p, nl, scratch, ahead_m, true);
+          stop = stop || static_cast<std::int64_t>(k) + 1 >= max_steps;
+          if (!stop) {
+            const double ahead_m = 2.0 * scratch.last_step_m;
+            if (!may_step(ahead_m) || !pass_ready_in_team(p, nl, scratch, ahead_m, true)) {
+              // Too near a trigger to look ahead: wait for pass k, and decide on what it left.
+              report(k);
+              stop = !may_step(0.0) || !pass_ready_in_team(p, nl, scratch);
+            }
+          }
           if (!stop) {
             make_pass_plan(p, mt, walls, nl, dt, scratch, &move, plans[(k + 1) % 2], &plan);
           }
@@ -1328,10 +1341,12 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
       if (stop) break;
     }
   }
-  // The last pass, finished by every thread now.
-  const Moved moved = finish_pass(plans[last % 2], walls, nl, scratch, team);
+  // The last pass, finished by every thread now, unless it was reported already.
+  if (reported <= last) {
+    const Moved moved = finish_pass(plans[last % 2], walls, nl, scratch, team);
+    if (!failure) finished(std::sqrt(moved.since_build_m2));
+  }
   if (failure) std::rethrow_exception(failure);
-  finished(std::sqrt(moved.since_build_m2));
   return static_cast<std::int64_t>(last) + 1;
 }
 

@@ -290,7 +290,8 @@ double compute_forces_and_integrate(Particles& particles, const MaterialTable& m
 //  - `may_step(ahead_m)` before each pass: may it be made, if every ball may have moved `ahead_m`
 //    further than `finished` has reported? (0 before the first pass; before the others, twice the
 //    largest step of a ball in the last pass reported, as that pass's successor is not reported
-//    yet.) The loop also stops before a pass whose set-up has parallel work of its own (the near
+//    yet; where that answers false, the pass under way is reported first and it is asked again
+//    with 0.) The loop also stops before a pass whose set-up has parallel work of its own (the near
 //    pairs' sort, a fresh copy of the balls' state), which the next
 //    compute_forces_and_integrate() does.
 //  - `advanced()` after each pass, before the next is set up: the walls' motion, the clock.

@@ -282,6 +282,10 @@ TEST_P(RunOfSteps, EqualsSingleStepsBitForBit) {
   EXPECT_GT(runs.neighbors().rebuild_count(), 2u);
   EXPECT_EQ(runs.neighbors().rebuild_count(), alone.neighbors().rebuild_count());
   EXPECT_EQ(runs.lookahead_misses(), 0u);
+  // A step leaves the shared regions only to rebuild or to sort the near pairs (near a trigger
+  // the look-ahead waits for the pass under way instead of ending the region).
+  EXPECT_LE(static_cast<std::uint64_t>(steps - runs.steps_in_shared_regions()),
+            runs.neighbors().rebuild_count() + runs.near_pair_sorts());
 }
 
 // integrate_steps() itself: it stops when asked to and at max_steps, reports every pass once all
@@ -314,7 +318,8 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
     EXPECT_TRUE(advanced == finished || advanced == finished + 1) << advanced << " " << finished;
   };
   // may_step() is asked with no look-ahead before the first pass and after each report, and with
-  // one (the balls fall, so each moves) before every later pass.
+  // one (the balls fall, so each moves) before every later pass; where that one says no, the pass
+  // under way is reported and it is asked again without.
   std::vector<double> aheads;
   const auto fewer_than_3 = [&](double ahead_m) {
     aheads.push_back(ahead_m);
@@ -323,12 +328,16 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, fewer_than_3, advance, note), 3);
   EXPECT_EQ(advanced, 3);
   EXPECT_EQ(finished, 3);
-  // Before pass 0; after pass 0 ahead; after passes 1 and 2 without (the check), then ahead.
-  ASSERT_EQ(aheads.size(), 6u);
+  // Before pass 0; after pass 0 ahead; after passes 1 and 2 without (the check), then ahead; after
+  // pass 2's no, once more without.
+  ASSERT_EQ(aheads.size(), 7u);
   EXPECT_EQ(aheads[0], 0.0);
   EXPECT_GT(aheads[1], 0.0);
   EXPECT_EQ(aheads[2], 0.0);
   EXPECT_GT(aheads[3], 0.0);
+  EXPECT_EQ(aheads[4], 0.0);
+  EXPECT_GT(aheads[5], 0.0);
+  EXPECT_EQ(aheads[6], 0.0);
   EXPECT_EQ(scratch.lookahead_misses, 0u);
   EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 2, yes, advance, note), 2);
   EXPECT_EQ(finished, 5);
