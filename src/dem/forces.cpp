@@ -954,11 +954,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const double sqrt_wall_m_eff = std::sqrt(range.lo);
   const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
                               : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
-  const std::uint32_t* pairs_first = block_first;
-  const auto run_start = [&](std::size_t thread) {
-    return dem::run_start(plan.share, pairs_first, blocks, thread, threads);
-  };
-  const std::size_t b_begin = run_start(me), b_end = run_start(me + 1);
+  const std::size_t b_begin = run_start(plan.share, block_first, blocks, me, threads);
+  const std::size_t b_end = run_start(plan.share, block_first, blocks, me + 1, threads);
   double* base = scratch.pair_pack.data() + me * kScratchDoubles;
   base += (8 - reinterpret_cast<std::uintptr_t>(base) / sizeof(double) % 8) % 8;
   PairChunk* chunk = reinterpret_cast<PairChunk*>(base);
@@ -992,9 +989,9 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     const std::size_t needed = std::max(b_end, reached_block);
     const std::uint64_t before_base = plan.previous << 32;
     for (std::size_t u = me + 1; u < threads; ++u) {
-      const std::size_t u_begin = dem::run_start(plan.previous_share, pairs_first, blocks, u, threads);
+      const std::size_t u_begin = run_start(plan.previous_share, block_first, blocks, u, threads);
       if (u_begin >= needed) break;
-      const std::size_t u_end = dem::run_start(plan.previous_share, pairs_first, blocks, u + 1, threads);
+      const std::size_t u_end = run_start(plan.previous_share, block_first, blocks, u + 1, threads);
       scratch.progress.wait(u, before_base + std::min(needed, u_end), plan.spins);
     }
     waited += omp_get_wtime() - t0;
@@ -1263,7 +1260,9 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
                              const std::function<void(double)>& finished) {
   const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
   PassPlan plans[2];  // the pass under way and the next; a pass's plan is plans[k % 2]
-  if (max_steps <= 0 || !may_step(0.0) || !pass_ready_in_team(p, nl, scratch)) return 0;
+  // May a pass be made, on what `finished` has reported so far?
+  const auto may_go = [&] { return may_step(0.0) && pass_ready_in_team(p, nl, scratch); };
+  if (max_steps <= 0 || !may_go()) return 0;
   make_pass_plan(p, mt, walls, nl, dt, scratch, &move, plans[0], nullptr);
   const std::uint32_t spins = plans[0].spins;
   std::exception_ptr failure;
@@ -1307,7 +1306,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
           if (k > reported) {
             report(k - 1);
             // Pass k went ahead on the look-ahead: would the trigger, now known, have let it?
-            if (!may_step(0.0) || !pass_ready_in_team(p, nl, scratch)) {
+            if (!may_go()) {
               ++scratch.lookahead_misses;
               stop = true;
             }
@@ -1319,7 +1318,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
             if (!may_step(ahead_m) || !pass_ready_in_team(p, nl, scratch, ahead_m, true)) {
               // Too near a trigger to look ahead: wait for pass k, and decide on what it left.
               report(k);
-              stop = !may_step(0.0) || !pass_ready_in_team(p, nl, scratch);
+              stop = !may_go();
             }
           }
           if (!stop) {
