@@ -827,8 +827,16 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
   }
   NearPairs& near = scratch.near;
   if (!near.valid_for(nl, kBallBlock)) {
-    sync_particles(p, scratch);  // the sort reads the positions
-    near.sort_out(p, nl, kBallBlock, scratch.near_margin_of_skin * nl.skin_m());
+    // The sort reads the positions from the records while they are the balls' state (the
+    // particle arrays lag them, and copying all of them back first cost as much as half the sort).
+    const double margin_m = scratch.near_margin_of_skin * nl.skin_m();
+    if (plan.records_current) {
+      const double* record = scratch.ball_state.data()->value;
+      constexpr std::size_t kStride = sizeof(BallState) / sizeof(double);
+      near.sort_out(BallPositions{record, kStride, record + 3, kStride}, n, nl, kBallBlock, margin_m);
+    } else {
+      near.sort_out(p, nl, kBallBlock, margin_m);
+    }
   }
   plan.copy_width = near.reach_past_block;
   scratch.wall_share.resize(nl.wall_slot.size());

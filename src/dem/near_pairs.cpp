@@ -3,7 +3,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cmath>
+#include <bit>
+#include <cstdint>
 #include <stdexcept>
 
 namespace dem {
@@ -21,9 +22,26 @@ void NearPairs::put_back(NeighborList& nl) {
   live = false;
 }
 
-void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin) {
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "BallPositions::of reads the positions as doubles");
+
+namespace {
+// +0.0 in all three (a -0.0 is not clear: the pass would write +0.0 over it).
+bool all_bits_clear(const Vec3& v) {
+  return (std::bit_cast<std::uint64_t>(v.x) | std::bit_cast<std::uint64_t>(v.y) |
+          std::bit_cast<std::uint64_t>(v.z)) == 0;
+}
+}  // namespace
+
+BallPositions BallPositions::of(const Particles& p) {
+  return BallPositions{&p.position_m.data()->x, 3, p.radius_m.data(), 1};
+}
+
+void NearPairs::sort_out(const BallPositions& balls, std::size_t n, NeighborList& nl,
+                         std::uint32_t block, double margin) {
   put_back(nl);
-  const std::size_t n = p.size();
+  const double* const x = balls.position;
+  const double* const r = balls.radius;
+  const std::size_t xs = balls.position_stride, rs = balls.radius_stride;
   const std::size_t blocks = (n + block - 1) / block;
   const std::size_t pairs = nl.partner.size();
   is_near.resize(pairs);
@@ -43,14 +61,19 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
       std::uint32_t near = 0, reach = 0;
       for (std::uint32_t k = offset[first]; k < offset[last]; ++k) {
         const std::uint32_t i = nl.owner[k], j = nl.partner[k];
-        const Vec3 d = p.position_m[j] - p.position_m[i];
-        const double gap = std::sqrt(dot(d, d)) - p.radius_m[i] - p.radius_m[j];
-        is_near[k] = gap < margin;
+        const double* xi = x + i * xs;
+        const double* xj = x + j * xs;
+        const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
+        // The gap below the margin: centres nearer than both radii and the margin (squared, as
+        // both sides are positive; no square root). Which side a pair at the very margin falls
+        // on changes no result: a far pair's force is zero either way.
+        const double touch = r[i * rs] + r[j * rs] + margin;
+        is_near[k] = dx * dx + dy * dy + dz * dz < touch * touch;
         if (is_near[k]) {
           ++near;
           reach = std::max(reach, j + 1);
-        } else {
-          nl.shear_N[k] = Vec3{};  // open: the pass would clear it
+        } else if (!all_bits_clear(nl.shear_N[k])) {
+          nl.shear_N[k] = Vec3{};  // open: the pass would clear it (most are clear already)
         }
       }
       count[b + 1] = near;
@@ -87,7 +110,9 @@ void NearPairs::sort_out(const Particles& p, NeighborList& nl, std::uint32_t blo
         shear[out] = nl.shear_N[k];
         ++out;
       }
-      for (std::size_t i = first; i < last; ++i) position_m[i] = p.position_m[i];
+      for (std::size_t i = first; i < last; ++i) {
+        position_m[i] = Vec3{x[i * xs], x[i * xs + 1], x[i * xs + 2]};
+      }
     }
   }
   margin_m = margin;

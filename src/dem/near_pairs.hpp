@@ -16,6 +16,18 @@
 
 namespace dem {
 
+// Where the sort reads each ball's position and radius: ball i's position at position[i *
+// position_stride .. + 2], its radius at radius[i * radius_stride]. The particle arrays, or the
+// force pass's records while they are the current state (the particle arrays then lag).
+struct BallPositions {
+  const double* position = nullptr;
+  std::size_t position_stride = 3;
+  const double* radius = nullptr;
+  std::size_t radius_stride = 1;
+
+  static BallPositions of(const Particles& p);
+};
+
 struct NearPairs {
   // The near pairs in list order: their index in the neighbour list, and their owner and partner
   // (copies, so that the kernel reads them as contiguous runs).
@@ -59,7 +71,12 @@ struct NearPairs {
   // Sorts the pairs of `nl` out at the balls' present positions (in parallel over blocks of
   // `block` balls): near when the gap is below `margin`. Far pairs are open, so their shear
   // history is cleared, as the force pass would clear it. Puts the live histories back first.
-  void sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin);
+  // The balls are read from `balls` (n of them).
+  void sort_out(const BallPositions& balls, std::size_t n, NeighborList& nl, std::uint32_t block,
+                double margin);
+  void sort_out(const Particles& p, NeighborList& nl, std::uint32_t block, double margin) {
+    sort_out(BallPositions::of(p), p.size(), nl, block, margin);
+  }
 
   // Writes the live histories back into the list they came from (before it is rebuilt, read or
   // changed); nothing to do when they are not live. A list rebuilt while they were live would

@@ -134,4 +134,38 @@ TEST(NearPairs, SortOutKeepsThePairsBelowTheMargin) {
   EXPECT_FALSE(near.valid_for(nl, 128));
 }
 
+// The sort reads the balls through a strided view: from records of twelve doubles (x y z r ...,
+// as the force pass keeps them) it finds the same pairs, the same blocks and the same positions as
+// from the particle arrays.
+TEST(NearPairs, SortOutFromRecordsFindsWhatTheParticleArraysGive) {
+  dem::Particles p;
+  for (double x : {0.0, 1.9e-3, 3.95e-3, 6.1e-3, 8.05e-3}) {
+    p.add(static_cast<std::int64_t>(p.size()), {x, 0.1e-3 * x, 0.0}, 1.0e-3, 2500.0, 0);
+  }
+  dem::NeighborList nl(0.2e-3);
+  nl.rebuild(p, {});
+  ASSERT_GE(nl.partner.size(), 4u);
+  std::vector<double> record(12 * p.size(), -1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    record[12 * i + 0] = p.position_m[i].x;
+    record[12 * i + 1] = p.position_m[i].y;
+    record[12 * i + 2] = p.position_m[i].z;
+    record[12 * i + 3] = p.radius_m[i];
+  }
+  dem::NearPairs from_arrays, from_records;
+  from_arrays.sort_out(p, nl, 2, 0.1e-3);
+  from_records.sort_out(dem::BallPositions{record.data(), 12, record.data() + 3, 12}, p.size(), nl, 2,
+                        0.1e-3);
+  EXPECT_EQ(from_records.pair, from_arrays.pair);
+  EXPECT_EQ(from_records.pair.size(), 3u);  // overlaps of 0.1 and 0.05 mm, gaps of 0.05 and 0.15 mm
+  EXPECT_EQ(from_records.partner, from_arrays.partner);
+  EXPECT_EQ(from_records.block_first, from_arrays.block_first);
+  EXPECT_EQ(from_records.block_reach, from_arrays.block_reach);
+  ASSERT_EQ(from_records.position_m.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(from_records.position_m[i].x, p.position_m[i].x);
+    EXPECT_EQ(from_records.position_m[i].y, p.position_m[i].y);
+  }
+}
+
 }  // namespace
