@@ -49,7 +49,7 @@ fuzz:
 bench: build
 	@tools/bootstrap --with-bench
 	@mkdir -p $(BUILD)/bench
-	bench/compare-lammps --dssdem $(DSSDEM) --json $(BUILD)/bench/compare-lammps.json
+	bench/compare-lammps --side-by-side --dssdem $(DSSDEM) --json $(BUILD)/bench/compare-lammps.json
 	$(DSSDEM) bench --threads 1 --json $(BUILD)/bench/bench-threads1.json
 	$(DSSDEM) bench --threads $(THREADS) --json $(BUILD)/bench/bench-threads$(THREADS).json
 
