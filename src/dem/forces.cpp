@@ -828,7 +828,7 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
   NearPairs& near = scratch.near;
   if (!near.valid_for(nl, kBallBlock)) {
     // The sort reads the positions from the records while they are the balls' state (the
-    // particle arrays lag them, and copying all of them back first cost as much as half the sort).
+    // particle arrays lag them; copying all of them back first cost about a tenth of the sort).
     const double margin_m = scratch.near_margin_of_skin * nl.skin_m();
     if (plan.records_current) {
       const double* record = scratch.ball_state.data()->value;
