@@ -7,6 +7,9 @@ add_library(dssdem_dem
   dem/near_pairs.cpp
   dem/simulation.cpp
   dem/forces.cpp
+  dem/pair_kernel.cpp
+  dem/wall_kernel.cpp
+  dem/ball_moves.cpp
   dem/thread_balance.cpp
   dem/integrator.cpp
   dem/time_step.cpp

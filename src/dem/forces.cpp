@@ -14,15 +14,16 @@
 // a later thread's run, and adds them to those partners' sums (see run_pass_thread). Then it finds
 // the wall contacts of its run's balls (each wall's candidates in fixed chunks: the shape's
 // geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record per
-// candidate (WallShare), and sweeps its blocks; for each block:
+// candidate (WallShare; wall_kernel.cpp), and sweeps its blocks; for each block:
 //  1. its near pairs (those its balls own that may touch, NearPairs), in fixed chunks of 128:
 //     the contact law on SIMD lanes, 2 x 8 pairs at a time (new shear history, force, n x F,
 //     both arms), then each pair added to its two balls' running sums, one SIMD multiply-add per
-//     ball (the owner's sum kept in a register while its pairs last);
+//     ball (the owner's sum kept in a register while its pairs last; pair_kernel.cpp);
 //  2. its balls' wall records, added to their sums, wall by wall;
 //  3. each of its balls takes its leapfrog step (on lanes) from its record and writes the record
-//     back for the next pass; its sum stays as its force and torque. The particle arrays are
-//     written only when someone reads them (sync_particles(), ForceScratch::particles_behind).
+//     back for the next pass (ball_moves.cpp); its sum stays as its force and torque. The
+//     particle arrays are written only when someone reads them (sync_particles(),
+//     ForceScratch::particles_behind).
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
 // sweep has passed it, every pair that reads it being done (an earlier thread's sweep reads a copy
@@ -38,7 +39,6 @@
 // gathered chunk gives the same bits as in its block. A ball moves on lanes or alone depending on
 // where a thread's range starts; both forms are one template (leapfrog.hpp) and round alike
 // (ThreadDeterminism checks it, also for splits moved every step).
-#include <immintrin.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -47,12 +47,15 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dem/ball_moves.hpp"
+#include "dem/lane_records.hpp"
 #include "dem/leapfrog.hpp"
-#include "dem/linear_contact_law.hpp"
 #include "dem/near_pairs.hpp"
+#include "dem/pair_kernel.hpp"
 #include "dem/simulation.hpp"
 #include "dem/spin_barrier.hpp"
 #include "dem/thread_balance.hpp"
+#include "dem/wall_kernel.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -61,17 +64,9 @@ namespace dem {
 
 namespace {
 
-constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (about 500 pairs)
+using Moved = PassDisplacement;
 
-// A chunk of pairs: their results, as the lane kernel leaves them for take_chunk(). Fixed size,
-// so that chunks start at fixed pairs (see Determinism above) and fit in the L1 cache.
-constexpr std::int64_t kChunk = 128;
-static_assert(kChunk % kLanes == 0);
-struct alignas(64) PairChunk {
-  double fx[kChunk], fy[kChunk], fz[kChunk];  // force on the owner, N (0: open)
-  double mx[kChunk], my[kChunk], mz[kChunk];  // n x F, N (0: open)
-  double arm_i[kChunk], arm_j[kChunk];        // each ball's radius minus half the overlap, m
-};
+constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (about 500 pairs)
 
 // Copies balls [begin, end) into the state records the kernels read, and their materials;
 // widens `range` to their masses.
@@ -90,594 +85,6 @@ void snapshot_balls(const Particles& p, BallState* __restrict state,
     state[i] = BallState{{x.x, x.y, x.z, p.radius_m[i], v.x, v.y, v.z, p.inv_mass_per_kg[i],
                           w.x, w.y, w.z, 0.0}};
   }
-}
-
-using Quad = double __attribute__((vector_size(32)));
-
-// The kernels' helpers below are always inlined: they are a few shuffles each, and GCC's size
-// limits left load_quads() and pair_records() as calls once the wall kernel had grown (measured:
-// 10 % fewer particle-steps/s overall).
-
-// Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
-// eight records' quads and transposes them (12 shuffles).
-[[gnu::always_inline]] inline void load_quads(const BallState* __restrict state,
-                                              const std::uint32_t* idx, int field, Lanes out[4]) {
-  Lanes c[4];
-  for (int h = 0; h < 4; ++h) {
-    Quad lo, hi;
-    __builtin_memcpy(&lo, state[idx[2 * h]].value + field, sizeof(Quad));
-    __builtin_memcpy(&hi, state[idx[2 * h + 1]].value + field, sizeof(Quad));
-    c[h] = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
-  }
-  const Lanes t0 = __builtin_shuffle(c[0], c[1], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
-  const Lanes t1 = __builtin_shuffle(c[0], c[1], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
-  const Lanes t2 = __builtin_shuffle(c[2], c[3], LaneMask{0, 4, 8, 12, 1, 5, 9, 13});
-  const Lanes t3 = __builtin_shuffle(c[2], c[3], LaneMask{2, 6, 10, 14, 3, 7, 11, 15});
-  out[0] = __builtin_shuffle(t0, t2, LaneMask{0, 1, 2, 3, 8, 9, 10, 11});
-  out[1] = __builtin_shuffle(t0, t2, LaneMask{4, 5, 6, 7, 12, 13, 14, 15});
-  out[2] = __builtin_shuffle(t1, t3, LaneMask{0, 1, 2, 3, 8, 9, 10, 11});
-  out[3] = __builtin_shuffle(t1, t3, LaneMask{4, 5, 6, 7, 12, 13, 14, 15});
-}
-
-// Eight consecutive Vec3 (24 doubles) as three lane packs x, y, z, and back.
-[[gnu::always_inline]] inline Vector3<Lanes> load_vec3s(const double* p) {
-  Lanes a, b, c;
-  __builtin_memcpy(&a, p, sizeof(Lanes));
-  __builtin_memcpy(&b, p + 8, sizeof(Lanes));
-  __builtin_memcpy(&c, p + 16, sizeof(Lanes));
-  const Lanes ax = __builtin_shuffle(a, b, LaneMask{0, 3, 6, 9, 12, 15, 0, 0});
-  const Lanes ay = __builtin_shuffle(a, b, LaneMask{1, 4, 7, 10, 13, 0, 0, 0});
-  const Lanes az = __builtin_shuffle(a, b, LaneMask{2, 5, 8, 11, 14, 0, 0, 0});
-  return {__builtin_shuffle(ax, c, LaneMask{0, 1, 2, 3, 4, 5, 10, 13}),
-          __builtin_shuffle(ay, c, LaneMask{0, 1, 2, 3, 4, 8, 11, 14}),
-          __builtin_shuffle(az, c, LaneMask{0, 1, 2, 3, 4, 9, 12, 15})};
-}
-[[gnu::always_inline]] inline void store_vec3s(double* p, const Vector3<Lanes>& v) {
-  // a = x0 y0 z0 x1 y1 z1 x2 y2, b = z2 x3 y3 z3 x4 y4 z4 x5, c = y5 z5 x6 y6 z6 x7 y7 z7
-  const Lanes xy_lo = __builtin_shuffle(v.x, v.y, LaneMask{0, 8, 0, 1, 9, 0, 2, 10});
-  const Lanes a = __builtin_shuffle(xy_lo, v.z, LaneMask{0, 1, 8, 3, 4, 9, 6, 7});
-  const Lanes xy_mid = __builtin_shuffle(v.x, v.y, LaneMask{0, 3, 11, 0, 4, 12, 0, 5});
-  const Lanes b = __builtin_shuffle(xy_mid, v.z, LaneMask{10, 1, 2, 11, 4, 5, 12, 7});
-  const Lanes xy_hi = __builtin_shuffle(v.x, v.y, LaneMask{13, 0, 6, 14, 0, 7, 15, 0});
-  const Lanes c = __builtin_shuffle(xy_hi, v.z, LaneMask{0, 13, 2, 3, 14, 5, 6, 15});
-  __builtin_memcpy(p, &a, sizeof(Lanes));
-  __builtin_memcpy(p + 8, &b, sizeof(Lanes));
-  __builtin_memcpy(p + 16, &c, sizeof(Lanes));
-}
-
-[[gnu::always_inline]] inline void store_lanes2(double* p, const Lanes2& v) {
-  __builtin_memcpy(p, &v.a, sizeof(Lanes));
-  __builtin_memcpy(p + kLanes, &v.b, sizeof(Lanes));
-}
-
-// Contacts handled per step of a kernel's loop (pairs or wall candidates): two packs of lanes.
-constexpr int kGroup = 2 * kLanes;
-static_assert(kChunk % kGroup == 0);
-
-// Lane l (0 <= l < kGroup) of the law's constants.
-[[gnu::always_inline]] inline void set_lane(LawConstants<Lanes2>& c, int l,
-                                            const PairConstants& pc) {
-  const int lane = l % kLanes;
-  const bool low = l < kLanes;
-  (low ? c.kn.a : c.kn.b)[lane] = pc.kn;
-  (low ? c.ks.a : c.ks.b)[lane] = pc.ks;
-  (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
-  (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
-  (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
-}
-
-// The contact law on a group of kGroup contacts whose shear histories lie at `shear` (three
-// doubles each): the histories are read, rotated and updated, and cleared where the contact is
-// open. Only lanes [keep_lo, keep_hi) are read and written there, through a copy when that is not
-// the whole group; the other lanes compute with a zero history and keep nothing.
-[[gnu::always_inline]] inline LawResult<Lanes2> law_with_history(
-    const LawConstants<Lanes2>& c, const Vector3<Lanes2>& n, Lanes2 overlap,
-    const Vector3<Lanes2>& v_rel, Lanes2 sqrt_m_eff, double dt, LaneMask2 touching,
-    double* shear, int keep_lo, int keep_hi) {
-  const bool whole = keep_lo == 0 && keep_hi == kGroup;
-  double spare[3 * kGroup] = {};
-  const std::size_t kept_bytes = sizeof(double) * 3 * static_cast<std::size_t>(keep_hi - keep_lo);
-  if (!whole) __builtin_memcpy(spare + 3 * keep_lo, shear + 3 * keep_lo, kept_bytes);
-  double* io = whole ? shear : spare;
-  const Vector3<Lanes> s_lo = load_vec3s(io), s_hi = load_vec3s(io + 3 * kLanes);
-  Vector3<Lanes2> s{{s_lo.x, s_hi.x}, {s_lo.y, s_hi.y}, {s_lo.z, s_hi.z}};
-  const LawResult<Lanes2> f =
-      LinearContactLaw::evaluate_lanes(c, n, overlap, v_rel, sqrt_m_eff, dt, s);
-  const Lanes2 zero{};
-  s = select(touching, s, Vector3<Lanes2>{zero, zero, zero});
-  store_vec3s(io, {s.x.a, s.y.a, s.z.a});
-  store_vec3s(io + 3 * kLanes, {s.x.b, s.y.b, s.z.b});
-  if (!whole) __builtin_memcpy(shear + 3 * keep_lo, spare + 3 * keep_lo, kept_bytes);
-  return f;
-}
-
-// Ball-ball contacts of near pairs [first, first + count) (count <= kChunk; NearPairs), kGroup
-// pairs per step of the loop, into the chunk; their shear histories (NearPairs::shear) are
-// updated in place. The last step of a short chunk repeats its last pair in the spare lanes and
-// keeps only the real ones, so that every pair goes through the same (SIMD) instructions.
-// (Listing the touching pairs first every step and skipping the rest was measured slower: the
-// listing cost more than the lanes it saved; the near pairs are sorted out only every few hundred
-// steps.) kUniform: one ball material, so the constants are the same in every lane;
-// kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
-// computed as the lanes would, so the results do not change).
-template <bool kUniform, bool kUniformMass>
-[[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
-                                  const std::uint32_t* __restrict owner,
-                                  const std::uint32_t* __restrict partner,
-                                  const std::uint16_t* __restrict material,
-                                  const MaterialTable& mt, double dt, double uniform_sqrt_m_eff,
-                                  Vec3* __restrict shear, PairChunk* __restrict out,
-                                  std::int64_t first, std::int64_t count) {
-  LawConstants<Lanes2> uniform{};
-  if constexpr (kUniform) {
-    const PairConstants& c = mt.pair(0, 0);
-    const auto b = [](double v) { return Lanes2{broadcast(v), broadcast(v)}; };
-    uniform = {b(c.kn), b(c.ks), b(c.mu), b(c.dashpot_n), b(c.dashpot_s)};
-  }
-  for (std::int64_t q = 0; q < count; q += kGroup) {
-    const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));
-    std::uint32_t oi[kGroup], pj[kGroup];
-    if (valid == kGroup) {
-      __builtin_memcpy(oi, owner + first + q, sizeof(oi));
-      __builtin_memcpy(pj, partner + first + q, sizeof(pj));
-    } else {
-      for (int l = 0; l < kGroup; ++l) {
-        const std::int64_t k = first + q + std::min(l, valid - 1);
-        oi[l] = owner[k];
-        pj[l] = partner[k];
-      }
-    }
-    // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
-    Lanes ia[4], ib[4], ja[4], jb[4];
-    load_quads(state, oi, 0, ia);
-    load_quads(state, oi + kLanes, 0, ib);
-    load_quads(state, pj, 0, ja);
-    load_quads(state, pj + kLanes, 0, jb);
-    const Vector3<Lanes2> d{{ja[0] - ia[0], jb[0] - ib[0]},
-                            {ja[1] - ia[1], jb[1] - ib[1]},
-                            {ja[2] - ia[2], jb[2] - ib[2]}};
-    const Lanes2 ri{ia[3], ib[3]}, rj{ja[3], jb[3]};
-    load_quads(state, oi, 4, ia);
-    load_quads(state, oi + kLanes, 4, ib);
-    load_quads(state, pj, 4, ja);
-    load_quads(state, pj + kLanes, 4, jb);
-    const Vector3<Lanes2> dv{{ia[0] - ja[0], ib[0] - jb[0]},
-                             {ia[1] - ja[1], ib[1] - jb[1]},
-                             {ia[2] - ja[2], ib[2] - jb[2]}};
-    [[maybe_unused]] const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
-    load_quads(state, oi, 8, ia);
-    load_quads(state, oi + kLanes, 8, ib);
-    load_quads(state, pj, 8, ja);
-    load_quads(state, pj + kLanes, 8, jb);
-    const Vector3<Lanes2> wi{{ia[0], ib[0]}, {ia[1], ib[1]}, {ia[2], ib[2]}};
-    const Vector3<Lanes2> wj{{ja[0], jb[0]}, {ja[1], jb[1]}, {ja[2], jb[2]}};
-
-    const Lanes2 rsum = ri + rj;
-    const Lanes2 dist2 = dot(d, d);
-    const LaneMask2 touching = dist2 < rsum * rsum;  // otherwise the contact is open: history gone
-    const Lanes2 dist = root(dist2);
-    const Vector3<Lanes2> nrm = d * (1.0 / dist);
-    const Lanes2 overlap = rsum - dist;
-    const Lanes2 half_overlap = 0.5 * overlap;
-    // Velocity of i's contact point relative to j's.
-    const Lanes2 arm_i = ri - half_overlap, arm_j = rj - half_overlap;
-    const Vector3<Lanes2> v_rel = dv + cross(wi * arm_i + wj * arm_j, nrm);
-    Lanes2 sqrt_m_eff;
-    if constexpr (kUniformMass) {
-      sqrt_m_eff = Lanes2{broadcast(uniform_sqrt_m_eff), broadcast(uniform_sqrt_m_eff)};
-    } else {
-      sqrt_m_eff = root(1.0 / inv_m_sum);
-    }
-    LawConstants<Lanes2> c = uniform;
-    if constexpr (!kUniform) {
-      for (int l = 0; l < kGroup; ++l) set_lane(c, l, mt.pair(material[oi[l]], material[pj[l]]));
-    }
-    const LawResult<Lanes2> f = law_with_history(c, nrm, overlap, v_rel, sqrt_m_eff, dt, touching,
-                                                 &shear[first + q].x, 0, valid);
-    const Lanes2 zero{};
-    const Vector3<Lanes2> zero3{zero, zero, zero};
-    const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
-    const Vector3<Lanes2> moment = select(touching, cross(nrm, f.on_first_N), zero3);
-    store_lanes2(out->fx + q, force.x);
-    store_lanes2(out->fy + q, force.y);
-    store_lanes2(out->fz + q, force.z);
-    store_lanes2(out->mx + q, moment.x);
-    store_lanes2(out->my + q, moment.y);
-    store_lanes2(out->mz + q, moment.z);
-    store_lanes2(out->arm_i + q, arm_i);
-    store_lanes2(out->arm_j + q, arm_j);
-  }
-}
-
-// a + b c per lane, with one rounding where the hardware fuses multiply and add (as
-// add_scaled()).
-[[gnu::always_inline]] inline Lanes multiply_add(Lanes b, Lanes c, Lanes a) {
-#if defined(__AVX512F__)
-  return _mm512_fmadd_pd(b, c, a);  // GCC does not always fuse the per-lane form below
-#elif defined(__FMA__)
-  Lanes r;
-  for (int l = 0; l < kLanes; ++l) r[l] = std::fma(b[l], c[l], a[l]);
-  return r;
-#else
-  return a + b * c;
-#endif
-}
-
-// rows[k][l] is field k of pair l; returns record[l] = the eight fields of pair l (an 8 x 8
-// transpose, 24 shuffles).
-[[gnu::always_inline]] inline void pair_records(const Lanes rows[8], Lanes record[kLanes]) {
-  const LaneMask lo{0, 8, 2, 10, 4, 12, 6, 14}, hi{1, 9, 3, 11, 5, 13, 7, 15};
-  Lanes t[8];
-  for (int k = 0; k < 8; k += 2) {
-    t[k] = __builtin_shuffle(rows[k], rows[k + 1], lo);
-    t[k + 1] = __builtin_shuffle(rows[k], rows[k + 1], hi);
-  }
-  const LaneMask even{0, 1, 8, 9, 4, 5, 12, 13}, odd{2, 3, 10, 11, 6, 7, 14, 15};
-  Lanes u[8];
-  for (int k = 0; k < 8; k += 4) {
-    u[k] = __builtin_shuffle(t[k], t[k + 2], even);
-    u[k + 2] = __builtin_shuffle(t[k], t[k + 2], odd);
-    u[k + 1] = __builtin_shuffle(t[k + 1], t[k + 3], even);
-    u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], odd);
-  }
-  const LaneMask first{0, 1, 2, 3, 8, 9, 10, 11}, second{4, 5, 6, 7, 12, 13, 14, 15};
-  for (int k = 0; k < 4; ++k) {
-    record[k] = __builtin_shuffle(u[k], u[k + 4], first);
-    record[k + 4] = __builtin_shuffle(u[k], u[k + 4], second);
-  }
-}
-
-// Eight balls' spins (one ball per lane) as their records' last quads (wx wy wz 0), two balls
-// per pack: balls 0 and 2, 4 and 6, 1 and 3, 5 and 7 (8 shuffles, where the full transpose of
-// pair_records() takes 24).
-[[gnu::always_inline]] inline void spin_quads(const Vector3<Lanes>& w, Lanes out[4]) {
-  const Lanes zero{};
-  const LaneMask even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
-  const Lanes xy_even = __builtin_shuffle(w.x, w.y, even);
-  const Lanes xy_odd = __builtin_shuffle(w.x, w.y, odd);
-  const Lanes z_even = __builtin_shuffle(w.z, zero, even);
-  const Lanes z_odd = __builtin_shuffle(w.z, zero, odd);
-  const LaneMask low{0, 1, 8, 9, 2, 3, 10, 11}, high{4, 5, 12, 13, 6, 7, 14, 15};
-  out[0] = __builtin_shuffle(xy_even, z_even, low);
-  out[1] = __builtin_shuffle(xy_even, z_even, high);
-  out[2] = __builtin_shuffle(xy_odd, z_odd, low);
-  out[3] = __builtin_shuffle(xy_odd, z_odd, high);
-}
-
-// A pair's record is force (3), moment (3), the owner's arm, the partner's arm. Returns the sum
-// `total` (a BallSum's lanes) with the record added as the owner takes it (the force as it is, the
-// torque the moment times the owner's arm, one rounding each where the hardware fuses multiply and
-// add) or, with kPartner, as the partner does (the force negated, the partner's arm).
-template <bool kPartner>
-[[gnu::always_inline]] inline Lanes with_record(Lanes total, Lanes record) {
-  constexpr std::int64_t arm = kPartner ? 7 : 6;
-  const Lanes one_zero{1.0, 0.0};
-  const Lanes scale = __builtin_shuffle(record, one_zero, LaneMask{8, 8, 8, arm, arm, arm, 9, 9});
-  if constexpr (kPartner) {
-    constexpr std::int64_t s = std::numeric_limits<std::int64_t>::min();
-    record = reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(record) ^
-                                     LaneMask{s, s, s, 0, 0, 0, 0, 0});
-  }
-  return multiply_add(record, scale, total);
-}
-[[gnu::always_inline]] inline Lanes load_sum(const BallSum& sum) {
-  static_assert(sizeof(BallSum) == sizeof(Lanes));
-  Lanes v;
-  __builtin_memcpy(&v, &sum, sizeof(Lanes));
-  return v;
-}
-[[gnu::always_inline]] inline void store_sum(BallSum& sum, Lanes v) {
-  __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
-}
-
-// The chunk's columns as pair records, record[l] for pair q0 + l (an 8 x 8 transpose).
-[[gnu::always_inline]] inline void chunk_records(const PairChunk* __restrict pk, std::int64_t q0,
-                                                 Lanes record[kLanes]) {
-  Lanes rows[8];
-  const double* fields[8] = {pk->fx, pk->fy, pk->fz, pk->mx, pk->my, pk->mz, pk->arm_i, pk->arm_j};
-  for (int k = 0; k < 8; ++k) __builtin_memcpy(&rows[k], fields[k] + q0, sizeof(Lanes));
-  pair_records(rows, record);
-}
-
-// Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
-// adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
-// record, in place of scalar sums with a loop per owner (measured: 13 % more particle-steps/s
-// overall). The owners are this thread's. A partner at or past sum_end is in a later thread's run
-// (the slot of its copy, see run_pass_thread): its sum has had the pair already (take_crossing).
-[[gnu::noinline]] void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
-                                  const std::uint32_t* __restrict partner, BallSum* __restrict sum,
-                                  std::uint32_t sum_end, std::int64_t first, std::int64_t count) {
-  BallSum unused;
-  std::uint32_t run_owner = std::numeric_limits<std::uint32_t>::max();
-  Lanes run_total{};
-  for (std::int64_t q0 = 0; q0 < count; q0 += kLanes) {
-    Lanes record[kLanes];
-    chunk_records(pk, q0, record);
-    const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q0));
-#pragma GCC unroll 8
-    for (int l = 0; l < kLanes; ++l) {
-      if (l >= valid) break;
-      const std::int64_t k = first + q0 + l;
-      const std::uint32_t i = owner[k], j = partner[k];
-      if (j < sum_end) store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
-      // The owner's running sum stays in a register while its pairs last and is stored after
-      // each one, so that the next pair never waits for a store to reach a load (measured: a
-      // load and a store per pair through memory took 14 % longer overall). A load that is not
-      // needed reads `unused`.
-      const bool same = i == run_owner;
-      const Lanes loaded = load_sum(same ? unused : sum[i]);
-      const LaneMask keep_run = LaneMask{} - static_cast<std::int64_t>(same);
-      run_total = with_record<false>(keep_run ? run_total : loaded, record[l]);
-      store_sum(sum[i], run_total);
-      run_owner = i;
-    }
-  }
-}
-
-// The partners' halves of `count` crossing pairs (a thread's pairs whose partner is in a later
-// thread's run), gathered in list order into a chunk: added to the partners' sums in that order,
-// each as take_chunk() adds it, so that a sum receives the same terms in the same order as when
-// one thread sweeps all pairs.
-[[gnu::noinline]] void take_crossing(const PairChunk* __restrict pk,
-                                     const std::uint32_t* __restrict partner,
-                                     BallSum* __restrict sum, std::int64_t count) {
-  for (std::int64_t q0 = 0; q0 < count; q0 += kLanes) {
-    Lanes record[kLanes];
-    chunk_records(pk, q0, record);
-    const int valid = static_cast<int>(std::min<std::int64_t>(kLanes, count - q0));
-    for (int l = 0; l < valid; ++l) {
-      const std::uint32_t j = partner[q0 + l];
-      store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
-    }
-  }
-}
-
-// The wall kernel takes a wall's candidates in chunks of kWallChunk, kGroup at a time. For a
-// shape without a lane form (see LaneShape) a WallChunk first holds the chunk's geometry.
-constexpr std::int64_t kWallChunk = 64;
-static_assert(kWallChunk % kGroup == 0);
-struct alignas(64) WallChunk {
-  double gap[kWallChunk];                                 // surface gap, m (< 0: overlap)
-  double nx[kWallChunk], ny[kWallChunk], nz[kWallChunk];  // unit normal, ball -> wall
-  double vx[kWallChunk], vy[kWallChunk], vz[kWallChunk];  // wall velocity at the contact, m/s
-};
-static_assert(sizeof(WallShare) == sizeof(Lanes));
-
-// A shape whose contact geometry is written for lanes (contact_at on Lanes2: the plane, the
-// cylinder): the wall kernel finds it from the balls' records, 16 candidates at a time
-// (measured: the walls' share of the pass fell from 12 % to ...). Others (the ring stack, with
-// its search over rings) are found one candidate at a time first (wall_geometry).
-template <class Shape>
-concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lanes2& r) {
-  s.contact_at(x, r);
-};
-
-// The contact geometry of a chunk's candidates, one at a time, into the chunk: candidate c0 + q
-// at entry q, for the candidates [lo, hi) (c0 <= lo < hi <= c0 + kWallChunk) and, in the other
-// entries of their groups, copies of the nearest of them (see wall_lanes()).
-template <class Shape>
-void wall_geometry(const Shape& shape, const BallState* __restrict state,
-                   const std::uint32_t* __restrict ball, WallChunk* __restrict out,
-                   std::int64_t c0, std::int64_t lo, std::int64_t hi) {
-  const std::int64_t end = (hi - c0 + kGroup - 1) / kGroup * kGroup;
-  for (std::int64_t q = (lo - c0) / kGroup * kGroup; q < end; ++q) {
-    const double* r = state[ball[std::clamp(c0 + q, lo, hi - 1)]].value;
-    const WallContact c = shape.contact(Vec3{r[0], r[1], r[2]}, r[3]);
-    out->gap[q] = c.gap_m;
-    out->nx[q] = c.normal.x;
-    out->ny[q] = c.normal.y;
-    out->nz[q] = c.normal.z;
-    out->vx[q] = c.wall_velocity_m_s.x;
-    out->vy[q] = c.wall_velocity_m_s.y;
-    out->vz[q] = c.wall_velocity_m_s.z;
-  }
-}
-
-// Ball-wall contacts of a wall of shape `shape`: its candidates [lo, hi), all in the chunk that
-// starts at candidate c0 (a multiple of kWallChunk; c0 <= lo < hi <= c0 + kWallChunk). The
-// geometry and then the contact law, kGroup at a time, into one record per candidate
-// (out[k]); a wall counts as infinitely heavy, so m* is the ball's mass. Shear histories updated
-// in place. Every candidate takes the same lane whatever [lo, hi) is (its index modulo kGroup,
-// as the pairs' positions are fixed, see Determinism above): the lanes of a group outside [lo, hi)
-// compute copies of its nearest candidate and keep nothing.
-// kUniform: one ball material; kUniformMass: all balls have the same mass, so sqrt(m*) is one
-// number (`uniform_sqrt_m_eff`, as the lanes would compute it).
-template <class Shape, bool kUniform, bool kUniformMass>
-[[gnu::noinline]] void wall_lanes(const Shape& shape, const BallState* __restrict state,
-                                  const Particles& p, const std::uint32_t* __restrict ball,
-                                  const PairConstants* __restrict per_material, double dt,
-                                  double uniform_sqrt_m_eff, Vec3* __restrict shear,
-                                  WallChunk* __restrict w, WallShare* __restrict out,
-                                  std::int64_t c0, std::int64_t lo, std::int64_t hi) {
-  if constexpr (!LaneShape<Shape>) wall_geometry(shape, state, ball, w, c0, lo, hi);
-  LawConstants<Lanes2> c{};
-  if constexpr (kUniform) {
-    const PairConstants& pc = per_material[0];
-    c = {splat<Lanes2>(pc.kn), splat<Lanes2>(pc.ks), splat<Lanes2>(pc.mu),
-         splat<Lanes2>(pc.dashpot_n), splat<Lanes2>(pc.dashpot_s)};
-  }
-  for (std::int64_t q = (lo - c0) / kGroup * kGroup; c0 + q < hi; q += kGroup) {
-    // This group's candidates to keep: lanes [keep_lo, keep_hi).
-    const int keep_lo = static_cast<int>(std::max<std::int64_t>(0, lo - c0 - q));
-    const int keep_hi = static_cast<int>(std::min<std::int64_t>(kGroup, hi - c0 - q));
-    const bool whole = keep_lo == 0 && keep_hi == kGroup;
-    std::uint32_t idx[kGroup];
-    if (whole) {
-      __builtin_memcpy(idx, ball + c0 + q, sizeof(idx));
-    } else {
-      for (int l = 0; l < kGroup; ++l) idx[l] = ball[std::clamp(c0 + q + l, lo, hi - 1)];
-    }
-    if constexpr (!kUniform) {
-      for (int l = 0; l < kGroup; ++l) set_lane(c, l, per_material[p.material[idx[l]]]);
-    }
-    Lanes2 sqrt_m_eff = splat<Lanes2>(uniform_sqrt_m_eff);
-    if constexpr (!kUniformMass) {
-      double mass[kGroup];
-      for (int l = 0; l < kGroup; ++l) mass[l] = p.mass_kg[idx[l]];
-      Lanes2 m;
-      __builtin_memcpy(&m.a, mass, sizeof(Lanes));
-      __builtin_memcpy(&m.b, mass + kLanes, sizeof(Lanes));
-      sqrt_m_eff = root(m);
-    }
-    // x y z r, then vx vy vz 1/m, then wx wy wz, of the balls; two packs each.
-    Lanes a[4], b[4];
-    load_quads(state, idx, 0, a);
-    load_quads(state, idx + kLanes, 0, b);
-    const Vector3<Lanes2> x{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
-    const Lanes2 r{a[3], b[3]};
-    load_quads(state, idx, 4, a);
-    load_quads(state, idx + kLanes, 4, b);
-    const Vector3<Lanes2> v{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
-    load_quads(state, idx, 8, a);
-    load_quads(state, idx + kLanes, 8, b);
-    const Vector3<Lanes2> spin{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
-    Lanes2 gap;
-    Vector3<Lanes2> n, wall_v;
-    if constexpr (LaneShape<Shape>) {
-      const WallContactAt<Lanes2> g = shape.contact_at(x, r);
-      gap = g.gap_m;
-      n = g.normal;
-      wall_v = g.wall_velocity_m_s;
-    } else {
-      // wall_geometry() filled the lanes of the groups it touched.
-      const auto lanes = [&](const double* f) {
-        Lanes2 v;
-        __builtin_memcpy(&v.a, f + q, sizeof(Lanes));
-        __builtin_memcpy(&v.b, f + q + kLanes, sizeof(Lanes));
-        return v;
-      };
-      gap = lanes(w->gap);
-      n = {lanes(w->nx), lanes(w->ny), lanes(w->nz)};
-      wall_v = {lanes(w->vx), lanes(w->vy), lanes(w->vz)};
-    }
-
-    const LaneMask2 touching = gap < 0.0;
-    const Lanes2 overlap = 0.0 - gap;
-    const Lanes2 arm = r - 0.5 * overlap;
-    const Vector3<Lanes2> v_rel = v + cross(spin, n * arm) - wall_v;
-    const LawResult<Lanes2> f = law_with_history(c, n, overlap, v_rel, sqrt_m_eff, dt, touching,
-                                                 &shear[c0 + q].x, keep_lo, keep_hi);
-    const Lanes2 zero{};
-    const Vector3<Lanes2> zero3{zero, zero, zero};
-    const Vector3<Lanes2> force = select(touching, f.on_first_N, zero3);
-    const Vector3<Lanes2> torque = select(touching, cross(n, f.on_first_N) * arm, zero3);
-    const Lanes2 fn = select(touching, zero - dot(f.on_first_N, n), zero);
-    const Lanes2 on = select(touching, zero + 1.0, zero);
-    // The records (WallShare's fields in order), by an 8 x 8 transpose of each pack.
-    const Lanes rows[2][8] = {
-        {force.x.a, force.y.a, force.z.a, torque.x.a, torque.y.a, torque.z.a, fn.a, on.a},
-        {force.x.b, force.y.b, force.z.b, torque.x.b, torque.y.b, torque.z.b, fn.b, on.b}};
-    for (int h = 0; h < 2; ++h) {
-      const int from = std::max(keep_lo, h * kLanes), to = std::min(keep_hi, (h + 1) * kLanes);
-      if (from >= to) continue;
-      Lanes record[kLanes];
-      pair_records(rows[h], record);
-      for (int l = from; l < to; ++l) {
-        __builtin_memcpy(static_cast<void*>(out + c0 + q + l), &record[l - h * kLanes],
-                         sizeof(Lanes));
-      }
-    }
-  }
-}
-
-// Adds a wall's touching candidates [first, end) (their records, wall_lanes()) to their balls'
-// sums, one SIMD add each (the force and torque lanes; as f += force, t += torque would), and to
-// the wall's load.
-void take_wall_records(const WallShare* __restrict share, const std::uint32_t* __restrict ball,
-                       const PairConstants* per_material, const std::uint16_t* material,
-                       BallSum* __restrict sum, std::int64_t first,
-                       std::int64_t end, WallLoad& load) {
-  const Lanes force_and_torque{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0};
-  for (std::int64_t k = first; k < end; ++k) {
-    const WallShare& s = share[k];
-    if (s.touching == 0.0) continue;
-    const std::uint32_t i = ball[k];
-    Lanes record;
-    __builtin_memcpy(&record, &s, sizeof(Lanes));
-    store_sum(sum[i], multiply_add(record, force_and_torque, load_sum(sum[i])));
-    load.force_N -= s.force_N;
-    load.normal_force_sum_N += s.normal_force_N;
-    load.stiffness_sum_N_per_m += per_material[material[i]].kn;
-    ++load.contacts;
-  }
-}
-
-// Balls [begin, end) whose sums are complete (each stays as the ball's force and torque): with
-// `move`, each takes its leapfrog step from its record and writes the record back; eight balls at
-// a time on SIMD lanes (the same formulas as one at a time, leapfrog.hpp), the rest one by one.
-// Returns the largest squared displacements since the last build, since the near pairs were
-// sorted out and in this step.
-using Moved = PassDisplacement;
-[[gnu::noinline]] Moved finish_balls(const Particles& p, const NeighborList& nl,
-                                     const Vec3* __restrict near_position,
-                                     const BallSum* __restrict sum, BallState* __restrict state,
-                                     const LeapfrogSettings* move, std::uint32_t begin,
-                                     std::uint32_t end) {
-  if (!move) return {};
-  const Lanes zero{};
-  Lanes max_d2_lanes = zero, max_near_lanes = zero, max_v2_lanes = zero;
-  std::uint32_t i = begin;
-  for (; i + kLanes <= end; i += kLanes) {
-    Lanes sums[kLanes], rows[kLanes];
-    for (int l = 0; l < kLanes; ++l) sums[l] = load_sum(sum[i + l]);
-    pair_records(sums, rows);  // the transpose: rows 0-2 the forces, 3-5 the torques
-    const Vector3<Lanes> f{rows[0], rows[1], rows[2]}, t{rows[3], rows[4], rows[5]};
-    std::uint32_t balls[kLanes];
-    for (int l = 0; l < kLanes; ++l) balls[l] = i + static_cast<std::uint32_t>(l);
-    Lanes xr[4], vm[4], w0[4];  // x y z r, vx vy vz 1/m, wx wy wz 0
-    load_quads(state, balls, 0, xr);
-    load_quads(state, balls, 4, vm);
-    load_quads(state, balls, 8, w0);
-    Vector3<Lanes> x{xr[0], xr[1], xr[2]}, v{vm[0], vm[1], vm[2]}, w{w0[0], w0[1], w0[2]};
-    Lanes mass, inv_inertia;
-    __builtin_memcpy(&mass, &p.mass_kg[i], sizeof(Lanes));
-    __builtin_memcpy(&inv_inertia, &p.inv_inertia_per_kg_m2[i], sizeof(Lanes));
-    const Lanes d2 = leapfrog_step(x, v, w, f, t, mass, vm[3], inv_inertia,
-                                   load_vec3s(&nl.position_at_build_m[i].x), *move);
-    max_d2_lanes = select(max_d2_lanes < d2, d2, max_d2_lanes);
-    const Vector3<Lanes> from_near = x - load_vec3s(&near_position[i].x);
-    const Lanes near_d2 = dot(from_near, from_near);
-    max_near_lanes = select(max_near_lanes < near_d2, near_d2, max_near_lanes);
-    const Lanes v2 = dot(v, v);
-    max_v2_lanes = select(max_v2_lanes < v2, v2, max_v2_lanes);
-    // The balls' records for the next pass (radius and 1/m as they were).
-    Lanes record[kLanes];
-    const Lanes motion[8] = {x.x, x.y, x.z, xr[3], v.x, v.y, v.z, vm[3]};
-    pair_records(motion, record);
-    for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
-    Lanes spin[4];  // balls 0 and 2, 4 and 6, 1 and 3, 5 and 7: (wx wy wz 0) each
-    spin_quads(w, spin);
-    constexpr int kQuadBall[8] = {0, 2, 4, 6, 1, 3, 5, 7};
-    for (int h = 0; h < 8; ++h) {
-      __builtin_memcpy(state[i + kQuadBall[h]].value + 8,
-                       reinterpret_cast<const double*>(&spin[h / 2]) + 4 * (h % 2), sizeof(Quad));
-    }
-  }
-  Moved moved;
-  double max_v2 = 0.0;
-  for (int l = 0; l < kLanes; ++l) {
-    moved.since_build_m2 = std::max(moved.since_build_m2, max_d2_lanes[l]);
-    moved.since_near_m2 = std::max(moved.since_near_m2, max_near_lanes[l]);
-    max_v2 = std::max(max_v2, max_v2_lanes[l]);
-  }
-  for (std::uint32_t k = i; k < end; ++k) {
-    double* r = state[k].value;
-    const auto vec = [](const Vec3& a) { return Vector3<double>{a.x, a.y, a.z}; };
-    Vector3<double> x{r[0], r[1], r[2]}, v{r[4], r[5], r[6]}, w{r[8], r[9], r[10]};
-    const double d2 = leapfrog_step(x, v, w, vec(sum[k].force_N), vec(sum[k].torque_N_m),
-                                    p.mass_kg[k], r[7], p.inv_inertia_per_kg_m2[k],
-                                    vec(nl.position_at_build_m[k]), *move);
-    r[0] = x.x, r[1] = x.y, r[2] = x.z;
-    r[4] = v.x, r[5] = v.y, r[6] = v.z;
-    r[8] = w.x, r[9] = w.y, r[10] = w.z;
-    moved.since_build_m2 = std::max(moved.since_build_m2, d2);
-    moved.since_near_m2 =
-        std::max(moved.since_near_m2, norm2(Vec3{x.x, x.y, x.z} - near_position[k]));
-    max_v2 = std::max(max_v2, v.x * v.x + v.y * v.y + v.z * v.z);
-  }
-  // x moved by v dt in the step (v the new half-step velocity).
-  moved.step_m2 = max_v2 * move->dt_s * move->dt_s;
-  return moved;
 }
 
 // Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
@@ -960,8 +367,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   const double sqrt_m_eff = std::sqrt(1.0 / (range.inv_lo + range.inv_lo));
   const bool uniform_wall_mass = range.lo == range.hi;
   const double sqrt_wall_m_eff = std::sqrt(range.lo);
-  const auto kernel = uniform ? (uniform_mass ? pair_lanes<true, true> : pair_lanes<true, false>)
-                              : (uniform_mass ? pair_lanes<false, true> : pair_lanes<false, false>);
+  const PairKernel kernel = pair_kernel(uniform, uniform_mass);
   const std::size_t b_begin = run_start(plan.share, block_first, blocks, me, threads);
   const std::size_t b_end = run_start(plan.share, block_first, blocks, me + 1, threads);
   double* base = scratch.pair_pack.data() + me * kScratchDoubles;
@@ -1092,16 +498,10 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     WallShare* w_share = wall_share + nl.wall_first_slot[w];
     const std::int64_t lo = first[b_begin], hi = first[b_end];
     for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
-      std::visit([&](const auto& shape) {  // the plan's copy: the walls move on between passes
-        using Shape = std::decay_t<decltype(shape)>;
-        const auto wall_kernel = uniform ? (uniform_wall_mass ? wall_lanes<Shape, true, true>
-                                                              : wall_lanes<Shape, true, false>)
-                                         : (uniform_wall_mass ? wall_lanes<Shape, false, true>
-                                                              : wall_lanes<Shape, false, false>);
-        wall_kernel(shape, state, p, cand.ball.data(), per_material, dt, sqrt_wall_m_eff,
-                    cand.shear_N.data(), wall_chunk, w_share, c0, std::max(lo, c0),
-                    std::min(hi, c0 + kWallChunk));
-      }, plan.shape[w]);
+      // The plan's copy of the shape: the walls move on between passes.
+      wall_contacts(plan.shape[w], uniform, uniform_wall_mass, state, p, cand.ball.data(),
+                    per_material, dt, sqrt_wall_m_eff, cand.shear_N.data(), wall_chunk, w_share,
+                    c0, std::max(lo, c0), std::min(hi, c0 + kWallChunk));
     }
   }
   if (received_end > first_ball) wait_for(me - 1);
