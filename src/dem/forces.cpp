@@ -303,7 +303,10 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
 }
 
 // Thread `me` of `threads` (every thread of the region calls it, with the same `barrier`): its
-// crossing pairs, its run's walls and its sweep.
+// crossing pairs, its run's walls and its sweep. The barrier is needed only where the plan's
+// records are not current (each thread then copies a part of the balls first); a run of passes
+// (integrate_steps) has only passes whose records are current (pass_ready_in_team), and passes
+// none.
 //
 // The runs are contiguous, in ball order, so a thread's pairs (owner in its run, partner further
 // on) can reach into later threads' runs but never into earlier ones: those are its crossing
@@ -320,7 +323,7 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
 // balls: the later thread then takes its turn after the earlier one (a chain of flags).
 void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls,
                      NeighborList& nl, ForceScratch& scratch, std::size_t me, std::size_t threads,
-                     SpinBarrier& barrier) {
+                     SpinBarrier* barrier) {
   const std::size_t n = plan.n, blocks = plan.blocks;
   if (n == 0) return;
   const MaterialTable& mt = *plan.mt;
@@ -356,7 +359,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     snapshot_balls(p, state, material, std::min(n, b0 * kBallBlock),
                    std::min(n, b1 * kBallBlock), range);
     scratch.thread_mass_range[me] = range;
-    barrier.wait(u32(threads));
+    barrier->wait(u32(threads));
     for (std::size_t t = 0; t < threads; ++t) {
       const MassRange& r = scratch.thread_mass_range[t];
       range = {std::min(range.inv_lo, r.inv_lo), std::max(range.inv_hi, r.inv_hi),
@@ -619,7 +622,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     if (me == 0) threads_used = threads;
-    run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
+    run_pass_thread(plan, p, walls, nl, scratch, me, threads, &barrier);
   }
   return finish_pass(plan, walls, nl, scratch, threads_used).since_build_m2;
 }
@@ -677,7 +680,6 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   std::uint64_t last = 0;      // the last pass made (k)
   std::uint64_t reported = 0;  // passes 0 .. reported - 1 are finished and reported
   std::size_t team = 1;
-  SpinBarrier barrier(spins);
   // Thread 0 decides, sets each pass up and takes its totals. There is no barrier between passes:
   // a thread starts pass k + 1 as soon as the threads it depends on are far enough (see
   // run_pass_thread), so that one thread's slower step is taken up by the lag of the next instead
@@ -699,7 +701,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
     const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
     for (std::uint64_t k = 0;; ++k) {
       const PassPlan& plan = plans[k % 2];
-      run_pass_thread(plan, p, walls, nl, scratch, me, threads, barrier);
+      run_pass_thread(plan, p, walls, nl, scratch, me, threads, nullptr);
       bool stop = false;
       if (me == 0) {
         try {
