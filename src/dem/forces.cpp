@@ -493,7 +493,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   }
   // The ball-wall contacts of this run's balls, all at time t (none has moved yet), into their
   // records: a wall's candidates of the whole run in full chunks, since a block holds only a few
-  // of them (measured: the walls' share of the pass fell from 7 % to ...).
+  // of them (measured: the walls fell from 7.7 % of the profile to 4.5 %).
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const std::uint32_t* first = scratch.wall_block_first.data() + w * (blocks + 1);
     WallCandidates& cand = nl.walls[w];
