@@ -82,6 +82,14 @@ using Quad = double __attribute__((vector_size(32)));
 // Contacts handled per step of a kernel's loop (pairs or wall candidates): two packs of lanes.
 inline constexpr int kGroup = 2 * kLanes;
 
+// load_quads() for a group of kGroup balls idx[0..15]: balls 0-7 into `lo`, 8-15 into `hi`.
+[[gnu::always_inline]] inline void load_group_quads(const BallState* __restrict state,
+                                                    const std::uint32_t* idx, int field,
+                                                    Lanes lo[4], Lanes hi[4]) {
+  load_quads(state, idx, field, lo);
+  load_quads(state, idx + kLanes, field, hi);
+}
+
 // Lane l (0 <= l < kGroup) of the law's constants.
 [[gnu::always_inline]] inline void set_lane(LawConstants<Lanes2>& c, int l,
                                             const PairConstants& pc) {

@@ -53,26 +53,20 @@ template <bool kUniform, bool kUniformMass>
     }
     // x y z r, then vx vy vz 1/m, then wx wy wz, of i and of j; two packs each.
     Lanes ia[4], ib[4], ja[4], jb[4];
-    load_quads(state, oi, 0, ia);
-    load_quads(state, oi + kLanes, 0, ib);
-    load_quads(state, pj, 0, ja);
-    load_quads(state, pj + kLanes, 0, jb);
+    load_group_quads(state, oi, 0, ia, ib);
+    load_group_quads(state, pj, 0, ja, jb);
     const Vector3<Lanes2> d{{ja[0] - ia[0], jb[0] - ib[0]},
                             {ja[1] - ia[1], jb[1] - ib[1]},
                             {ja[2] - ia[2], jb[2] - ib[2]}};
     const Lanes2 ri{ia[3], ib[3]}, rj{ja[3], jb[3]};
-    load_quads(state, oi, 4, ia);
-    load_quads(state, oi + kLanes, 4, ib);
-    load_quads(state, pj, 4, ja);
-    load_quads(state, pj + kLanes, 4, jb);
+    load_group_quads(state, oi, 4, ia, ib);
+    load_group_quads(state, pj, 4, ja, jb);
     const Vector3<Lanes2> dv{{ia[0] - ja[0], ib[0] - jb[0]},
                              {ia[1] - ja[1], ib[1] - jb[1]},
                              {ia[2] - ja[2], ib[2] - jb[2]}};
     [[maybe_unused]] const Lanes2 inv_m_sum{ia[3] + ja[3], ib[3] + jb[3]};
-    load_quads(state, oi, 8, ia);
-    load_quads(state, oi + kLanes, 8, ib);
-    load_quads(state, pj, 8, ja);
-    load_quads(state, pj + kLanes, 8, jb);
+    load_group_quads(state, oi, 8, ia, ib);
+    load_group_quads(state, pj, 8, ja, jb);
     const Vector3<Lanes2> wi{{ia[0], ib[0]}, {ia[1], ib[1]}, {ia[2], ib[2]}};
     const Vector3<Lanes2> wj{{ja[0], jb[0]}, {ja[1], jb[1]}, {ja[2], jb[2]}};
 

@@ -92,15 +92,12 @@ template <class Shape, bool kUniform, bool kUniformMass>
     }
     // x y z r, then vx vy vz 1/m, then wx wy wz, of the balls; two packs each.
     Lanes a[4], b[4];
-    load_quads(state, idx, 0, a);
-    load_quads(state, idx + kLanes, 0, b);
+    load_group_quads(state, idx, 0, a, b);
     const Vector3<Lanes2> x{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
     const Lanes2 r{a[3], b[3]};
-    load_quads(state, idx, 4, a);
-    load_quads(state, idx + kLanes, 4, b);
+    load_group_quads(state, idx, 4, a, b);
     const Vector3<Lanes2> v{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
-    load_quads(state, idx, 8, a);
-    load_quads(state, idx + kLanes, 8, b);
+    load_group_quads(state, idx, 8, a, b);
     const Vector3<Lanes2> spin{{a[0], b[0]}, {a[1], b[1]}, {a[2], b[2]}};
     Lanes2 gap;
     Vector3<Lanes2> n, wall_v;
