@@ -9,6 +9,8 @@ RUN_OUT  ?= results/K5e5-F0.2-100-D-M
 RUN_ARGS ?=
 
 FUZZ_SECONDS ?= 20
+# Repeats of each code and thread count in `make bench` (docs/PERFORMANCE.md's figures use 10).
+BENCH_REPEATS ?= 10
 
 .PHONY: all bootstrap build run test test-sanitize fuzz bench validate clean
 
@@ -49,9 +51,13 @@ fuzz:
 bench: build
 	@tools/bootstrap --with-bench
 	@mkdir -p $(BUILD)/bench
-	bench/compare-lammps --side-by-side --dssdem $(DSSDEM) --json $(BUILD)/bench/compare-lammps.json
+	bench/compare-lammps --side-by-side --repeats $(BENCH_REPEATS) --dssdem $(DSSDEM) \
+	  --json $(BUILD)/bench/compare-lammps.json
 	$(DSSDEM) bench --threads 1 --json $(BUILD)/bench/bench-threads1.json
 	$(DSSDEM) bench --threads $(THREADS) --json $(BUILD)/bench/bench-threads$(THREADS).json
+	$(DSSDEM) bench --threads 1 --sizes 1000000 --steps 200 --json $(BUILD)/bench/bench-1e6-threads1.json
+	$(DSSDEM) bench --threads $(THREADS) --sizes 1000000 --steps 200 \
+	  --json $(BUILD)/bench/bench-1e6-threads$(THREADS).json
 
 validate: build
 	tools/validate
