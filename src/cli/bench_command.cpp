@@ -112,7 +112,9 @@ struct PeriodicGrid {
   }
 };
 
-double wrap(double c, double side) { return c - side * std::floor(c / side); }
+double wrap(double c, double side) {
+  return c - side * std::floor(c / side);
+}
 
 // Relaxes the periodic packing x (radius r, cube side L) by at most kRelaxSweeps sweeps; true
 // when it got to no overlap above the tolerance and no more motion; counts the sweeps.
@@ -137,7 +139,8 @@ bool relax_periodic(std::vector<dem::Vec3>& x, double r, double L, int& sweeps) 
       for (int dz = 0; dz < span; ++dz) {
         for (int dy = 0; dy < span; ++dy) {
           for (int dx = 0; dx < span; ++dx) {
-            const int zc = (cz + dz - 1 + g.cells) % g.cells, yc = (cy + dy - 1 + g.cells) % g.cells,
+            const int zc = (cz + dz - 1 + g.cells) % g.cells,
+                      yc = (cy + dy - 1 + g.cells) % g.cells,
                       xc = (cx + dx - 1 + g.cells) % g.cells;
             const std::size_t c = (static_cast<std::size_t>(zc) * g.cells + yc) * g.cells + xc;
             for (std::uint32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
@@ -272,9 +275,11 @@ Packing generate_packing(std::int64_t n_balls, std::uint64_t seed) {
   const double r = 1.0;  // radius in the block's units
   // The cylinder (height 2/7 of its diameter) holding about n_balls at the block's density.
   const double density = static_cast<double>(kBlockBalls) / (side * side * side);
-  const double R = std::cbrt(7.0 * static_cast<double>(n_balls) / density / (4.0 * std::numbers::pi));
+  const double R =
+      std::cbrt(7.0 * static_cast<double>(n_balls) / density / (4.0 * std::numbers::pi));
   const double H = 4.0 / 7.0 * R;
-  const int tiles_xy = static_cast<int>(std::ceil(R / side)), tiles_z = static_cast<int>(std::ceil(H / side));
+  const int tiles_xy = static_cast<int>(std::ceil(R / side)),
+            tiles_z = static_cast<int>(std::ceil(H / side));
   // Copies of the block, cut to the cylinder by the centres: the balls at the cut stick out of
   // the walls, and the relaxation below pushes them in, which packs the cut layer as densely as
   // the inside (walls tangent to the balls left the cut layer loose, and it unloaded at once).
@@ -337,14 +342,14 @@ struct BenchResult {
   double seconds = 0.0;
   double particle_steps_per_s = 0.0;
   double ns_per_ball_step = 0.0;
-  double ns_per_contact = 0.0;   // per touching pair (ball-ball or ball-wall) per step
-  double pairs_per_ball = 0.0;   // neighbour-list pairs (within the skin)
-  double rebuild_share = 0.0;    // of the timed seconds
+  double ns_per_contact = 0.0;  // per touching pair (ball-ball or ball-wall) per step
+  double pairs_per_ball = 0.0;  // neighbour-list pairs (within the skin)
+  double rebuild_share = 0.0;   // of the timed seconds
   std::size_t rebuilds = 0;
-  double bytes_per_ball = 0.0;   // container capacities of balls, lists, history and scratch
+  double bytes_per_ball = 0.0;  // container capacities of balls, lists, history and scratch
   double peak_rss_bytes_per_ball = 0.0;
-  double coordination = 0.0;     // mean contacts per ball, at the end
-  double setup_s = 0.0;          // generation (or reading) of the packing
+  double coordination = 0.0;  // mean contacts per ball, at the end
+  double setup_s = 0.0;       // generation (or reading) of the packing
 };
 
 double peak_rss_bytes() {
@@ -368,13 +373,15 @@ BenchResult time_simulation(dem::Simulation& sim, std::int64_t steps) {
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sim.set_profiling(false);
   const dem::ContactCounts c1 = dem::contact_counts(sim);
-  const double contacts = 0.5 * static_cast<double>(c0.ball_ball + c0.ball_wall + c1.ball_ball +
-                                                    c1.ball_wall);
+  const double contacts =
+      0.5 * static_cast<double>(c0.ball_ball + c0.ball_wall + c1.ball_ball + c1.ball_wall);
   const double ball_steps = static_cast<double>(r.balls) * static_cast<double>(steps);
   r.particle_steps_per_s = ball_steps / r.seconds;
   r.ns_per_ball_step = 1e9 * r.seconds / ball_steps;
-  r.ns_per_contact = contacts > 0.0 ? 1e9 * r.seconds / (contacts * static_cast<double>(steps)) : 0.0;
-  r.pairs_per_ball = static_cast<double>(sim.neighbors().partner.size()) / static_cast<double>(r.balls);
+  r.ns_per_contact =
+      contacts > 0.0 ? 1e9 * r.seconds / (contacts * static_cast<double>(steps)) : 0.0;
+  r.pairs_per_ball =
+      static_cast<double>(sim.neighbors().partner.size()) / static_cast<double>(r.balls);
   r.rebuild_share = sim.profile().rebuild_s / r.seconds;
   r.rebuilds = sim.neighbors().rebuild_count() - rebuilds_before;
   r.bytes_per_ball = static_cast<double>(sim.memory_bytes()) / static_cast<double>(r.balls);
@@ -409,11 +416,12 @@ void print_header() {
 }
 
 void print_row(const BenchResult& r) {
-  fmt::print("{:>9} {:>6} {:>3} {:>10.3e} {:>9.1f} {:>8.2f} {:>6.2f} {:>7.1f}% {:>4} {:>7.0f} {:>7.0f} "
-             "{:>5.2f} {:>7.1f}\n",
-             r.balls, r.steps, r.threads, r.particle_steps_per_s, r.ns_per_ball_step,
-             r.ns_per_contact, r.pairs_per_ball, 100.0 * r.rebuild_share, r.rebuilds,
-             r.bytes_per_ball, r.peak_rss_bytes_per_ball, r.coordination, r.setup_s);
+  fmt::print(
+      "{:>9} {:>6} {:>3} {:>10.3e} {:>9.1f} {:>8.2f} {:>6.2f} {:>7.1f}% {:>4} {:>7.0f} {:>7.0f} "
+      "{:>5.2f} {:>7.1f}\n",
+      r.balls, r.steps, r.threads, r.particle_steps_per_s, r.ns_per_ball_step, r.ns_per_contact,
+      r.pairs_per_ball, 100.0 * r.rebuild_share, r.rebuilds, r.bytes_per_ball,
+      r.peak_rss_bytes_per_ball, r.coordination, r.setup_s);
   std::fflush(stdout);
 }
 
@@ -452,7 +460,8 @@ int run_bench(const BenchOptions& o) {
   if (!o.scene_file.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
     dem::Simulation sim = make_scene_simulation(io::read_scene(o.scene_file));
-    const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double setup =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     BenchResult r = time_simulation(sim, o.steps);
     r.workload = o.scene_file;
     r.setup_s = setup;
@@ -463,7 +472,8 @@ int run_bench(const BenchOptions& o) {
       const auto t0 = std::chrono::steady_clock::now();
       const Packing pk = generate_packing(n, o.seed);
       dem::Simulation sim = make_bench_simulation(pk);
-      const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double setup =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       BenchResult r = time_simulation(sim, o.steps);
       r.workload = "cylinder";
       r.setup_s = setup;

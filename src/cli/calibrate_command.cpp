@@ -32,14 +32,20 @@ struct CalibrateOptions {
 // of the box, so a bad bound is found now rather than as failed runs later.
 void check_runs_are_valid(const study::CalibrationSpec& spec) {
   namespace fs = std::filesystem;
-  const std::string path = (fs::temp_directory_path() / fmt::format("dssdem-calibrate-check-{}.toml", getpid())).string();
+  const std::string path =
+      (fs::temp_directory_path() / fmt::format("dssdem-calibrate-check-{}.toml", getpid()))
+          .string();
   struct Remove {
     std::string p;
-    ~Remove() { std::error_code ec; fs::remove(p, ec); }
+    ~Remove() {
+      std::error_code ec;
+      fs::remove(p, ec);
+    }
   } remove{path};
   for (const std::vector<double>& x : study::box_check_points(spec)) {
     for (const study::LabEntry& lab : spec.labs) {
-      io::write_file_atomically(path, study::run_case_text(spec, x, lab, spec.seeds.front(), spec.base_id + "-check"));
+      io::write_file_atomically(
+          path, study::run_case_text(spec, x, lab, spec.seeds.front(), spec.base_id + "-check"));
       RunOptions ro;
       ro.case_file = path;
       ro.scale = spec.scale;
@@ -49,10 +55,12 @@ void check_runs_are_valid(const study::CalibrationSpec& spec) {
         load_case(ro);
       } catch (const io::InputError& e) {
         std::string at;
-        for (std::size_t k = 0; k < x.size(); ++k) at += fmt::format("{}{} = {}", k ? ", " : "", spec.parameters[k].name, x[k]);
-        throw io::InputError(fmt::format("{}: with {} and lab test {} ({} kPa) the case {} is refused: {}; "
-                                         "expected bounds within which every run is valid",
-                                         spec.file, at, lab.test.test_id, lab.test.sigma_zz_c_kPa, spec.base_case, e.what()));
+        for (std::size_t k = 0; k < x.size(); ++k)
+          at += fmt::format("{}{} = {}", k ? ", " : "", spec.parameters[k].name, x[k]);
+        throw io::InputError(fmt::format(
+            "{}: with {} and lab test {} ({} kPa) the case {} is refused: {}; "
+            "expected bounds within which every run is valid",
+            spec.file, at, lab.test.test_id, lab.test.sigma_zz_c_kPa, spec.base_case, e.what()));
       }
     }
   }
@@ -77,12 +85,17 @@ int run_calibrate(const CalibrateOptions& o) {
 
 Verb add_calibrate_verb(CLI::App& app, CommonOptions&) {
   auto o = std::make_shared<CalibrateOptions>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "Fit case parameters (K, F, ...) to lab DSS tests");
-  cmd->add_option("SPEC", o->spec_file, "Calibration spec (TOML, see docs/CALIBRATION.md)")->required();
-  cmd->add_option("--out", o->out_dir, "Results folder (default results/calibrate-<spec name>); "
+  CLI::App* cmd =
+      app.add_subcommand("calibrate", "Fit case parameters (K, F, ...) to lab DSS tests");
+  cmd->add_option("SPEC", o->spec_file, "Calibration spec (TOML, see docs/CALIBRATION.md)")
+      ->required();
+  cmd->add_option("--out", o->out_dir,
+                  "Results folder (default results/calibrate-<spec name>); "
                   "rerunning into it resumes");
-  cmd->add_option("--jobs", o->jobs, "Runs at once on each rank (default: cores / threads per run)")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads-per-run", o->threads_per_run, "Threads of each run (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", o->jobs, "Runs at once on each rank (default: cores / threads per run)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads-per-run", o->threads_per_run, "Threads of each run (default 1)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--force", o->force, "Start over in a folder that holds something else");
   return {cmd, [o] { return run_calibrate(*o); }};
 }

@@ -29,6 +29,8 @@ InterruptGuard::~InterruptGuard() {
   std::signal(SIGTERM, previous_term == SIG_ERR ? SIG_DFL : previous_term);
 }
 
-int interrupt_signal() { return caught_signal; }
+int interrupt_signal() {
+  return caught_signal;
+}
 
 }  // namespace cli

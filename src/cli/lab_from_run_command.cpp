@@ -19,21 +19,28 @@ namespace {
 struct LabFromRunOptions {
   std::string run_dir;
   std::string out_file;
-  std::string test_id;        // default: the run's case id
-  double every_pct = 0.1;     // one reading per this much strain
+  std::string test_id;     // default: the run's case id
+  double every_pct = 0.1;  // one reading per this much strain
 };
 
 // A value as the shortest text that reads back to the same double.
-std::string exact(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
+std::string exact(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : std::string();
+}
 
 int run_lab_from_run(const LabFromRunOptions& o) {
   if (!(o.every_pct > 0.0)) {
-    throw io::InputError(fmt::format("--every-pct: found {}, expected a strain interval > 0 (%)", o.every_pct));
+    throw io::InputError(
+        fmt::format("--every-pct: found {}, expected a strain interval > 0 (%)", o.every_pct));
   }
   const report::RunData d = report::read_run(o.run_dir);
   const std::optional<double> e_c = d.summary_number("e_c_global");
-  if (!e_c) throw io::InputError(o.run_dir + "/summary.json: no e_c_global, expected a run that finished consolidating");
-  if (d.shear.empty()) throw io::InputError(o.run_dir + "/history.csv: no shear-stage rows, expected a run that sheared");
+  if (!e_c)
+    throw io::InputError(
+        o.run_dir + "/summary.json: no e_c_global, expected a run that finished consolidating");
+  if (d.shear.empty())
+    throw io::InputError(o.run_dir +
+                         "/history.csv: no shear-stage rows, expected a run that sheared");
   // The consolidation target, as the case gave it: calibrate consolidates its runs to a lab test's
   // sigma_zz_c_kPa, so a twin experiment's runs then match this one's exactly.
   double sigma_kPa = 0.0;
@@ -43,9 +50,13 @@ int run_lab_from_run(const LabFromRunOptions& o) {
   } catch (const toml::parse_error&) {
     sigma_kPa = 0.0;
   }
-  if (!(sigma_kPa > 0.0)) throw io::InputError(o.run_dir + "/case.toml: no [consolidation] sigma_zz_kPa, expected a dssdem results folder");
+  if (!(sigma_kPa > 0.0))
+    throw io::InputError(
+        o.run_dir +
+        "/case.toml: no [consolidation] sigma_zz_kPa, expected a dssdem results folder");
   std::string text = fmt::format(
-      "# dssdem lab DSS test (format: docs/LAB-DATA.md)\n# test_id = {}\n# e_c = {}\n# sigma_zz_c_kPa = {}\n"
+      "# dssdem lab DSS test (format: docs/LAB-DATA.md)\n# test_id = {}\n# e_c = {}\n# "
+      "sigma_zz_c_kPa = {}\n"
       "# source = synthetic: the shear stage of the dssdem run in {} (e_c: the whole specimen's)\n"
       "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n",
       o.test_id.empty() ? d.case_id : o.test_id, exact(*e_c), exact(sigma_kPa), o.run_dir);
@@ -59,7 +70,8 @@ int run_lab_from_run(const LabFromRunOptions& o) {
     const bool last = k + 1 == d.shear.size();
     if (s.gamma_pct < next - 0.01 * o.every_pct && !last) continue;
     if (!std::isfinite(s.gamma_pct) || !std::isfinite(s.tau_xz_kPa)) continue;
-    text += fmt::format("{},{},{},{}\n", exact(s.gamma_pct), exact(s.tau_xz_kPa), exact(s.sigma_zz_kPa), exact(s.eps_v_pct));
+    text += fmt::format("{},{},{},{}\n", exact(s.gamma_pct), exact(s.tau_xz_kPa),
+                        exact(s.sigma_zz_kPa), exact(s.eps_v_pct));
     next = first + (std::floor((s.gamma_pct - first) / o.every_pct + 0.5) + 1.0) * o.every_pct;
     ++rows;
   }
@@ -73,11 +85,13 @@ int run_lab_from_run(const LabFromRunOptions& o) {
 
 Verb add_lab_from_run_verb(CLI::App& app, CommonOptions&) {
   auto o = std::make_shared<LabFromRunOptions>();
-  CLI::App* cmd = app.add_subcommand("lab-from-run", "Write a run's shear stage as a lab-data file (twin experiments)");
+  CLI::App* cmd = app.add_subcommand(
+      "lab-from-run", "Write a run's shear stage as a lab-data file (twin experiments)");
   cmd->add_option("RUN_DIR", o->run_dir, "Results folder of a dssdem run")->required();
   cmd->add_option("--out", o->out_file, "Lab-data CSV file to write")->required();
   cmd->add_option("--test-id", o->test_id, "The lab test's ID (default: the run's case id)");
-  cmd->add_option("--every-pct", o->every_pct, "One reading per this much shear strain, % (default 0.1)");
+  cmd->add_option("--every-pct", o->every_pct,
+                  "One reading per this much shear strain, % (default 0.1)");
   return {cmd, [o] { return run_lab_from_run(*o); }};
 }
 

@@ -1,8 +1,8 @@
 // dssdem: the command line. Each verb registers its options from its own file (verbs.hpp).
 // Exit codes (DESIGN.md): 0 ok, 2 bad input, 3 the simulation failed, 130 interrupted.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <vector>
 
@@ -17,14 +17,10 @@ int main(int argc, char** argv) {
 
   cli::CommonOptions common;
   const std::vector<cli::Verb> verbs = {
-      cli::add_scene_verb(app, common),
-      cli::add_bench_verb(app, common),
-      cli::add_report_verb(app, common),
-      cli::add_run_verb(app, common),
-      cli::add_check_verb(app, common),
-      cli::add_resume_verb(app, common),
-      cli::add_sweep_verb(app, common),
-      cli::add_calibrate_verb(app, common),
+      cli::add_scene_verb(app, common),        cli::add_bench_verb(app, common),
+      cli::add_report_verb(app, common),       cli::add_run_verb(app, common),
+      cli::add_check_verb(app, common),        cli::add_resume_verb(app, common),
+      cli::add_sweep_verb(app, common),        cli::add_calibrate_verb(app, common),
       cli::add_lab_from_run_verb(app, common),
   };
 
@@ -43,8 +39,10 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "dssdem: error: {}\n", e.what());
     return 2;
   } catch (const io::OutputError& e) {
-    fmt::print(stderr, "dssdem: error: cannot write the results: {}; what was written before is "
-               "kept (a run can go on with `dssdem resume DIR` once the disk has room)\n", e.what());
+    fmt::print(stderr,
+               "dssdem: error: cannot write the results: {}; what was written before is "
+               "kept (a run can go on with `dssdem resume DIR` once the disk has room)\n",
+               e.what());
     return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "dssdem: the simulation failed: {}\n", e.what());

@@ -14,7 +14,8 @@ Progress::Progress(std::FILE* out, double plain_interval_s)
       last_(std::chrono::steady_clock::now()) {}
 
 bool Progress::due() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >=
+         interval_s_;
 }
 
 void Progress::update(const std::string& text, bool force) {

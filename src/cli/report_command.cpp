@@ -15,21 +15,25 @@ Verb add_report_verb(CLI::App& app, CommonOptions&) {
   auto slab_mm = std::make_shared<double>(0.0);
   CLI::App* cmd = app.add_subcommand(
       "report", "Draw the paper's figures (PNG, SVG) and report.html from results folders");
-  cmd->add_option("DIR", options->run_dirs, "Results folders of dssdem run, overlaid in every figure")
+  cmd->add_option("DIR", options->run_dirs,
+                  "Results folders of dssdem run, overlaid in every figure")
       ->required();
   // One file per --lab (repeat it), so that a folder after it is still a DIR.
-  cmd->add_option("--lab", options->lab_files, "Lab DSS test file to overlay (docs/LAB-DATA.md); repeat for more")
+  cmd->add_option("--lab", options->lab_files,
+                  "Lab DSS test file to overlay (docs/LAB-DATA.md); repeat for more")
       ->allow_extra_args(false);
   cmd->add_option("--out", options->out_dir,
                   "Report folder (default: DIR/figures for one run, ./report for several)");
-  CLI::Option* slab = cmd->add_option("--slab-mm", *slab_mm,
-                                      "Thickness of the force-chain cross-section, mm (default: one "
-                                      "mean contact branch length, about a ball diameter)");
+  CLI::Option* slab =
+      cmd->add_option("--slab-mm", *slab_mm,
+                      "Thickness of the force-chain cross-section, mm (default: one "
+                      "mean contact branch length, about a ball diameter)");
   return {cmd, [options, slab_mm, slab] {
             if (slab->count() > 0) options->slab_thickness_mm = *slab_mm;
             try {
               const report::ReportResult r = report::make_report(*options);
-              fmt::print(stderr, "report: {} figures (PNG and SVG) and {}\n", r.figures.size() / 2, r.html_path);
+              fmt::print(stderr, "report: {} figures (PNG and SVG) and {}\n", r.figures.size() / 2,
+                         r.html_path);
               return 0;
             } catch (const io::InputError&) {
               throw;  // bad input: main() reports it with exit code 2

@@ -3,23 +3,23 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
-#include "dss/feasibility.hpp"
 #include "dss/dss_run.hpp"
+#include "dss/feasibility.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "io/force_chains.hpp"
-#include "io/vtk_writer.hpp"
-#include "report/report.hpp"
 #include "io/input_error.hpp"
 #include "io/run_outputs.hpp"
+#include "io/vtk_writer.hpp"
+#include "report/report.hpp"
 
 namespace cli {
 
@@ -35,24 +35,31 @@ dss::CaseSpec load_case(const RunOptions& o) {
     const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
                          0.5 * spec.specimen.ball_diameter_m;
     if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
-      if (o.notes) fmt::print(stderr, "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} mm to fit the specimen\n",
-                 *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
+      if (o.notes)
+        fmt::print(stderr,
+                   "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} "
+                   "mm to fit the specimen\n",
+                   *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
       spec.measurement.sphere_radius_m = limit;
     }
   }
   if (o.gamma_max_pct) {
     if (!(*o.gamma_max_pct > 0.0 && *o.gamma_max_pct <= 100.0)) {
-      throw io::InputError(fmt::format("--gamma-max: found {}, expected a strain in (0, 100] %", *o.gamma_max_pct));
+      throw io::InputError(
+          fmt::format("--gamma-max: found {}, expected a strain in (0, 100] %", *o.gamma_max_pct));
     }
     spec.shear.gamma_max = *o.gamma_max_pct / 100.0;
   }
-  if (o.scale || o.gamma_max_pct) io::check_case_physics(spec, o.case_file + " (with command-line overrides)");
+  if (o.scale || o.gamma_max_pct)
+    io::check_case_physics(spec, o.case_file + " (with command-line overrides)");
   return spec;
 }
 
 namespace {
 
-const char* stage_label(dss::Stage s) { return dss::stage_name(s); }
+const char* stage_label(dss::Stage s) {
+  return dss::stage_name(s);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -77,10 +84,17 @@ class FolderObserver : public dss::RunObserver {
  public:
   FolderObserver(const std::string& dir, bool quiet, bool vtk, double checkpoint_every_s,
                  const dss::CaseSpec& spec, const io::ResultsState* resumed = nullptr)
-      : dir_(dir), history_(open_history(dir, resumed)), log_(dir + "/log.txt", resumed != nullptr),
-        quiet_(quiet), vtk_(vtk), series_(dir + "/vtk/snapshots.pvd"),
-        start_(std::chrono::steady_clock::now()), stage_start_(start_), spec_(spec),
-        checkpoint_every_s_(checkpoint_every_s), last_checkpoint_(start_) {
+      : dir_(dir),
+        history_(open_history(dir, resumed)),
+        log_(dir + "/log.txt", resumed != nullptr),
+        quiet_(quiet),
+        vtk_(vtk),
+        series_(dir + "/vtk/snapshots.pvd"),
+        start_(std::chrono::steady_clock::now()),
+        stage_start_(start_),
+        spec_(spec),
+        checkpoint_every_s_(checkpoint_every_s),
+        last_checkpoint_(start_) {
     if (resumed) {
       series_.load_existing();
       series_.keep_first(resumed->vtk_series_entries);
@@ -109,8 +123,9 @@ class FolderObserver : public dss::RunObserver {
     r.vtk_series_entries = series_.size();
     r.wall_seconds = wall_seconds();
     r.sessions = sessions_;
-    const std::string path = io::write_checkpoint(
-        dir_, run.simulation().step_count(), io::encode_checkpoint(spec_, run.state(), run.simulation(), r));
+    const std::string path =
+        io::write_checkpoint(dir_, run.simulation().step_count(),
+                             io::encode_checkpoint(spec_, run.state(), run.simulation(), r));
     last_checkpoint_ = std::chrono::steady_clock::now();
     log_.line(fmt::format("checkpoint: {} ({} stage, step {})", path,
                           stage_label(run.position().stage), run.simulation().step_count()));
@@ -197,13 +212,18 @@ int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
       run.run_all();
     } catch (const dss::SimulationFailure& e) {
       stats.status = std::string("failed: ") + e.what();
-      stopped = fmt::format("the simulation failed: {}; the history so far is in {}/history.csv and "
-                            "the last checkpoint (if any) in {}", e.what(), dir, io::checkpoint_dir(dir));
+      stopped = fmt::format(
+          "the simulation failed: {}; the history so far is in {}/history.csv and "
+          "the last checkpoint (if any) in {}",
+          e.what(), dir, io::checkpoint_dir(dir));
       code = 3;
     } catch (const RunInterrupted& e) {
-      stats.status = fmt::format("interrupted at step {}: continue with `dssdem resume {}`", e.step, dir);
-      stopped = fmt::format("interrupted (signal {}) at step {}: checkpoint written to {}; continue "
-                            "the run with: dssdem resume {}", e.signal, e.step, e.checkpoint, dir);
+      stats.status =
+          fmt::format("interrupted at step {}: continue with `dssdem resume {}`", e.step, dir);
+      stopped = fmt::format(
+          "interrupted (signal {}) at step {}: checkpoint written to {}; continue "
+          "the run with: dssdem resume {}",
+          e.signal, e.step, e.checkpoint, dir);
       code = 130;
     }
   }
@@ -238,23 +258,27 @@ int run_case(const RunOptions& o) {
   if (!o.force && std::filesystem::exists(io::checkpoint_dir(dir))) {
     throw io::InputError(fmt::format(
         "{}: the results folder holds a run's checkpoint; continue that run with `dssdem resume "
-        "{}`, or pass --force to start again (the checkpoint is then removed)", dir, dir));
+        "{}`, or pass --force to start again (the checkpoint is then removed)",
+        dir, dir));
   }
   io::prepare_output_dir(dir, o.force);
-  io::remove_checkpoints(dir);  // a forced run starts afresh: no old checkpoint may be resumed into it
+  io::remove_checkpoints(
+      dir);  // a forced run starts afresh: no old checkpoint may be resumed into it
   io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
 
   FolderObserver observer(dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec);
-  observer.on_message(fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
-                                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls,
-                                  spec.scale, omp_get_max_threads(), dir));
+  observer.on_message(
+      fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
+                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls, spec.scale,
+                  omp_get_max_threads(), dir));
   dss::DssRun run(spec, observer);
   return drive(run, observer, dir);
 }
 
 int resume_run(const ResumeOptions& o) {
   if (!std::filesystem::is_directory(o.dir)) {
-    throw io::InputError(fmt::format("{}: no such results folder, expected the --out folder of a `dssdem run`", o.dir));
+    throw io::InputError(fmt::format(
+        "{}: no such results folder, expected the --out folder of a `dssdem run`", o.dir));
   }
   std::string path;
   std::vector<std::string> skipped;
@@ -265,9 +289,10 @@ int resume_run(const ResumeOptions& o) {
   const dss::RunPosition pos = c.run.position;
   observer.on_message(fmt::format(
       "dssdem {} resume {}: case {} from {} ({} stage{}, step {}), {} threads; history.csv cut "
-      "to its {} bytes at the checkpoint", DSSDEM_VERSION_STRING, o.dir, spec.id, path,
-      stage_label(pos.stage), pos.finished ? ", finished" : "", c.sim->step_count(),
-      omp_get_max_threads(), c.results.history_bytes));
+      "to its {} bytes at the checkpoint",
+      DSSDEM_VERSION_STRING, o.dir, spec.id, path, stage_label(pos.stage),
+      pos.finished ? ", finished" : "", c.sim->step_count(), omp_get_max_threads(),
+      c.results.history_bytes));
   dss::DssRun run(spec, observer, std::move(c.run), std::move(c.sim));
   return drive(run, observer, o.dir);
 }
@@ -280,21 +305,25 @@ int check_case(const RunOptions& o) {
   const dem::CriticalTimeStep crit_gen =
       dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
-  fmt::print("  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
-             "multiplier {:.4f}\n", spec.specimen.n_balls, dss::fill_fraction(spec.specimen),
-             dss::kMaxFillFraction, dss::radius_multiplier(spec));
-  fmt::print("  dt: generation {:.3g} s = {:.3f} x critical, consolidation {:.3g} s = {:.3f} x, "
-             "shear {:.3g} s = {:.3f} x (critical {:.3g} s, {})\n",
-             spec.generation.dt_s, spec.generation.dt_s / crit_gen.dt_s, spec.consolidation.dt_s,
-             spec.consolidation.dt_s / crit.dt_s, spec.shear.dt_s, spec.shear.dt_s / crit.dt_s,
-             crit.dt_s, crit.mode);
+  fmt::print(
+      "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
+      "multiplier {:.4f}\n",
+      spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
+      dss::radius_multiplier(spec));
+  fmt::print(
+      "  dt: generation {:.3g} s = {:.3f} x critical, consolidation {:.3g} s = {:.3f} x, "
+      "shear {:.3g} s = {:.3f} x (critical {:.3g} s, {})\n",
+      spec.generation.dt_s, spec.generation.dt_s / crit_gen.dt_s, spec.consolidation.dt_s,
+      spec.consolidation.dt_s / crit.dt_s, spec.shear.dt_s, spec.shear.dt_s / crit.dt_s, crit.dt_s,
+      crit.mode);
   return 0;
 }
 
 namespace {
 void add_case_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("CASE", o.case_file, "Case file (TOML)")->required();
-  cmd->add_option("--scale", o.scale, "Multiply the specimen's diameter and height by S (balls by S^3)");
+  cmd->add_option("--scale", o.scale,
+                  "Multiply the specimen's diameter and height by S (balls by S^3)");
   cmd->add_option("--gamma-max", o.gamma_max_pct, "Final shear strain, % (overrides the case)");
 }
 }  // namespace
@@ -315,7 +344,8 @@ Verb add_run_verb(CLI::App& app, CommonOptions& common) {
 
 Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
   auto o = std::make_shared<ResumeOptions>();
-  CLI::App* cmd = app.add_subcommand("resume", "Continue an interrupted run from its newest valid checkpoint");
+  CLI::App* cmd =
+      app.add_subcommand("resume", "Continue an interrupted run from its newest valid checkpoint");
   cmd->add_option("DIR", o->dir, "Results folder of the run")->required();
   cmd->add_flag("--quiet", o->quiet, "No live progress line");
   cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
@@ -327,7 +357,8 @@ Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
 
 Verb add_check_verb(CLI::App& app, CommonOptions&) {
   auto o = std::make_shared<RunOptions>();
-  CLI::App* cmd = app.add_subcommand("check", "Validate a DSS case without running it (writes nothing)");
+  CLI::App* cmd =
+      app.add_subcommand("check", "Validate a DSS case without running it (writes nothing)");
   add_case_options(cmd, *o);
   return {cmd, [o] { return check_case(*o); }};
 }

@@ -10,7 +10,7 @@ namespace cli {
 
 struct RunOptions {
   std::string case_file;
-  std::string out_dir;              // default: results/<id>
+  std::string out_dir;  // default: results/<id>
   std::optional<double> scale;
   std::optional<double> gamma_max_pct;
   bool force = false;

@@ -36,16 +36,20 @@ dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* l
   if (s.dt_s > crit.dt_s) {
     throw io::InputError(fmt::format(
         "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
-        "mode); use a smaller dt_s", cfg.dt_where.empty() ? cfg.file + ": [scene] dt_s" : cfg.dt_where,
-        s.dt_s, crit.dt_s, crit.mode));
+        "mode); use a smaller dt_s",
+        cfg.dt_where.empty() ? cfg.file + ": [scene] dt_s" : cfg.dt_where, s.dt_s, crit.dt_s,
+        crit.mode));
   }
   if (log) {
-    *log += fmt::format("time step {:.4g} s = {:.3f} x critical {:.4g} s ({}); {:.3f} x the "
-                        "dense-assembly bound {:.4g} s ({})\n", s.dt_s, s.dt_s / crit.dt_s,
-                        crit.dt_s, crit.mode, s.dt_s / dense.dt_s, dense.dt_s, dense.mode);
+    *log += fmt::format(
+        "time step {:.4g} s = {:.3f} x critical {:.4g} s ({}); {:.3f} x the "
+        "dense-assembly bound {:.4g} s ({})\n",
+        s.dt_s, s.dt_s / crit.dt_s, crit.dt_s, crit.mode, s.dt_s / dense.dt_s, dense.dt_s,
+        dense.mode);
     if (s.dt_s > dense.dt_s) {
-      *log += "warning: dt_s is above the dense-assembly bound: a packed assembly may heat up "
-              "instead of settling (see docs/PHYSICS.md, time step)\n";
+      *log +=
+          "warning: dt_s is above the dense-assembly bound: a packed assembly may heat up "
+          "instead of settling (see docs/PHYSICS.md, time step)\n";
     }
   }
   return dem::Simulation(std::move(p), std::move(mt), cfg.walls, s);
@@ -90,7 +94,8 @@ int run_scene(const SceneOptions& o) {
   namespace fs = std::filesystem;
   for (const auto& e : fs::directory_iterator(o.out_dir)) {
     const std::string name = e.path().filename().string();
-    if (name == "walls.csv" || (name.rfind("particles_", 0) == 0 && e.path().extension() == ".csv")) {
+    if (name == "walls.csv" ||
+        (name.rfind("particles_", 0) == 0 && e.path().extension() == ".csv")) {
       fs::remove(e.path());
     }
   }
@@ -98,7 +103,8 @@ int run_scene(const SceneOptions& o) {
   fmt::print(stderr, "scene: {} balls, {} walls, {} steps, {} threads\n", sim.particles().size(),
              sim.walls().size(), cfg.steps, omp_get_max_threads());
 
-  std::unique_ptr<std::FILE, io::FileCloser> walls_csv(io::open_for_writing(o.out_dir + "/walls.csv"));
+  std::unique_ptr<std::FILE, io::FileCloser> walls_csv(
+      io::open_for_writing(o.out_dir + "/walls.csv"));
   fmt::print(walls_csv.get(), "step,time_s,wall,fx_N,fy_N,fz_N\n");
   auto write_walls = [&] {
     for (std::size_t w = 0; w < sim.walls().size(); ++w) {
@@ -107,7 +113,8 @@ int run_scene(const SceneOptions& o) {
                  sim.time_s(), w, f.x, f.y, f.z);
     }
     std::fflush(walls_csv.get());
-    if (std::ferror(walls_csv.get())) throw std::runtime_error(o.out_dir + "/walls.csv: write failed (disk full?)");
+    if (std::ferror(walls_csv.get()))
+      throw std::runtime_error(o.out_dir + "/walls.csv: write failed (disk full?)");
   };
 
   write_particles(sim, o.out_dir);
@@ -126,30 +133,37 @@ int run_scene(const SceneOptions& o) {
       write_particles(sim, o.out_dir);
     }
     if ((s & 255) == 0 && progress.due()) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double rate = s / elapsed;
       progress.update(fmt::format("scene {:5.1f} %  step {}/{}  {:.0f} steps/s  ETA {}",
                                   100.0 * s / cfg.steps, s, cfg.steps, rate,
                                   format_duration((cfg.steps - s) / rate)));
     }
     if ((s & 1023) == 0) {
-      const dem::Vec3& x0 = std::as_const(sim).particles().position_m[0];  // read only: the force pass keeps its records
+      const dem::Vec3& x0 = std::as_const(sim)
+                                .particles()
+                                .position_m[0];  // read only: the force pass keeps its records
       if (!std::isfinite(x0.x + x0.y + x0.z)) {
-        throw std::runtime_error(fmt::format("non-finite ball position at step {}: the run is unstable; use a smaller dt_s", s));
+        throw std::runtime_error(fmt::format(
+            "non-finite ball position at step {}: the run is unstable; use a smaller dt_s", s));
       }
     }
   }
   progress.finish();
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fmt::print(stderr, "scene: done, {} steps in {:.2f} s, {:.3g} particle-steps/s, {} neighbour rebuilds\n",
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print(stderr,
+             "scene: done, {} steps in {:.2f} s, {:.3g} particle-steps/s, {} neighbour rebuilds\n",
              cfg.steps, elapsed, cfg.steps * static_cast<double>(sim.particles().size()) / elapsed,
              sim.neighbors().rebuild_count());
   if (sim.lookahead_misses() > 0) {
-    fmt::print(stderr,
-               "scene: note: {} steps in runs of steps went ahead although the rebuild or near-pair "
-               "trigger would have stopped them (the one-step look-ahead fell short); the results "
-               "may differ from those of single steps by a step's rebuild\n",
-               sim.lookahead_misses());
+    fmt::print(
+        stderr,
+        "scene: note: {} steps in runs of steps went ahead although the rebuild or near-pair "
+        "trigger would have stopped them (the one-step look-ahead fell short); the results "
+        "may differ from those of single steps by a step's rebuild\n",
+        sim.lookahead_misses());
   }
   return 0;
 }

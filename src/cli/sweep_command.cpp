@@ -29,7 +29,7 @@ struct SweepOptions {
   std::string out_dir = "results/sweep";
   std::optional<double> scale;
   std::optional<double> gamma_max_pct;
-  int jobs = 0;              // 0: cores / threads per case
+  int jobs = 0;  // 0: cores / threads per case
   int threads_per_case = 1;
   bool force = false;
 };
@@ -45,7 +45,8 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
         if (e.path().extension() == ".toml") found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
-      if (found.empty()) throw io::InputError(fmt::format("{}: no .toml case files in this folder", in));
+      if (found.empty())
+        throw io::InputError(fmt::format("{}: no .toml case files in this folder", in));
       cases.insert(cases.end(), found.begin(), found.end());
     } else if (fs::exists(in)) {
       cases.push_back(in);
@@ -58,10 +59,23 @@ std::vector<std::string> collect_cases(const std::vector<std::string>& inputs) {
 
 // The contract's summary keys first, in their order, then any others in name order.
 std::vector<std::string> sweep_columns(const std::vector<nlohmann::json>& summaries) {
-  std::vector<std::string> cols = {"case_id", "n_balls", "e_c", "e_c_global", "sigma_zz_c_kPa",
-      "k0", "k0_wall", "peak_stress_ratio", "gamma_at_peak_pct", "stress_ratio_at_5pct",
-      "eps_v_at_5pct", "k_at_5pct", "steps_total", "wall_seconds", "particle_steps_per_second",
-      "threads", "version"};
+  std::vector<std::string> cols = {"case_id",
+                                   "n_balls",
+                                   "e_c",
+                                   "e_c_global",
+                                   "sigma_zz_c_kPa",
+                                   "k0",
+                                   "k0_wall",
+                                   "peak_stress_ratio",
+                                   "gamma_at_peak_pct",
+                                   "stress_ratio_at_5pct",
+                                   "eps_v_at_5pct",
+                                   "k_at_5pct",
+                                   "steps_total",
+                                   "wall_seconds",
+                                   "particle_steps_per_second",
+                                   "threads",
+                                   "version"};
   std::vector<std::string> extra;
   for (const auto& s : summaries) {
     for (const auto& [k, v] : s.items()) {
@@ -117,10 +131,12 @@ int run_sweep(const SweepOptions& o) {
     r.case_text = study::read_text_file(cases[k]);
     r.out_dir = o.out_dir + "/" + ids[k];
     if (o.scale) r.run_args.insert(r.run_args.end(), {"--scale", fmt::format("{}", *o.scale)});
-    if (o.gamma_max_pct) r.run_args.insert(r.run_args.end(), {"--gamma-max", fmt::format("{}", *o.gamma_max_pct)});
+    if (o.gamma_max_pct)
+      r.run_args.insert(r.run_args.end(), {"--gamma-max", fmt::format("{}", *o.gamma_max_pct)});
     requests.push_back(std::move(r));
   }
-  fmt::print(stderr, "sweep: {} cases, {}; results in {}\n", cases.size(), pool.describe(), o.out_dir);
+  fmt::print(stderr, "sweep: {} cases, {}; results in {}\n", cases.size(), pool.describe(),
+             o.out_dir);
   std::vector<int> exit_code(cases.size(), -1);
   const std::vector<study::RunOutcome> outcomes =
       pool.run(requests, [&](std::size_t k, const study::RunOutcome& r) {
@@ -174,8 +190,11 @@ Verb add_sweep_verb(CLI::App& app, CommonOptions&) {
   cmd->add_option("--out", o->out_dir, "Results folder (one subfolder per case, plus sweep.csv)");
   cmd->add_option("--scale", o->scale, "Scale every case (see run --scale)");
   cmd->add_option("--gamma-max", o->gamma_max_pct, "Final shear strain of every case, %");
-  cmd->add_option("--jobs", o->jobs, "Cases run at once on each rank (default: its cores / threads per case)")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads-per-case", o->threads_per_case, "Threads of each run (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", o->jobs,
+                  "Cases run at once on each rank (default: its cores / threads per case)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads-per-case", o->threads_per_case, "Threads of each run (default 1)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--force", o->force, "Write over an existing results folder");
   return {cmd, [o] { return run_sweep(*o); }};
 }

@@ -44,7 +44,8 @@ PassDisplacement finish_balls(const Particles& p, const NeighborList& nl,
     Lanes record[kLanes];
     const Lanes motion[8] = {x.x, x.y, x.z, xr[3], v.x, v.y, v.z, vm[3]};
     pair_records(motion, record);
-    for (int l = 0; l < kLanes; ++l) __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
+    for (int l = 0; l < kLanes; ++l)
+      __builtin_memcpy(state[i + l].value, &record[l], sizeof(Lanes));
     Lanes spin[4];  // balls 0 and 2, 4 and 6, 1 and 3, 5 and 7: (wx wy wz 0) each
     spin_quads(w, spin);
     constexpr int kQuadBall[8] = {0, 2, 4, 6, 1, 3, 5, 7};
@@ -64,9 +65,9 @@ PassDisplacement finish_balls(const Particles& p, const NeighborList& nl,
     double* r = state[k].value;
     const auto vec = [](const Vec3& a) { return Vector3<double>{a.x, a.y, a.z}; };
     Vector3<double> x{r[0], r[1], r[2]}, v{r[4], r[5], r[6]}, w{r[8], r[9], r[10]};
-    const double d2 = leapfrog_step(x, v, w, vec(sum[k].force_N), vec(sum[k].torque_N_m),
-                                    p.mass_kg[k], r[7], p.inv_inertia_per_kg_m2[k],
-                                    vec(nl.position_at_build_m[k]), *move);
+    const double d2 =
+        leapfrog_step(x, v, w, vec(sum[k].force_N), vec(sum[k].torque_N_m), p.mass_kg[k], r[7],
+                      p.inv_inertia_per_kg_m2[k], vec(nl.position_at_build_m[k]), *move);
     r[0] = x.x, r[1] = x.y, r[2] = x.z;
     r[4] = v.x, r[5] = v.y, r[6] = v.z;
     r[8] = w.x, r[9] = w.y, r[10] = w.z;

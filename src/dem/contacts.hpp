@@ -11,11 +11,11 @@
 namespace dem {
 
 struct BallContactView {
-  std::uint32_t i, j;   // current indices; i owns the pair
-  Vec3 point_m;         // midway through the overlap
-  Vec3 normal;          // unit, i -> j
+  std::uint32_t i, j;  // current indices; i owns the pair
+  Vec3 point_m;        // midway through the overlap
+  Vec3 normal;         // unit, i -> j
   double overlap_m;
-  Vec3 force_on_i_N;    // elastic force j exerts on i
+  Vec3 force_on_i_N;  // elastic force j exerts on i
   double normal_stiffness_N_per_m;
 };
 
@@ -46,7 +46,7 @@ struct WallContactView {
   std::uint32_t ball;
   std::size_t wall;
   Vec3 point_m;
-  Vec3 normal;          // unit, ball -> wall
+  Vec3 normal;  // unit, ball -> wall
   double overlap_m;
   Vec3 force_on_ball_N;  // elastic part
 };
@@ -63,8 +63,9 @@ void for_each_wall_contact(const Simulation& sim, Fn&& fn) {
       const WallContact c = wall.contact(p.position_m[i], p.radius_m[i]);
       if (c.gap_m >= 0.0) continue;
       const double overlap = -c.gap_m;
-      const PairConstants pc = sim.materials().wall_pair(
-          p.material[i], wall.normal_stiffness_N_per_m, wall.shear_stiffness_N_per_m, wall.friction);
+      const PairConstants pc =
+          sim.materials().wall_pair(p.material[i], wall.normal_stiffness_N_per_m,
+                                    wall.shear_stiffness_N_per_m, wall.friction);
       fn(WallContactView{i, w, p.position_m[i] + c.normal * (p.radius_m[i] - 0.5 * overlap),
                          c.normal, overlap, cand.shear_N[k] - c.normal * (pc.kn * overlap)});
     }

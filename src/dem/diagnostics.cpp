@@ -63,8 +63,14 @@ double unbalanced_force_ratio(const Simulation& sim) {
   }
   double contact = 0.0;
   std::size_t n = 0;
-  for_each_ball_contact(sim, [&](const BallContactView& c) { contact += norm(c.force_on_i_N); ++n; });
-  for_each_wall_contact(sim, [&](const WallContactView& c) { contact += norm(c.force_on_ball_N); ++n; });
+  for_each_ball_contact(sim, [&](const BallContactView& c) {
+    contact += norm(c.force_on_i_N);
+    ++n;
+  });
+  for_each_wall_contact(sim, [&](const WallContactView& c) {
+    contact += norm(c.force_on_ball_N);
+    ++n;
+  });
   if (n == 0 || p.size() == 0) return 0.0;
   return (resultant / static_cast<double>(p.size())) / (contact / static_cast<double>(n));
 }

@@ -6,9 +6,9 @@
 namespace dem {
 
 struct Energies {
-  double kinetic_J = 0.0;   // translational + rotational, from the half-step velocities
-  double elastic_J = 0.0;   // normal and shear springs of ball-ball and ball-wall contacts
-  double gravity_J = 0.0;   // -sum m g.x (zero reference at the origin)
+  double kinetic_J = 0.0;  // translational + rotational, from the half-step velocities
+  double elastic_J = 0.0;  // normal and shear springs of ball-ball and ball-wall contacts
+  double gravity_J = 0.0;  // -sum m g.x (zero reference at the origin)
 };
 
 Energies energies(const Simulation& sim);

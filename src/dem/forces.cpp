@@ -5,16 +5,16 @@
 // Shape of the pass: one OpenMP parallel region per step, or one for a run of steps
 // (integrate_steps, which Simulation::run() uses) with no barrier between the passes: a thread
 // starts its next pass as soon as the threads whose balls it needs are far enough, waiting on
-// their flags (spin_barrier.hpp). The kernel reads each ball's state from one record per ball (BallState: two
-// cache lines per partner, not five arrays); the records are copied from the particles only when
-// the last pass did not leave them current (ForceScratch::state_current). The balls are cut into
-// fixed blocks of 128, and each thread takes a contiguous run of blocks with its share of the
-// pairs (shares that follow the threads' measured speeds, thread_balance.hpp, so that a slower or
-// busier core gets fewer). A thread first evaluates its crossing pairs, those whose partner is in
-// a later thread's run, and adds them to those partners' sums (see run_pass_thread). Then it finds
-// the wall contacts of its run's balls (each wall's candidates in fixed chunks: the shape's
-// geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record per
-// candidate (WallShare; wall_kernel.cpp), and sweeps its blocks; for each block:
+// their flags (spin_barrier.hpp). The kernel reads each ball's state from one record per ball
+// (BallState: two cache lines per partner, not five arrays); the records are copied from the
+// particles only when the last pass did not leave them current (ForceScratch::state_current). The
+// balls are cut into fixed blocks of 128, and each thread takes a contiguous run of blocks with its
+// share of the pairs (shares that follow the threads' measured speeds, thread_balance.hpp, so that
+// a slower or busier core gets fewer). A thread first evaluates its crossing pairs, those whose
+// partner is in a later thread's run, and adds them to those partners' sums (see run_pass_thread).
+// Then it finds the wall contacts of its run's balls (each wall's candidates in fixed chunks: the
+// shape's geometry and the contact law on SIMD lanes, 2 x 8 candidates at a time) into one record
+// per candidate (WallShare; wall_kernel.cpp), and sweeps its blocks; for each block:
 //  1. its near pairs (those its balls own that may touch, NearPairs), in fixed chunks of 128:
 //     the contact law on SIMD lanes, 2 x 8 pairs at a time (new shear history, force, n x F,
 //     both arms), then each pair added to its two balls' running sums, one SIMD multiply-add per
@@ -82,8 +82,8 @@ void snapshot_balls(const Particles& p, BallState* __restrict state,
     const Vec3& x = p.position_m[i];
     const Vec3& v = p.velocity_m_s[i];
     const Vec3& w = p.spin_rad_s[i];
-    state[i] = BallState{{x.x, x.y, x.z, p.radius_m[i], v.x, v.y, v.z, p.inv_mass_per_kg[i],
-                          w.x, w.y, w.z, 0.0}};
+    state[i] = BallState{
+        {x.x, x.y, x.z, p.radius_m[i], v.x, v.y, v.z, p.inv_mass_per_kg[i], w.x, w.y, w.z, 0.0}};
   }
 }
 
@@ -129,24 +129,24 @@ struct PassPlan {
   const MaterialTable* mt = nullptr;
   const LeapfrogSettings* move = nullptr;  // null: forces only
   double dt = 0.0;
-  std::size_t n = 0, blocks = 0;           // n == 0: nothing to do (no balls, or no list yet)
-  bool records_current = false;            // false: the sweeps first copy the balls' state
-  bool uniform = false;                    // one material
-  MassRange known;                         // the masses' range, when the records are current
+  std::size_t n = 0, blocks = 0;  // n == 0: nothing to do (no balls, or no list yet)
+  bool records_current = false;   // false: the sweeps first copy the balls' state
+  bool uniform = false;           // one material
+  MassRange known;                // the masses' range, when the records are current
   // Per thread, the slots for the copies of the balls its pairs reach beyond its run: as many as
   // the near pairs of any block's predecessors reach past its first ball (found by the sort).
   std::uint32_t copy_width = 0;
-  std::uint64_t number = 0;                // this pass's number, for the threads' flags
+  std::uint64_t number = 0;  // this pass's number, for the threads' flags
   std::uint32_t spins = SpinBarrier::kDefaultSpinsBeforeYield;  // before a waiting thread yields
-  std::vector<double> share;               // each thread's fraction of the pairs (empty: equal)
-  std::vector<WallShape> shape;            // the walls where they are at this pass
+  std::vector<double> share;     // each thread's fraction of the pairs (empty: equal)
+  std::vector<WallShape> shape;  // the walls where they are at this pass
   // In a run of passes with no barrier between them (integrate_steps): the pass before (its
   // number; 0 when there is none, or when it ended before this one began) and its shares, whose
   // sweeps may still be under way as this pass starts.
   std::uint64_t previous = 0;
   std::vector<double> previous_share;
-  std::size_t parity = 0;                  // which half of the per-pass arrays is this pass's
-  std::size_t slots = 0;                   // threads the per-thread arrays have room for
+  std::size_t parity = 0;  // which half of the per-pass arrays is this pass's
+  std::size_t slots = 0;   // threads the per-thread arrays have room for
 };
 
 // The first block of thread `thread`'s run of `threads`: contiguous runs of blocks, each with its
@@ -164,7 +164,10 @@ std::size_t run_start(const std::vector<double>& share, const std::uint32_t* blo
   std::size_t lo = 0, hi = blocks;  // first block whose first pair is at or past the target
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (block_first[mid] < target) lo = mid + 1; else hi = mid;
+    if (block_first[mid] < target)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   // The block edge nearest the target: always the one at or past it gave the earlier thread up
   // to a block more than its share, half a block on average, and the shares, which follow the
@@ -240,7 +243,8 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
     if (plan.records_current) {
       const double* record = scratch.ball_state.data()->value;
       constexpr std::size_t kStride = sizeof(BallState) / sizeof(double);
-      near.sort_out(BallPositions{record, kStride, record + 3, kStride}, n, nl, kBallBlock, margin_m);
+      near.sort_out(BallPositions{record, kStride, record + 3, kStride}, n, nl, kBallBlock,
+                    margin_m);
     } else {
       near.sort_out(p, nl, kBallBlock, margin_m);
     }
@@ -321,8 +325,8 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
 // sweep_partner): the same inputs, so the same bits, while the partners may already have moved.
 // Where runs are shorter than the pairs' reach, the crossing pairs of two threads reach the same
 // balls: the later thread then takes its turn after the earlier one (a chain of flags).
-void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls,
-                     NeighborList& nl, ForceScratch& scratch, std::size_t me, std::size_t threads,
+void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls, NeighborList& nl,
+                     ForceScratch& scratch, std::size_t me, std::size_t threads,
                      SpinBarrier* barrier) {
   const std::size_t n = plan.n, blocks = plan.blocks;
   if (n == 0) return;
@@ -356,8 +360,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   MassRange range = plan.known;
   if (!plan.records_current) {
     const std::size_t b0 = blocks * me / threads, b1 = blocks * (me + 1) / threads;
-    snapshot_balls(p, state, material, std::min(n, b0 * kBallBlock),
-                   std::min(n, b1 * kBallBlock), range);
+    snapshot_balls(p, state, material, std::min(n, b0 * kBallBlock), std::min(n, b1 * kBallBlock),
+                   range);
     scratch.thread_mass_range[me] = range;
     barrier->wait(u32(threads));
     for (std::size_t t = 0; t < threads; ++t) {
@@ -503,8 +507,8 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
     for (std::int64_t c0 = lo / kWallChunk * kWallChunk; c0 < hi; c0 += kWallChunk) {
       // The plan's copy of the shape: the walls move on between passes.
       wall_contacts(plan.shape[w], uniform, uniform_wall_mass, state, p, cand.ball.data(),
-                    per_material, dt, sqrt_wall_m_eff, cand.shear_N.data(), wall_chunk, w_share,
-                    c0, std::max(lo, c0), std::min(hi, c0 + kWallChunk));
+                    per_material, dt, sqrt_wall_m_eff, cand.shear_N.data(), wall_chunk, w_share, c0,
+                    std::max(lo, c0), std::min(hi, c0 + kWallChunk));
     }
   }
   if (received_end > first_ball) wait_for(me - 1);
@@ -582,7 +586,8 @@ Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& 
       const double* end = scratch.thread_end_s.data() + at;
       double mean = 0.0;
       for (std::size_t t = 0; t < threads; ++t) mean += seconds[t];
-      const double gap = mean / static_cast<double>(threads) / (2.0 * static_cast<double>(threads - 1));
+      const double gap =
+          mean / static_cast<double>(threads) / (2.0 * static_cast<double>(threads - 1));
       for (std::size_t t = 1; t < threads; ++t) {
         const double off = end[t] - end[0] - static_cast<double>(t) * gap;
         seconds[t] = std::max(0.5 * seconds[t], seconds[t] + kLagGain * off);
@@ -594,7 +599,8 @@ Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& 
   const std::size_t blocks = plan.blocks;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallLoad total;
-    const WallLoad* block_load = scratch.wall_block_load.data() + (plan.parity * walls.size() + w) * blocks;
+    const WallLoad* block_load =
+        scratch.wall_block_load.data() + (plan.parity * walls.size() + w) * blocks;
     for (std::size_t b = 0; b < blocks; ++b) {
       const WallLoad& l = block_load[b];
       total.force_N += l.force_N;
@@ -609,9 +615,8 @@ Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& 
 
 // The whole pass in a parallel region of its own; `move` null: forces only. Returns the largest
 // squared displacement since the last build (0 without move).
-double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                  NeighborList& nl, double dt, ForceScratch& scratch,
-                  const LeapfrogSettings* move) {
+double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls, NeighborList& nl,
+                  double dt, ForceScratch& scratch, const LeapfrogSettings* move) {
   PassPlan plan;
   make_pass_plan(p, mt, walls, nl, dt, scratch, move, plan, nullptr);
   if (plan.n == 0) return 0.0;

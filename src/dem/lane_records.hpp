@@ -108,8 +108,8 @@ inline constexpr int kGroup = 2 * kLanes;
 // the whole group; the other lanes compute with a zero history and keep nothing.
 [[gnu::always_inline]] inline LawResult<Lanes2> law_with_history(
     const LawConstants<Lanes2>& c, const Vector3<Lanes2>& n, Lanes2 overlap,
-    const Vector3<Lanes2>& v_rel, Lanes2 sqrt_m_eff, double dt, LaneMask2 touching,
-    double* shear, int keep_lo, int keep_hi) {
+    const Vector3<Lanes2>& v_rel, Lanes2 sqrt_m_eff, double dt, LaneMask2 touching, double* shear,
+    int keep_lo, int keep_hi) {
   const bool whole = keep_lo == 0 && keep_hi == kGroup;
   double spare[3 * kGroup] = {};
   const std::size_t kept_bytes = sizeof(double) * 3 * static_cast<std::size_t>(keep_hi - keep_lo);

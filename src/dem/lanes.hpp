@@ -30,18 +30,26 @@ inline Lanes broadcast(double v) {
 }
 
 // c ? a : b, per lane.
-inline double select(bool c, double a, double b) { return c ? a : b; }
-inline Lanes select(LaneMask c, Lanes a, Lanes b) { return c ? a : b; }
+inline double select(bool c, double a, double b) {
+  return c ? a : b;
+}
+inline Lanes select(LaneMask c, Lanes a, Lanes b) {
+  return c ? a : b;
+}
 
 // |x|, per lane.
-inline double magnitude(double x) { return std::abs(x); }
+inline double magnitude(double x) {
+  return std::abs(x);
+}
 inline Lanes magnitude(Lanes x) {
   return reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) &
                                  ~(LaneMask{} + std::numeric_limits<std::int64_t>::min()));
 }
 
 // Correctly rounded square root, per lane (one SIMD instruction where the target has it).
-inline double root(double x) { return std::sqrt(x); }
+inline double root(double x) {
+  return std::sqrt(x);
+}
 inline Lanes root(Lanes x) {
   Lanes r;
   for (int l = 0; l < kLanes; ++l) r[l] = std::sqrt(x[l]);
@@ -57,29 +65,63 @@ struct Lanes2 {
 struct LaneMask2 {
   LaneMask a, b;
 };
-inline Lanes2 operator+(const Lanes2& x, const Lanes2& y) { return {x.a + y.a, x.b + y.b}; }
-inline Lanes2 operator-(const Lanes2& x, const Lanes2& y) { return {x.a - y.a, x.b - y.b}; }
-inline Lanes2 operator*(const Lanes2& x, const Lanes2& y) { return {x.a * y.a, x.b * y.b}; }
-inline Lanes2 operator/(const Lanes2& x, const Lanes2& y) { return {x.a / y.a, x.b / y.b}; }
-inline Lanes2 operator+(const Lanes2& x, double s) { return {x.a + s, x.b + s}; }
-inline Lanes2 operator*(const Lanes2& x, double s) { return {x.a * s, x.b * s}; }
-inline Lanes2 operator*(double s, const Lanes2& x) { return {s * x.a, s * x.b}; }
-inline Lanes2 operator/(double s, const Lanes2& x) { return {s / x.a, s / x.b}; }
-inline Lanes2 operator-(double s, const Lanes2& x) { return {s - x.a, s - x.b}; }
-inline LaneMask2 operator<(const Lanes2& x, const Lanes2& y) { return {x.a < y.a, x.b < y.b}; }
-inline LaneMask2 operator>(const Lanes2& x, const Lanes2& y) { return {x.a > y.a, x.b > y.b}; }
-inline LaneMask2 operator>(const Lanes2& x, double s) { return {x.a > s, x.b > s}; }
+inline Lanes2 operator+(const Lanes2& x, const Lanes2& y) {
+  return {x.a + y.a, x.b + y.b};
+}
+inline Lanes2 operator-(const Lanes2& x, const Lanes2& y) {
+  return {x.a - y.a, x.b - y.b};
+}
+inline Lanes2 operator*(const Lanes2& x, const Lanes2& y) {
+  return {x.a * y.a, x.b * y.b};
+}
+inline Lanes2 operator/(const Lanes2& x, const Lanes2& y) {
+  return {x.a / y.a, x.b / y.b};
+}
+inline Lanes2 operator+(const Lanes2& x, double s) {
+  return {x.a + s, x.b + s};
+}
+inline Lanes2 operator*(const Lanes2& x, double s) {
+  return {x.a * s, x.b * s};
+}
+inline Lanes2 operator*(double s, const Lanes2& x) {
+  return {s * x.a, s * x.b};
+}
+inline Lanes2 operator/(double s, const Lanes2& x) {
+  return {s / x.a, s / x.b};
+}
+inline Lanes2 operator-(double s, const Lanes2& x) {
+  return {s - x.a, s - x.b};
+}
+inline LaneMask2 operator<(const Lanes2& x, const Lanes2& y) {
+  return {x.a < y.a, x.b < y.b};
+}
+inline LaneMask2 operator>(const Lanes2& x, const Lanes2& y) {
+  return {x.a > y.a, x.b > y.b};
+}
+inline LaneMask2 operator>(const Lanes2& x, double s) {
+  return {x.a > s, x.b > s};
+}
 inline LaneMask2 operator&(const LaneMask2& x, const LaneMask2& y) {
   return {x.a & y.a, x.b & y.b};
 }
 inline Lanes2 select(const LaneMask2& c, const Lanes2& x, const Lanes2& y) {
   return {c.a ? x.a : y.a, c.b ? x.b : y.b};
 }
-inline Lanes2 root(const Lanes2& x) { return {root(x.a), root(x.b)}; }
-inline Lanes2 magnitude(const Lanes2& x) { return {magnitude(x.a), magnitude(x.b)}; }
-inline Lanes2 operator-(const Lanes2& x, double s) { return {x.a - s, x.b - s}; }
-inline LaneMask2 operator<(const Lanes2& x, double s) { return {x.a < s, x.b < s}; }
-inline LaneMask2 operator==(const Lanes2& x, double s) { return {x.a == s, x.b == s}; }
+inline Lanes2 root(const Lanes2& x) {
+  return {root(x.a), root(x.b)};
+}
+inline Lanes2 magnitude(const Lanes2& x) {
+  return {magnitude(x.a), magnitude(x.b)};
+}
+inline Lanes2 operator-(const Lanes2& x, double s) {
+  return {x.a - s, x.b - s};
+}
+inline LaneMask2 operator<(const Lanes2& x, double s) {
+  return {x.a < s, x.b < s};
+}
+inline LaneMask2 operator==(const Lanes2& x, double s) {
+  return {x.a == s, x.b == s};
+}
 inline LaneMask2 operator|(const LaneMask2& x, const LaneMask2& y) {
   return {x.a | y.a, x.b | y.b};
 }

@@ -41,8 +41,7 @@ template <class R>
                                               Vector3<R> f, Vector3<R> t, R mass, R inv_mass,
                                               R inv_inertia, const Vector3<R>& x_build,
                                               const LeapfrogSettings& s) {
-  f = {f.x + s.gravity_m_s2.x * mass, f.y + s.gravity_m_s2.y * mass,
-       f.z + s.gravity_m_s2.z * mass};
+  f = {f.x + s.gravity_m_s2.x * mass, f.y + s.gravity_m_s2.y * mass, f.z + s.gravity_m_s2.z * mass};
   if (s.local_alpha > 0.0) {
     f = local_damped(f, v, s.local_alpha);
     t = local_damped(t, w, s.local_alpha);

@@ -16,8 +16,8 @@ namespace dem {
 
 // What one evaluation returns besides the updated shear history.
 struct ContactForce {
-  Vec3 on_first_N;          // force on the first body (the ball i)
-  double normal_spring_N;   // k_n * overlap, >= 0 (the part the Coulomb limit uses)
+  Vec3 on_first_N;         // force on the first body (the ball i)
+  double normal_spring_N;  // k_n * overlap, >= 0 (the part the Coulomb limit uses)
 };
 
 // PairConstants of one contact (double) or of one contact per lane (Lanes).
@@ -45,8 +45,7 @@ struct LinearContactLaw {
   // the current contact plane (projected, magnitude kept). Coulomb: |F_s| <= mu F_n (spring part);
   // while sliding the shear dashpot is inactive (PFC), otherwise it adds -c_s v_t.
   static inline ContactForce evaluate(const PairConstants& c, const Vec3& n, double overlap_m,
-                                      const Vec3& v_rel, double m_eff, double dt_s,
-                                      Vec3& shear_N) {
+                                      const Vec3& v_rel, double m_eff, double dt_s, Vec3& shear_N) {
     return evaluate_with_sqrt_mass(c, n, overlap_m, v_rel, std::sqrt(m_eff), dt_s, shear_N);
   }
 
@@ -69,9 +68,11 @@ struct LinearContactLaw {
   // exactly the value the branchy form would compute: projecting a zero force leaves it zero,
   // and a scale of 1 leaves a force unchanged bit for bit.
   template <class R>
-  [[gnu::always_inline]] static inline LawResult<R> evaluate_lanes(const LawConstants<R>& c, const Vector3<R>& n,
-                                            R overlap_m, const Vector3<R>& v_rel, R sqrt_m_eff,
-                                            double dt_s, Vector3<R>& shear_N) {
+  [[gnu::always_inline]] static inline LawResult<R> evaluate_lanes(const LawConstants<R>& c,
+                                                                   const Vector3<R>& n, R overlap_m,
+                                                                   const Vector3<R>& v_rel,
+                                                                   R sqrt_m_eff, double dt_s,
+                                                                   Vector3<R>& shear_N) {
     const R zero{}, one = zero + 1.0;
     const R vn = dot(v_rel, n);
     const Vector3<R> vt = v_rel - n * vn;

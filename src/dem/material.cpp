@@ -12,10 +12,10 @@ MaterialTable::MaterialTable(std::vector<Material> materials, const Damping& dam
     for (std::size_t b = 0; b < n; ++b) {
       const Material& A = materials_[a];
       const Material& B = materials_[b];
-      pairs_[a * n + b] = make_pair_constants(
-          series(A.normal_stiffness_N_per_m, B.normal_stiffness_N_per_m),
-          series(A.shear_stiffness_N_per_m, B.shear_stiffness_N_per_m),
-          std::min(A.friction, B.friction), damping_);
+      pairs_[a * n + b] =
+          make_pair_constants(series(A.normal_stiffness_N_per_m, B.normal_stiffness_N_per_m),
+                              series(A.shear_stiffness_N_per_m, B.shear_stiffness_N_per_m),
+                              std::min(A.friction, B.friction), damping_);
     }
   }
 }

@@ -8,8 +8,8 @@
 
 namespace dem {
 
-// Ball (or wall) property stiffness, PFC3D 3.1 convention: a contact gets the two bodies' springs in
-// series, k = kA kB / (kA + kB); so two balls of stiffness K touch with K/2.
+// Ball (or wall) property stiffness, PFC3D 3.1 convention: a contact gets the two bodies' springs
+// in series, k = kA kB / (kA + kB); so two balls of stiffness K touch with K/2.
 struct Material {
   double density_kg_m3 = 2670.0;
   double normal_stiffness_N_per_m = 5.0e5;
@@ -26,7 +26,9 @@ struct Damping {
 };
 
 // Springs in series.
-inline double series(double a, double b) { return a * b / (a + b); }
+inline double series(double a, double b) {
+  return a * b / (a + b);
+}
 
 // Constants of the linear law for one contact; the dashpot coefficients still lack sqrt(m*).
 struct PairConstants {

@@ -13,7 +13,9 @@ void NearPairs::put_back(NeighborList& nl) {
   if (!live) return;
   // (Not the storage: a copied Simulation holds a copy of the same list.)
   if (build != nl.rebuild_count() || nl.shear_N.size() != is_near.size()) {
-    throw std::logic_error("NearPairs::put_back: the neighbour list changed while the near pairs' histories were live");
+    throw std::logic_error(
+        "NearPairs::put_back: the neighbour list changed while the near pairs' histories were "
+        "live");
   }
   Vec3* to = nl.shear_N.data();
   const std::int64_t count = static_cast<std::int64_t>(pair.size());
@@ -22,7 +24,8 @@ void NearPairs::put_back(NeighborList& nl) {
   live = false;
 }
 
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "BallPositions::of reads the positions as doubles");
+static_assert(sizeof(Vec3) == 3 * sizeof(double),
+              "BallPositions::of reads the positions as doubles");
 
 namespace {
 // +0.0 in all three (a -0.0 is not clear: the pass would write +0.0 over it).

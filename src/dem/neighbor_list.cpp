@@ -26,7 +26,7 @@ void reserve_with_room(std::vector<T>& v, std::size_t n) {
 struct Grid {
   Vec3 lo;
   double cell_m = 0.0;
-  int axis[3] = {0, 1, 2};  // the box's axes, fastest first
+  int axis[3] = {0, 1, 2};     // the box's axes, fastest first
   int nx = 1, ny = 1, nz = 1;  // cells along axis[0], axis[1], axis[2]
 
   int clamp(int v, int n) const { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
@@ -113,7 +113,8 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
     order_.resize(n);
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     p.permute(order_);
 
     // Half list: partner j > i within r_i + r_j + skin. Two passes over the balls, in parallel:

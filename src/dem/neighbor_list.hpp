@@ -38,8 +38,9 @@ class NeighborList {
   // last build (displacement trigger), or when no build was made yet; with `ahead_m`, when it
   // may have once every ball moved that much further.
   bool needs_rebuild(double ahead_m = 0.0) const {
-    return !built_ || 2.0 * (max_displacement_m_ + ahead_m + radius_growth_m_) +
-                              wall_displacement_m_ >= skin_m_;
+    return !built_ ||
+           2.0 * (max_displacement_m_ + ahead_m + radius_growth_m_) + wall_displacement_m_ >=
+               skin_m_;
   }
   // Fed by the integrator and the wall update after each step.
   void note_max_displacement(double d_m) { max_displacement_m_ = d_m; }
@@ -67,7 +68,7 @@ class NeighborList {
   std::vector<std::uint32_t> partner;
   std::vector<std::uint32_t> owner;  // per pair, the i whose range holds it (the force pass runs
                                      // over pairs, not owners, so that SIMD lanes stay busy)
-  std::vector<Vec3> shear_N;  // shear spring force on the owner, per pair
+  std::vector<Vec3> shear_N;         // shear spring force on the owner, per pair
   // The same pairs seen from the partner: pairs where j is the partner are
   // reverse_pair[reverse_offset[j] .. reverse_offset[j+1]), in increasing owner order.
   std::vector<std::uint32_t> reverse_offset;
@@ -98,7 +99,7 @@ class NeighborList {
   double wall_displacement_m_ = 0.0;
   double radius_growth_m_ = 0.0;
   std::size_t rebuilds_ = 0;
-  std::vector<std::uint32_t> cell_of_;   // scratch, per ball
+  std::vector<std::uint32_t> cell_of_;  // scratch, per ball
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> order_;
   std::vector<std::uint32_t> fill_;

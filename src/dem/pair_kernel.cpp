@@ -28,10 +28,10 @@ template <bool kUniform, bool kUniformMass>
 [[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
                                   const std::uint32_t* __restrict owner,
                                   const std::uint32_t* __restrict partner,
-                                  const std::uint16_t* __restrict material,
-                                  const MaterialTable& mt, double dt, double uniform_sqrt_m_eff,
-                                  Vec3* __restrict shear, PairChunk* __restrict out,
-                                  std::int64_t first, std::int64_t count) {
+                                  const std::uint16_t* __restrict material, const MaterialTable& mt,
+                                  double dt, double uniform_sqrt_m_eff, Vec3* __restrict shear,
+                                  PairChunk* __restrict out, std::int64_t first,
+                                  std::int64_t count) {
   LawConstants<Lanes2> uniform{};
   if constexpr (kUniform) {
     const PairConstants& c = mt.pair(0, 0);

@@ -8,8 +8,8 @@ double sphere_mass(double radius_m, double density_kg_m3) {
   return density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m;
 }
 
-void Particles::add(std::int64_t user_id, const Vec3& position, double radius,
-                    double density_kg_m3, std::uint16_t material_index, const Vec3& velocity) {
+void Particles::add(std::int64_t user_id, const Vec3& position, double radius, double density_kg_m3,
+                    std::uint16_t material_index, const Vec3& velocity) {
   id.push_back(user_id);
   tag.push_back(static_cast<std::uint32_t>(tag.size()));
   position_m.push_back(position);

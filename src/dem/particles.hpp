@@ -1,6 +1,6 @@
 // Particles: the balls as one structure of arrays. Every array has one entry per ball, in the
-// current (spatially sorted) order; `tag` is the dense stable index (0..N-1, order of creation) that
-// contact history and restarts key on, and `id` the user's own identifier written to outputs.
+// current (spatially sorted) order; `tag` is the dense stable index (0..N-1, order of creation)
+// that contact history and restarts key on, and `id` the user's own identifier written to outputs.
 #pragma once
 
 #include <cstdint>
@@ -11,18 +11,18 @@
 namespace dem {
 
 struct Particles {
-  std::vector<std::int64_t> id;         // user identifier (from the input file)
-  std::vector<std::uint32_t> tag;       // stable dense index, 0..N-1
+  std::vector<std::int64_t> id;    // user identifier (from the input file)
+  std::vector<std::uint32_t> tag;  // stable dense index, 0..N-1
   std::vector<Vec3> position_m;
-  std::vector<Vec3> velocity_m_s;       // at the half step t - dt/2 (central differences)
-  std::vector<Vec3> spin_rad_s;         // angular velocity, at the half step
-  std::vector<Vec3> force_N;            // resultant force at time t
-  std::vector<Vec3> torque_N_m;         // resultant torque at time t
+  std::vector<Vec3> velocity_m_s;  // at the half step t - dt/2 (central differences)
+  std::vector<Vec3> spin_rad_s;    // angular velocity, at the half step
+  std::vector<Vec3> force_N;       // resultant force at time t
+  std::vector<Vec3> torque_N_m;    // resultant torque at time t
   std::vector<double> radius_m;
   std::vector<double> mass_kg;
   std::vector<double> inv_mass_per_kg;
   std::vector<double> inv_inertia_per_kg_m2;  // sphere: I = 2/5 m r^2
-  std::vector<std::uint16_t> material;  // index into the material table
+  std::vector<std::uint16_t> material;        // index into the material table
 
   std::size_t size() const { return position_m.size(); }
 

@@ -29,7 +29,7 @@ Simulation::Simulation(Particles particles, MaterialTable materials, std::vector
 void Simulation::rebuild_if_needed() {
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
     sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
-    scratch_.near.put_back(neighbors_);  // the rebuild carries every pair's history over
+    scratch_.near.put_back(neighbors_);    // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
 }
@@ -61,8 +61,8 @@ void Simulation::advance() {
   if (!walls_.empty()) {
     double moved = 0.0;
     for (Wall& w : walls_) {
-      moved = std::max(moved, w.displacement_bound(dt, neighbors_.bounds_centre_m,
-                                                   neighbors_.bounds_radius_m));
+      moved = std::max(
+          moved, w.displacement_bound(dt, neighbors_.bounds_centre_m, neighbors_.bounds_radius_m));
       w.advance(dt);
     }
     neighbors_.note_wall_displacement(moved);
@@ -103,7 +103,8 @@ void Simulation::run(std::int64_t steps) {
 
 void Simulation::set_near_margin(double fraction_of_skin) {
   if (!(fraction_of_skin > 0.0) || !std::isfinite(fraction_of_skin)) {
-    throw std::invalid_argument("set_near_margin: the fraction of the skin must be positive and finite");
+    throw std::invalid_argument(
+        "set_near_margin: the fraction of the skin must be positive and finite");
   }
   scratch_.near_margin_of_skin = fraction_of_skin;
   scratch_.near.current = false;

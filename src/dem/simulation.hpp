@@ -1,6 +1,6 @@
-// Simulation: the engine's state (balls, walls, materials, neighbour list, clock) and its time step.
-// The force and integration passes live in forces.cpp and integrator.cpp; this type only owns the
-// data and orders the passes.
+// Simulation: the engine's state (balls, walls, materials, neighbour list, clock) and its time
+// step. The force and integration passes live in forces.cpp and integrator.cpp; this type only owns
+// the data and orders the passes.
 #pragma once
 
 #include <cstdint>
@@ -58,8 +58,8 @@ struct MassRange {
 // One ball-wall candidate's result, read back by its ball (one cache line, as the wall kernel
 // writes it from its lanes).
 struct alignas(64) WallShare {
-  Vec3 force_N;     // on the ball
-  Vec3 torque_N_m;  // on the ball
+  Vec3 force_N;                 // on the ball
+  Vec3 torque_N_m;              // on the ball
   double normal_force_N = 0.0;  // |normal part|, for the wall's mean pressure
   double touching = 0.0;        // 1 or 0
 };
@@ -82,9 +82,9 @@ struct ForceScratch {
   // One sum per ball: between passes it holds the ball's force and torque from the last pass (see
   // particles_behind); a pass clears each sum shortly before its first contribution arrives.
   std::vector<BallSum> ball_sum;
-  std::vector<double> pair_pack;            // per thread: the packed inputs of one block of pairs
-  std::vector<WallShare> wall_share;        // one per wall candidate (NeighborList::wall_slot)
-  std::vector<WallLoad> wall_block_load;    // per wall and block of balls
+  std::vector<double> pair_pack;              // per thread: the packed inputs of one block of pairs
+  std::vector<WallShare> wall_share;          // one per wall candidate (NeighborList::wall_slot)
+  std::vector<WallLoad> wall_block_load;      // per wall and block of balls
   std::vector<PairConstants> wall_constants;  // per wall and ball material
   // The pairs the pass evaluates, and the first partner not reached by owners before each block.
   NearPairs near;
@@ -135,12 +135,12 @@ struct ForceScratch {
   std::vector<double> thread_share;
   bool shares_fixed = false;
   // Per pass parity (a pass's number modulo 2, as two passes may be under way at once) and thread:
-  std::vector<double> thread_seconds;       // its sweep's wall time, s (waits left out)
-  std::vector<double> thread_end_s;         // when it finished the pass (omp_get_wtime()), s
-  std::vector<std::uint32_t> thread_pairs;  // the pairs of its run
+  std::vector<double> thread_seconds;          // its sweep's wall time, s (waits left out)
+  std::vector<double> thread_end_s;            // when it finished the pass (omp_get_wtime()), s
+  std::vector<std::uint32_t> thread_pairs;     // the pairs of its run
   std::vector<PassDisplacement> thread_moved;  // how far its balls moved
   std::vector<MassRange> thread_mass_range;    // per thread: its balls' masses
-  int processors = 0;  // omp_get_num_procs(), counted at the first pass
+  int processors = 0;                          // omp_get_num_procs(), counted at the first pass
 };
 
 // Wall-clock seconds spent in the parts of Simulation::step() since profiling was switched on.
@@ -214,7 +214,10 @@ class Simulation {
 
   double time_s() const { return time_s_; }
   std::int64_t step_count() const { return step_; }
-  void set_clock(double time_s, std::int64_t step) { time_s_ = time_s; step_ = step; }
+  void set_clock(double time_s, std::int64_t step) {
+    time_s_ = time_s;
+    step_ = step;
+  }
 
   // Changes every ball's radius by `factor`, keeping density (radius expansion).
   void scale_radii(double factor);

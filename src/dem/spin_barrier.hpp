@@ -92,7 +92,8 @@ class SpinFlags {
     flags_[thread].value.store(pass, std::memory_order_release);
   }
   // Returns the flag's value then (at least `pass`).
-  std::uint64_t wait(std::size_t thread, std::uint64_t pass, std::uint32_t spins_before_yield) const {
+  std::uint64_t wait(std::size_t thread, std::uint64_t pass,
+                     std::uint32_t spins_before_yield) const {
     const std::atomic<std::uint64_t>& flag = flags_[thread].value;
     std::uint32_t spins = 0;
     for (std::uint64_t value;;) {

@@ -13,9 +13,8 @@ double damped_oscillator_limit(double omega, double zeta) {
 namespace {
 // One contact between a ball (mass m, radius r) and a partner of inverse mass inv_m2 and inverse
 // rotational compliance r2^2 / I2 (zero for a wall), with the given pair constants.
-void contact_modes(double m, double inv_m2, double rot2, const PairConstants& pc,
-                   const Damping& d, const char* who_n, const char* who_t, double factor,
-                   CriticalTimeStep& best) {
+void contact_modes(double m, double inv_m2, double rot2, const PairConstants& pc, const Damping& d,
+                   const char* who_n, const char* who_t, double factor, CriticalTimeStep& best) {
   // Normal: reduced mass m*; zeta = beta_n by construction of c_n = 2 beta sqrt(m* k).
   const double inv_reduced = 1.0 / m + inv_m2;
   const double m_star = 1.0 / inv_reduced;
@@ -53,14 +52,14 @@ CriticalTimeStep modes_bound(const Particles& p, const MaterialTable& mt,
     const double m = lightest[a];
     for (std::uint16_t b = 0; b < mt.size(); ++b) {
       if (!std::isfinite(lightest[b])) continue;
-      contact_modes(m, 1.0 / lightest[b], 2.5 / lightest[b], mt.pair(a, b), d,
-                    names[0], names[1], factor, best);
+      contact_modes(m, 1.0 / lightest[b], 2.5 / lightest[b], mt.pair(a, b), d, names[0], names[1],
+                    factor, best);
     }
     for (const Wall& w : walls) {
-      contact_modes(m, 0.0, 0.0,
-                    mt.wall_pair(a, w.normal_stiffness_N_per_m, w.shear_stiffness_N_per_m,
-                                 w.friction),
-                    d, names[2], names[3], factor, best);
+      contact_modes(
+          m, 0.0, 0.0,
+          mt.wall_pair(a, w.normal_stiffness_N_per_m, w.shear_stiffness_N_per_m, w.friction), d,
+          names[2], names[3], factor, best);
     }
   }
   return best;
@@ -81,8 +80,8 @@ double pfc_time_step_estimate(const Particles& p, const MaterialTable& mt, int c
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Material& m = mt.material(p.material[i]);
-    const double k = std::max(contacts, 1) *
-                     std::max(m.normal_stiffness_N_per_m, m.shear_stiffness_N_per_m);
+    const double k =
+        std::max(contacts, 1) * std::max(m.normal_stiffness_N_per_m, m.shear_stiffness_N_per_m);
     dt = std::min(dt, std::sqrt(p.mass_kg[i] / k));
   }
   return dt;

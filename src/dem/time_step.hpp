@@ -16,8 +16,8 @@ namespace dem {
 double damped_oscillator_limit(double omega_rad_s, double zeta);
 
 struct CriticalTimeStep {
-  double dt_s;            // the smallest limit over all modes
-  const char* mode;       // which mode sets it, e.g. "ball-ball tangential"
+  double dt_s;       // the smallest limit over all modes
+  const char* mode;  // which mode sets it, e.g. "ball-ball tangential"
 };
 
 // The bound over the lightest ball against the stiffest partner (ball or wall) of each material.

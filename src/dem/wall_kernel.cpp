@@ -28,8 +28,8 @@ concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lan
 // entries of their groups, copies of the nearest of them (see wall_lanes()).
 template <class Shape>
 void wall_geometry(const Shape& shape, const BallState* __restrict state,
-                   const std::uint32_t* __restrict ball, WallChunk* __restrict out,
-                   std::int64_t c0, std::int64_t lo, std::int64_t hi) {
+                   const std::uint32_t* __restrict ball, WallChunk* __restrict out, std::int64_t c0,
+                   std::int64_t lo, std::int64_t hi) {
   const std::int64_t end = (hi - c0 + kGroup - 1) / kGroup * kGroup;
   for (std::int64_t q = (lo - c0) / kGroup * kGroup; q < end; ++q) {
     const double* r = state[ball[std::clamp(c0 + q, lo, hi - 1)]].value;
@@ -150,19 +150,20 @@ template <class Shape, bool kUniform, bool kUniformMass>
 
 }  // namespace
 
-void wall_contacts(const WallShape& shape, bool uniform, bool uniform_mass,
-                   const BallState* state, const Particles& p, const std::uint32_t* ball,
-                   const PairConstants* per_material, double dt, double uniform_sqrt_m_eff,
-                   Vec3* shear, WallChunk* w, WallShare* out, std::int64_t c0, std::int64_t lo,
-                   std::int64_t hi) {
-  std::visit([&](const auto& s) {
-    using Shape = std::decay_t<decltype(s)>;
-    const auto kernel = uniform ? (uniform_mass ? wall_lanes<Shape, true, true>
-                                                : wall_lanes<Shape, true, false>)
-                                : (uniform_mass ? wall_lanes<Shape, false, true>
-                                                : wall_lanes<Shape, false, false>);
-    kernel(s, state, p, ball, per_material, dt, uniform_sqrt_m_eff, shear, w, out, c0, lo, hi);
-  }, shape);
+void wall_contacts(const WallShape& shape, bool uniform, bool uniform_mass, const BallState* state,
+                   const Particles& p, const std::uint32_t* ball, const PairConstants* per_material,
+                   double dt, double uniform_sqrt_m_eff, Vec3* shear, WallChunk* w, WallShare* out,
+                   std::int64_t c0, std::int64_t lo, std::int64_t hi) {
+  std::visit(
+      [&](const auto& s) {
+        using Shape = std::decay_t<decltype(s)>;
+        const auto kernel =
+            uniform
+                ? (uniform_mass ? wall_lanes<Shape, true, true> : wall_lanes<Shape, true, false>)
+                : (uniform_mass ? wall_lanes<Shape, false, true> : wall_lanes<Shape, false, false>);
+        kernel(s, state, p, ball, per_material, dt, uniform_sqrt_m_eff, shear, w, out, c0, lo, hi);
+      },
+      shape);
 }
 
 }  // namespace dem

@@ -34,11 +34,10 @@ static_assert(sizeof(WallShare) == sizeof(Lanes));
 // multiple of kWallChunk), into their records out[k]; `w` is the thread's scratch chunk.
 // `uniform`: one ball material; `uniform_mass`: all balls of one mass, whose sqrt(m*) is then
 // `uniform_sqrt_m_eff` (see wall_kernel.cpp).
-void wall_contacts(const WallShape& shape, bool uniform, bool uniform_mass,
-                   const BallState* state, const Particles& p, const std::uint32_t* ball,
-                   const PairConstants* per_material, double dt, double uniform_sqrt_m_eff,
-                   Vec3* shear, WallChunk* w, WallShare* out, std::int64_t c0, std::int64_t lo,
-                   std::int64_t hi);
+void wall_contacts(const WallShape& shape, bool uniform, bool uniform_mass, const BallState* state,
+                   const Particles& p, const std::uint32_t* ball, const PairConstants* per_material,
+                   double dt, double uniform_sqrt_m_eff, Vec3* shear, WallChunk* w, WallShare* out,
+                   std::int64_t c0, std::int64_t lo, std::int64_t hi);
 
 // Adds a wall's touching candidates [first, end) (their records, wall_lanes()) to their balls'
 // sums, one SIMD add each (the force and torque lanes; as f += force, t += torque would), and to

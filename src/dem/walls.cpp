@@ -14,7 +14,8 @@ double Wall::displacement_bound(double dt_s, const Vec3& origin_m, double extent
     // the shear times and the one times the ends' vertical speed; the joints move no faster.
     const double lever = std::max(std::abs(stack->z_bottom_m - stack->center_m.z),
                                   std::abs(stack->z_top_m - stack->center_m.z));
-    const double vz = std::max(std::abs(stack->z_bottom_velocity_m_s), std::abs(stack->z_top_velocity_m_s));
+    const double vz =
+        std::max(std::abs(stack->z_bottom_velocity_m_s), std::abs(stack->z_top_velocity_m_s));
     return (std::abs(stack->shear_rate_per_s) * lever + (1.0 + std::abs(stack->shear)) * vz) * dt_s;
   }
   const auto& cyl = std::get<CylinderWall>(shape);

@@ -36,7 +36,8 @@ inline Vector3<R> splat(const Vec3& v) {
   return {splat<R>(v.x), splat<R>(v.y), splat<R>(v.z)};
 }
 inline WallContact as_wall_contact(const WallContactAt<double>& c) {
-  return {c.gap_m, {c.normal.x, c.normal.y, c.normal.z},
+  return {c.gap_m,
+          {c.normal.x, c.normal.y, c.normal.z},
           {c.wall_velocity_m_s.x, c.wall_velocity_m_s.y, c.wall_velocity_m_s.z}};
 }
 
@@ -130,8 +131,10 @@ struct RingStackWall {
   WallContact contact(const Vec3& x, double r) const {
     const double h = ring_height_m();
     // Only rings whose bands come within r of the ball's height can be nearest.
-    const int k_lo = std::clamp(static_cast<int>(std::floor((x.z - r - z_bottom_m) / h)), 0, count - 1);
-    const int k_hi = std::clamp(static_cast<int>(std::floor((x.z + r - z_bottom_m) / h)), 0, count - 1);
+    const int k_lo =
+        std::clamp(static_cast<int>(std::floor((x.z - r - z_bottom_m) / h)), 0, count - 1);
+    const int k_hi =
+        std::clamp(static_cast<int>(std::floor((x.z + r - z_bottom_m) / h)), 0, count - 1);
     WallContact best{std::numeric_limits<double>::infinity(), {0.0, 0.0, 1.0}, {}};
     for (int k = k_lo; k <= k_hi; ++k) {
       const double z_lo = z_bottom_m + k * h, z_hi = z_lo + h, z_mid = z_lo + 0.5 * h;
@@ -139,19 +142,20 @@ struct RingStackWall {
       const double rho = std::sqrt(dx * dx + dy * dy);
       if (rho == 0.0) continue;
       const Vec3 radial{dx / rho, dy / rho, 0.0};
-      const double a = radius_m - rho;                        // to the inner face, radially
-      const double below = z_lo - x.z, above = x.z - z_hi;    // > 0: the ball's centre is off the band
-      const double b = std::max({below, above, 0.0});          // to the band, axially
-      const double side = below > 0.0 ? 1.0 : -1.0;            // the ring is above (+1) or below
+      const double a = radius_m - rho;  // to the inner face, radially
+      const double below = z_lo - x.z,
+                   above = x.z - z_hi;                 // > 0: the ball's centre is off the band
+      const double b = std::max({below, above, 0.0});  // to the band, axially
+      const double side = below > 0.0 ? 1.0 : -1.0;    // the ring is above (+1) or below
       double dist;
       Vec3 n;
-      if (b == 0.0) {          // inner face
+      if (b == 0.0) {  // inner face
         dist = a;
         n = radial;
-      } else if (a > 0.0) {    // corner of the ring's inner face
+      } else if (a > 0.0) {  // corner of the ring's inner face
         dist = std::sqrt(a * a + b * b);
         n = (radial * a + Vec3{0.0, 0.0, side * b}) * (1.0 / dist);
-      } else {                 // the ring's horizontal face, straight above or below the centre
+      } else {  // the ring's horizontal face, straight above or below the centre
         dist = b;
         n = {0.0, 0.0, side};
       }
@@ -174,8 +178,8 @@ using WallShape = std::variant<PlaneWall, CylinderWall, RingStackWall>;
 
 // What the balls do to a wall, summed over its contacts at the last force evaluation.
 struct WallLoad {
-  Vec3 force_N;                 // force the balls exert on the wall
-  double normal_force_sum_N = 0.0;  // sum of |normal force|, for a mean pressure
+  Vec3 force_N;                        // force the balls exert on the wall
+  double normal_force_sum_N = 0.0;     // sum of |normal force|, for a mean pressure
   double stiffness_sum_N_per_m = 0.0;  // sum of the contacts' normal stiffness (servo gain)
   int contacts = 0;
 };

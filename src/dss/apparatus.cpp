@@ -68,7 +68,8 @@ void install_ring_stack(dem::Simulation& sim, const CaseSpec& spec) {
   stack.radius_m = 0.5 * spec.specimen.diameter_m;
   stack.z_bottom_m = z_bot;
   stack.z_top_m = z_top;
-  stack.count = std::max(1, static_cast<int>(std::lround((z_top - z_bot) / spec.specimen.ring_height_m)));
+  stack.count =
+      std::max(1, static_cast<int>(std::lround((z_top - z_bot) / spec.specimen.ring_height_m)));
   walls[kLateral].shape = stack;
   walls[kLateral].name = "lateral rings";
   // The candidates of the lateral wall were found for the cylinder: find them again.
@@ -127,8 +128,8 @@ double servo_speed(const dem::WallLoad& load, double sigma, double target, doubl
   if (!touching(load)) return -max_speed;
   const double proportional = servo_gain(load, area, dt, alpha, dashpot) * (sigma - target);
   if (integral_time_s > 0.0) {
-    state.integral_m_s = std::clamp(state.integral_m_s + proportional * dt / integral_time_s,
-                                    -max_speed, max_speed);
+    state.integral_m_s =
+        std::clamp(state.integral_m_s + proportional * dt / integral_time_s, -max_speed, max_speed);
   }
   return std::clamp(proportional + state.integral_m_s, -max_speed, max_speed);
 }

@@ -17,14 +17,14 @@ inline constexpr std::size_t kBottomCap = 0, kTopCap = 1, kLateral = 2;
 std::vector<dem::Wall> make_apparatus(const CaseSpec& spec);
 
 struct BoundaryReadings {
-  double height_m = 0.0;           // z_top - z_bottom
-  double sigma_top_Pa = 0.0;       // vertical stress on the top cap
+  double height_m = 0.0;      // z_top - z_bottom
+  double sigma_top_Pa = 0.0;  // vertical stress on the top cap
   double sigma_bottom_Pa = 0.0;
-  double sigma_zz_Pa = 0.0;        // mean of the two caps
-  double tau_xz_Pa = 0.0;          // cap shear force over the cap area, mean of both caps
+  double sigma_zz_Pa = 0.0;          // mean of the two caps
+  double tau_xz_Pa = 0.0;            // cap shear force over the cap area, mean of both caps
   double lateral_pressure_Pa = 0.0;  // mean normal pressure on the lateral wall
-  double tilt_rad = 0.0;           // lateral wall axis angle from z, about y (rings: atan of their shear)
-  double volume_m3 = 0.0;          // between the caps inside the lateral boundary
+  double tilt_rad = 0.0;   // lateral wall axis angle from z, about y (rings: atan of their shear)
+  double volume_m3 = 0.0;  // between the caps inside the lateral boundary
 };
 
 BoundaryReadings read_boundary(const dem::Simulation& sim, double cap_area_m2, double radius_m);

@@ -7,9 +7,12 @@ namespace dss {
 
 const char* shear_mode_name(ShearMode m) {
   switch (m) {
-    case ShearMode::drained: return "drained";
-    case ShearMode::constant_volume: return "constant_volume";
-    case ShearMode::cyclic: return "cyclic";
+    case ShearMode::drained:
+      return "drained";
+    case ShearMode::constant_volume:
+      return "constant_volume";
+    case ShearMode::cyclic:
+      return "cyclic";
   }
   return "?";
 }
@@ -18,8 +21,8 @@ void apply_scale(CaseSpec& spec, double s) {
   spec.specimen.diameter_m *= s;
   spec.specimen.height_m *= s;
   spec.measurement.sphere_radius_m *= s;
-  spec.specimen.n_balls =
-      std::max<std::int64_t>(1, std::llround(static_cast<double>(spec.specimen.n_balls) * s * s * s));
+  spec.specimen.n_balls = std::max<std::int64_t>(
+      1, std::llround(static_cast<double>(spec.specimen.n_balls) * s * s * s));
   spec.scale *= s;
 }
 

@@ -23,7 +23,8 @@ struct SpecimenSpec {
   double specific_gravity = 2.67;  // density = 1000 kg/m3 x specific gravity
   std::uint64_t seed = 1;
   LateralBoundary lateral = LateralBoundary::cylinder;
-  double ring_height_m = 0.002;  // rings: the consolidated height is split into rings about this high
+  double ring_height_m =
+      0.002;  // rings: the consolidated height is split into rings about this high
   double density_kg_m3() const { return 1000.0 * specific_gravity; }
 };
 
@@ -57,10 +58,10 @@ struct WallSpec {
 
 struct ConsolidationSpec {
   double sigma_zz_Pa = 100.0e3;
-  double platen_speed_m_s = 2.0e-3;   // each cap
+  double platen_speed_m_s = 2.0e-3;  // each cap
   double dt_s = 1.0e-6;
   double wall_friction = 0.0;
-  double servo_alpha = 0.5;           // PFC servo relaxation factor
+  double servo_alpha = 0.5;  // PFC servo relaxation factor
   double servo_max_speed_m_s = 2.0e-3;
   double sigma_tolerance_Pa = 0.5e3;
   double unbalanced_ratio_tolerance = 1.0e-3;
@@ -83,26 +84,27 @@ enum class LiquefactionCriterion { either, both, gamma, r_u };
 // triangle starting at 0 and rising.
 struct CyclicSpec {
   CyclicControl control = CyclicControl::stress;
-  bool constant_volume = true;       // drainage: constant volume (true) or drained
-  double csr = 0.1;                  // tau_cyc / sigma'_zz0 (stress control)
-  double gamma_amplitude = 0.005;    // single amplitude, fraction (strain control)
+  bool constant_volume = true;     // drainage: constant volume (true) or drained
+  double csr = 0.1;                // tau_cyc / sigma'_zz0 (stress control)
+  double gamma_amplitude = 0.005;  // single amplitude, fraction (strain control)
   Waveform waveform = Waveform::sine;
   double frequency_Hz = 50.0;
-  std::int64_t cycles = 20;          // cycles to apply at most
+  std::int64_t cycles = 20;  // cycles to apply at most
   std::int64_t samples_per_cycle = 100;
   double liquefaction_gamma_sa = 0.0375;  // single-amplitude shear strain, fraction
   double liquefaction_r_u = 0.95;
   LiquefactionCriterion criterion = LiquefactionCriterion::either;
   bool stop_at_liquefaction = true;
-  double controller_alpha = 0.5;     // fraction of the tau error the caps' contacts take up per step (as the servo)
-  double max_rate_per_s = 10.0;      // |d gamma / dt| the controller may ask for
+  double controller_alpha =
+      0.5;  // fraction of the tau error the caps' contacts take up per step (as the servo)
+  double max_rate_per_s = 10.0;  // |d gamma / dt| the controller may ask for
 };
 
 struct ShearSpec {
   ShearMode mode = ShearMode::drained;
-  double rate_per_s = 2.5;            // rotation rate of the lateral wall, rad/s
+  double rate_per_s = 2.5;  // rotation rate of the lateral wall, rad/s
   double dt_s = 0.5e-6;
-  double gamma_max = 0.10;            // final boundary shear strain (fraction, not %)
+  double gamma_max = 0.10;  // final boundary shear strain (fraction, not %)
   double cap_friction = 10.0;
   double lateral_friction = 0.0;
   double sigma_tolerance_Pa = 0.5e3;
@@ -113,8 +115,8 @@ struct ShearSpec {
   // Integral time of the caps' servo while shearing (apparatus.hpp, CapServo); 0: proportional
   // only, as PFC's servo. The proportional servo's own response time is ~0.03 ms at K = 5e5.
   double servo_integral_time_s = 0.3e-3;
-  double sample_every_gamma = 2.5e-4; // history row every 0.025 % of strain
-  CyclicSpec cyclic;                  // used when mode is cyclic
+  double sample_every_gamma = 2.5e-4;  // history row every 0.025 % of strain
+  CyclicSpec cyclic;                   // used when mode is cyclic
   // Constant volume with the tilted cylinder: false, the caps stay fixed in z (constant height,
   // ASTM D6528), though the cylinder then holds pi R^2 h / cos(theta), more as it tilts; true, the
   // caps close symmetrically to h_0 cos(theta), which holds that volume. (Rings: h is the volume.)

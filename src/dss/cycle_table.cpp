@@ -7,7 +7,8 @@
 namespace dss {
 
 namespace {
-CycleRecord reduce(std::int64_t cycle, const std::vector<const Sample*>& loop, std::int64_t per_cycle) {
+CycleRecord reduce(std::int64_t cycle, const std::vector<const Sample*>& loop,
+                   std::int64_t per_cycle) {
   CycleRecord c;
   c.cycle = cycle;
   const Sample* lo = loop.front();
@@ -29,7 +30,8 @@ CycleRecord reduce(std::int64_t cycle, const std::vector<const Sample*>& loop, s
   const double span = c.gamma_max - c.gamma_min;
   if (span > 0.0) {
     c.secant_modulus_Pa = (hi->tau_xz_Pa - lo->tau_xz_Pa) / span;
-    // Loop area: the trapezoid integral of tau d gamma around the samples, closed back to the first.
+    // Loop area: the trapezoid integral of tau d gamma around the samples, closed back to the
+    // first.
     double area = 0.0;
     for (std::size_t k = 0; k < loop.size(); ++k) {
       const Sample* a = loop[k];

@@ -32,7 +32,8 @@ double stress_control_rate(double tau, double target, double area, double height
   return std::clamp(alpha * area * (target - tau) / response, -max_rate, max_rate);
 }
 
-void note_cyclic_sample(const CyclicSpec& c, double gamma, double r_u, double cycles, ShearState& s) {
+void note_cyclic_sample(const CyclicSpec& c, double gamma, double r_u, double cycles,
+                        ShearState& s) {
   s.gamma_sa_max = std::max(s.gamma_sa_max, std::abs(gamma));
   s.r_u_max = std::max(s.r_u_max, r_u);
   if (!s.gamma_criterion_met && std::abs(gamma) >= c.liquefaction_gamma_sa) {
@@ -46,10 +47,18 @@ void note_cyclic_sample(const CyclicSpec& c, double gamma, double r_u, double cy
   if (s.liquefied) return;
   bool met = false;
   switch (c.criterion) {
-    case LiquefactionCriterion::either: met = s.gamma_criterion_met || s.r_u_criterion_met; break;
-    case LiquefactionCriterion::both: met = s.gamma_criterion_met && s.r_u_criterion_met; break;
-    case LiquefactionCriterion::gamma: met = s.gamma_criterion_met; break;
-    case LiquefactionCriterion::r_u: met = s.r_u_criterion_met; break;
+    case LiquefactionCriterion::either:
+      met = s.gamma_criterion_met || s.r_u_criterion_met;
+      break;
+    case LiquefactionCriterion::both:
+      met = s.gamma_criterion_met && s.r_u_criterion_met;
+      break;
+    case LiquefactionCriterion::gamma:
+      met = s.gamma_criterion_met;
+      break;
+    case LiquefactionCriterion::r_u:
+      met = s.r_u_criterion_met;
+      break;
   }
   if (met) {
     s.liquefied = true;

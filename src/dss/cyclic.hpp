@@ -31,6 +31,7 @@ double stress_control_rate(double tau_Pa, double target_Pa, double area_m2, doub
 // Records a cyclic-stage sample (strain gamma, r_u, at cycles) in the state: the running
 // extremes and each criterion the first time it is met; sets `liquefied` as the case's
 // criterion says. r_u is 0 in a drained test, where only the strain criterion can be met.
-void note_cyclic_sample(const CyclicSpec& c, double gamma, double r_u, double cycles, ShearState& s);
+void note_cyclic_sample(const CyclicSpec& c, double gamma, double r_u, double cycles,
+                        ShearState& s);
 
 }  // namespace dss

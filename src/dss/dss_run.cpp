@@ -39,7 +39,8 @@ DssRun::DssRun(CaseSpec spec, RunObserver& observer) : spec_(std::move(spec)), o
   initial_height_m_ = height_ref_m_ = spec_.specimen.height_m;
 }
 
-DssRun::DssRun(CaseSpec spec, RunObserver& observer, RunState st, std::unique_ptr<dem::Simulation> sim)
+DssRun::DssRun(CaseSpec spec, RunObserver& observer, RunState st,
+               std::unique_ptr<dem::Simulation> sim)
     : spec_(std::move(spec)), observer_(observer), sim_(std::move(sim)) {
   consolidation_ = st.consolidation;
   samples_ = std::move(st.samples);
@@ -146,10 +147,12 @@ void DssRun::check_health(Stage stage) const {
                                           : "a smaller dt_s or a lower platen/servo speed";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const dem::Vec3& x = p.position_m[i];
-    if (!std::isfinite(x.x + x.y + x.z + p.velocity_m_s[i].x + p.velocity_m_s[i].y + p.velocity_m_s[i].z)) {
-      throw SimulationFailure(fmt::format(
-          "{} stage, step {}: ball {} has a non-finite position or velocity (numerical "
-          "instability); try {}", stage_name(stage), sim_->step_count(), p.id[i], fix));
+    if (!std::isfinite(x.x + x.y + x.z + p.velocity_m_s[i].x + p.velocity_m_s[i].y +
+                       p.velocity_m_s[i].z)) {
+      throw SimulationFailure(
+          fmt::format("{} stage, step {}: ball {} has a non-finite position or velocity (numerical "
+                      "instability); try {}",
+                      stage_name(stage), sim_->step_count(), p.id[i], fix));
     }
     const double r = p.radius_m[i];
     // Past the lateral boundary by more than a radius (the cylinder: rho > R + r).
@@ -157,8 +160,8 @@ void DssRun::check_health(Stage stage) const {
     if (x.z < z_bot - r || x.z > z_top + r || outside) {
       throw SimulationFailure(fmt::format(
           "{} stage, step {}: ball {} left the apparatus at ({:.4g}, {:.4g}, {:.4g}) mm (walls "
-          "were passed through); try {}", stage_name(stage), sim_->step_count(), p.id[i],
-          x.x * 1e3, x.y * 1e3, x.z * 1e3, fix));
+          "were passed through); try {}",
+          stage_name(stage), sim_->step_count(), p.id[i], x.x * 1e3, x.y * 1e3, x.z * 1e3, fix));
     }
   }
   double worst = 0.0;
@@ -168,8 +171,8 @@ void DssRun::check_health(Stage stage) const {
   if (worst > 0.5) {
     throw SimulationFailure(fmt::format(
         "{} stage, step {}: a contact overlaps by {:.0f} % of a ball radius (contacts too soft "
-        "for the load, or unstable); try {} or a stiffer contact", stage_name(stage),
-        sim_->step_count(), 100.0 * worst, fix));
+        "for the load, or unstable); try {} or a stiffer contact",
+        stage_name(stage), sim_->step_count(), 100.0 * worst, fix));
   }
 }
 
@@ -185,15 +188,16 @@ void DssRun::generate() {
     settings.dt_s = spec_.generation.dt_s;
     settings.skin_m = 0.1 * spec_.specimen.ball_diameter_m;
     const CaseSpec generation_spec = generation_stage_spec(spec_);
-    sim_ = std::make_unique<dem::Simulation>(std::move(balls),
-                                             ball_materials(generation_spec, spec_.generation.friction),
-                                             make_apparatus(spec_), settings);
+    sim_ = std::make_unique<dem::Simulation>(
+        std::move(balls), ball_materials(generation_spec, spec_.generation.friction),
+        make_apparatus(spec_), settings);
     const dem::CriticalTimeStep crit = critical_time_step(generation_spec, r0);
     observer_.on_message(fmt::format(
         "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
         "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
-        std::as_const(*sim_).particles().size(), r0 * 1e3, r_final / r0, fill_fraction(spec_.specimen),
-        settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s, crit.mode));
+        std::as_const(*sim_).particles().size(), r0 * 1e3, r_final / r0,
+        fill_fraction(spec_.specimen), settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s,
+        crit.mode));
     record(take_sample(Stage::generate));
     pos_.phase = 1;
     pos_.phase_steps = 0;
@@ -205,7 +209,8 @@ void DssRun::generate() {
     while (pos_.phase_steps < g.growth_steps) {
       const std::int64_t s = ++pos_.phase_steps;
       // Linear growth of the radius from r0 to r_final.
-      const double r_next = r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
+      const double r_next =
+          r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
       sim_->scale_radii(r_next / pos_.radius_now_m);
       pos_.radius_now_m = r_next;
       sim_->step();
@@ -214,7 +219,8 @@ void DssRun::generate() {
         record(take_sample(Stage::generate));
       }
       if (s % kProgressEvery == 0) {
-        progress(Stage::generate, static_cast<double>(s) / total, fmt::format("radius {:.4f} mm", r_next * 1e3));
+        progress(Stage::generate, static_cast<double>(s) / total,
+                 fmt::format("radius {:.4f} mm", r_next * 1e3));
       }
       safe_point();
     }
@@ -256,7 +262,8 @@ void DssRun::generate() {
   observer_.on_message(fmt::format(
       "generate: grown in {} steps, settled in {} steps to a mean speed {:.3g} mm/s{}",
       g.growth_steps, pos_.phase_steps, speed * 1e3,
-      speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)" : ""));
+      speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)"
+                                 : ""));
   next_stage(Stage::consolidate);
 }
 
@@ -282,34 +289,38 @@ void DssRun::consolidate() {
     pos_.phase_steps = 0;
   }
   if (pos_.phase == 1) {
-  for (;;) {
-    sim_->step();
-    const std::int64_t steps = ++pos_.phase_steps;
-    const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
-    if (b.sigma_zz_Pa >= target) break;
-    if (steps % c.sample_every_steps == 0) {
-      check_health(Stage::consolidate);
-      record(take_sample(Stage::consolidate));
+    for (;;) {
+      sim_->step();
+      const std::int64_t steps = ++pos_.phase_steps;
+      const BoundaryReadings b = read_boundary(*sim_, cap_area_m2_, radius_m_);
+      if (b.sigma_zz_Pa >= target) break;
+      if (steps % c.sample_every_steps == 0) {
+        check_health(Stage::consolidate);
+        record(take_sample(Stage::consolidate));
+      }
+      if (steps % kProgressEvery == 0) {
+        progress(Stage::consolidate, 0.5 * b.sigma_zz_Pa / target,
+                 fmt::format("closing, sigma_zz {:.1f} kPa, height {:.3f} mm", b.sigma_zz_Pa / kPa,
+                             b.height_m * 1e3));
+      }
+      if (b.height_m < 2.0 * spec_.specimen.ball_diameter_m) {
+        throw SimulationFailure(fmt::format(
+            "consolidate stage, step {}: the caps closed to {:.3g} mm without reaching {} kPa; the "
+            "contacts are too soft for the target stress; try a higher [contact] stiffness_N_per_m "
+            "or a "
+            "lower [consolidation] sigma_zz_kPa",
+            sim_->step_count(), b.height_m * 1e3, target / kPa));
+      }
+      safe_point();
     }
-    if (steps % kProgressEvery == 0) {
-      progress(Stage::consolidate, 0.5 * b.sigma_zz_Pa / target,
-               fmt::format("closing, sigma_zz {:.1f} kPa, height {:.3f} mm", b.sigma_zz_Pa / kPa, b.height_m * 1e3));
-    }
-    if (b.height_m < 2.0 * spec_.specimen.ball_diameter_m) {
-      throw SimulationFailure(fmt::format(
-          "consolidate stage, step {}: the caps closed to {:.3g} mm without reaching {} kPa; the "
-          "contacts are too soft for the target stress; try a higher [contact] stiffness_N_per_m or a "
-          "lower [consolidation] sigma_zz_kPa", sim_->step_count(), b.height_m * 1e3, target / kPa));
-    }
-    safe_point();
-  }
-  record(take_sample(Stage::consolidate));
-  observer_.on_message(fmt::format("consolidate: target {} kPa reached by the platens after {} steps",
-                                   target / kPa, pos_.phase_steps));
-  pos_.phase = 2;
-  pos_.phase_steps = 0;
-  pos_.equilibrium = false;
-  pos_.unbalanced_ratio = 1.0;
+    record(take_sample(Stage::consolidate));
+    observer_.on_message(
+        fmt::format("consolidate: target {} kPa reached by the platens after {} steps",
+                    target / kPa, pos_.phase_steps));
+    pos_.phase = 2;
+    pos_.phase_steps = 0;
+    pos_.equilibrium = false;
+    pos_.unbalanced_ratio = 1.0;
   }
 
   // Phase 2: servo each cap on its own stress until equilibrium.
@@ -320,8 +331,9 @@ void DssRun::consolidate() {
     const auto& walls = sim_->walls();
     const double v_top = servo_speed(walls[kTopCap].load, b.sigma_top_Pa, target, cap_area_m2_, dt,
                                      c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
-    const double v_bot = servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_,
-                                     dt, c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
+    const double v_bot =
+        servo_speed(walls[kBottomCap].load, b.sigma_bottom_Pa, target, cap_area_m2_, dt,
+                    c.servo_alpha, c.servo_max_speed_m_s, wall_dashpot_);
     plane(*sim_, kTopCap).velocity_m_s = {0.0, 0.0, v_top};
     plane(*sim_, kBottomCap).velocity_m_s = {0.0, 0.0, -v_bot};
     sim_->step();
@@ -341,8 +353,10 @@ void DssRun::consolidate() {
       record(take_sample(Stage::consolidate));
     }
     if (servo_steps % kProgressEvery == 0) {
-      progress(Stage::consolidate, 0.5 + 0.5 * static_cast<double>(servo_steps) / c.equilibrium_max_steps,
-               fmt::format("servo, sigma_zz {:.2f} kPa, unbalanced {:.2g}", b.sigma_zz_Pa / kPa, unbalanced));
+      progress(Stage::consolidate,
+               0.5 + 0.5 * static_cast<double>(servo_steps) / c.equilibrium_max_steps,
+               fmt::format("servo, sigma_zz {:.2f} kPa, unbalanced {:.2g}", b.sigma_zz_Pa / kPa,
+                           unbalanced));
     }
     safe_point();
   }
@@ -383,7 +397,8 @@ void DssRun::shear() {
   const CyclicSpec& cy = sh.cyclic;
   shear_drained_ = sh.mode == ShearMode::drained || (cyclic && !cy.constant_volume);
   // The ring stack replaces the cylinder at the stage's start; a resumed stage has it already.
-  if (pos_.phase == 0 && spec_.specimen.lateral == LateralBoundary::rings) install_ring_stack(*sim_, spec_);
+  if (pos_.phase == 0 && spec_.specimen.lateral == LateralBoundary::rings)
+    install_ring_stack(*sim_, spec_);
   set_stage_materials(spec_.contact.friction);
   set_wall_friction(*sim_, sh.cap_friction, sh.lateral_friction);
   sim_->set_time_step(sh.dt_s);
@@ -393,8 +408,9 @@ void DssRun::shear() {
   {
     // A ball-cap contact's shear spring and dashpot, for the cyclic stress controller (from the
     // materials, so the same when the stage resumes).
-    const dem::PairConstants pc = sim_->materials().wall_pair(
-        0, spec_.walls.normal_stiffness_N_per_m, spec_.walls.shear_stiffness_N_per_m, sh.cap_friction);
+    const dem::PairConstants pc =
+        sim_->materials().wall_pair(0, spec_.walls.normal_stiffness_N_per_m,
+                                    spec_.walls.shear_stiffness_N_per_m, sh.cap_friction);
     wall_shear_to_normal_ = pc.ks / pc.kn;
     wall_shear_dashpot_ = pc.dashpot_s * std::sqrt(std::as_const(*sim_).particles().mass_kg[0]);
   }
@@ -402,7 +418,8 @@ void DssRun::shear() {
   const bool hold_cylinder_volume = !shear_drained_ && sh.cylinder_holds_volume &&
                                     spec_.specimen.lateral == LateralBoundary::cylinder;
   std::vector<double> snapshots;
-  for (double g : spec_.output.snapshot_gamma) if (g > 0.0 && !cyclic) snapshots.push_back(g);
+  for (double g : spec_.output.snapshot_gamma)
+    if (g > 0.0 && !cyclic) snapshots.push_back(g);
   std::sort(snapshots.begin(), snapshots.end());
   if (pos_.phase == 0) {
     st = ShearState{};
@@ -415,22 +432,27 @@ void DssRun::shear() {
       lateral->spin_point_m = {};
     }
     if (!shear_drained_ || cyclic || spec_.specimen.lateral == LateralBoundary::rings) {
-      std::string what = cyclic ? fmt::format("cyclic, {}-controlled ({} {}), {} {} Hz, up to {} cycles",
-                                              cy.control == CyclicControl::stress ? "stress" : "strain",
-                                              cy.control == CyclicControl::stress ? "CSR" : "gamma_a %",
-                                              cy.control == CyclicControl::stress ? cy.csr : 100.0 * cy.gamma_amplitude,
-                                              cy.waveform == Waveform::sine ? "sine" : "triangle",
-                                              cy.frequency_Hz, cy.cycles)
-                                : std::string(shear_mode_name(sh.mode));
+      std::string what =
+          cyclic
+              ? fmt::format(
+                    "cyclic, {}-controlled ({} {}), {} {} Hz, up to {} cycles",
+                    cy.control == CyclicControl::stress ? "stress" : "strain",
+                    cy.control == CyclicControl::stress ? "CSR" : "gamma_a %",
+                    cy.control == CyclicControl::stress ? cy.csr : 100.0 * cy.gamma_amplitude,
+                    cy.waveform == Waveform::sine ? "sine" : "triangle", cy.frequency_Hz, cy.cycles)
+              : std::string(shear_mode_name(sh.mode));
       observer_.on_message(fmt::format(
-          "shear: {}, {}; sigma'_zz0 {:.3f} kPa (caps), height {:.4f} mm; lateral boundary {}", what,
+          "shear: {}, {}; sigma'_zz0 {:.3f} kPa (caps), height {:.4f} mm; lateral boundary {}",
+          what,
           shear_drained_ ? "drained (servo on sigma_zz)"
           : (sh.cylinder_holds_volume && spec_.specimen.lateral == LateralBoundary::cylinder)
-              ? "constant volume (caps close to h0 cos(theta), holding the tilted cylinder's volume)"
+              ? "constant volume (caps close to h0 cos(theta), holding the tilted cylinder's "
+                "volume)"
               : "constant volume (caps fixed in z)",
           st.sigma_zz_0_Pa / kPa, st.height_0_m * 1e3,
           spec_.specimen.lateral == LateralBoundary::rings
-              ? fmt::format("{} rings", std::get<dem::RingStackWall>(sim_->walls()[kLateral].shape).count)
+              ? fmt::format("{} rings",
+                            std::get<dem::RingStackWall>(sim_->walls()[kLateral].shape).count)
               : std::string("tilting cylinder")));
     }
     st.next_sample_gamma = sh.sample_every_gamma;
@@ -457,12 +479,14 @@ void DssRun::shear() {
                           c.servo_alpha, sh.servo_max_speed_m_s, wall_dashpot_,
                           sh.servo_integral_time_s, st.servo_bottom);
     }
-    // Caps follow the lateral boundary in x: x_cap = tan(theta) z_cap, reached exactly after this step.
+    // Caps follow the lateral boundary in x: x_cap = tan(theta) z_cap, reached exactly after this
+    // step.
     const double tilt_rate = shear_tilt_rate(b);
     const double tan_next = std::tan(b.tilt_rad + tilt_rate * dt);
     if (hold_cylinder_volume) {
       // Both caps close by half the height change that keeps pi R^2 h / cos(theta) at its start.
-      const double close = 0.5 * (st.height_0_m * std::cos(b.tilt_rad + tilt_rate * dt) - b.height_m) / dt;
+      const double close =
+          0.5 * (st.height_0_m * std::cos(b.tilt_rad + tilt_rate * dt) - b.height_m) / dt;
       v_top = close;
       v_bot = close;
     }
@@ -516,10 +540,12 @@ void DssRun::shear() {
                      : std::string("no liquefaction by the case's criterion"),
         100.0 * st.gamma_sa_max, st.r_u_max,
         cy.control == CyclicControl::stress
-            ? fmt::format("; controller: largest |tau - target| at a sample {:.3f} kPa", st.tau_error_max_Pa / kPa)
+            ? fmt::format("; controller: largest |tau - target| at a sample {:.3f} kPa",
+                          st.tau_error_max_Pa / kPa)
             : std::string(),
-        st.stopped_at_gamma_limit ? fmt::format("; stopped: |gamma| reached gamma_max_pct {}", 100.0 * sh.gamma_max)
-                                  : std::string()));
+        st.stopped_at_gamma_limit
+            ? fmt::format("; stopped: |gamma| reached gamma_max_pct {}", 100.0 * sh.gamma_max)
+            : std::string()));
   } else if (shear_drained_) {
     observer_.on_message(fmt::format(
         "shear: reached gamma {:.3f} % in {} steps; servo: largest |sigma_zz - target| at a sample "
@@ -527,16 +553,20 @@ void DssRun::shear() {
         100.0 * std::tan(end.tilt_rad), st.steps, servo_max_error_Pa_ / kPa, servo_outside_,
         sh.sigma_tolerance_Pa / kPa));
   } else {
-    observer_.on_message(fmt::format("shear: reached gamma {:.3f} % in {} steps", 100.0 * std::tan(end.tilt_rad), st.steps));
+    observer_.on_message(fmt::format("shear: reached gamma {:.3f} % in {} steps",
+                                     100.0 * std::tan(end.tilt_rad), st.steps));
   }
   if (cyclic && shear_drained_) {
     observer_.on_message(fmt::format(
         "shear: servo: largest |sigma_zz - target| at a sample {:.3f} kPa, {} samples outside the "
-        "{:.2f} kPa tolerance", servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
+        "{:.2f} kPa tolerance",
+        servo_max_error_Pa_ / kPa, servo_outside_, sh.sigma_tolerance_Pa / kPa));
   } else if (!shear_drained_) {
     observer_.on_message(fmt::format(
-        "shear: constant volume: largest |h - h0| at a sample {:.3g} mm; sigma'_zz {:.3f} kPa at the end, "
-        "r_u {:.4f}", st.height_change_max_m * 1e3, end.sigma_zz_Pa / kPa,
+        "shear: constant volume: largest |h - h0| at a sample {:.3g} mm; sigma'_zz {:.3f} kPa at "
+        "the end, "
+        "r_u {:.4f}",
+        st.height_change_max_m * 1e3, end.sigma_zz_Pa / kPa,
         st.sigma_zz_0_Pa > 0.0 ? (st.sigma_zz_0_Pa - end.sigma_zz_Pa) / st.sigma_zz_0_Pa : 0.0));
   }
   next_stage(Stage::shear);
@@ -555,8 +585,8 @@ void DssRun::check_servo(const Sample& s, double target_Pa) {
   throw SimulationFailure(fmt::format(
       "shear stage, step {}: the servo could not hold sigma_zz: {:.3g} kPa against the target "
       "{:.3g} kPa for the last {} samples (gamma {:.3f} %); try a lower [shear] rate_per_s or a "
-      "larger [shear] servo_max_speed_mm_per_s", s.step, s.sigma_zz_Pa / kPa, target_Pa / kPa,
-      kServoLostSamples, 100.0 * s.gamma));
+      "larger [shear] servo_max_speed_mm_per_s",
+      s.step, s.sigma_zz_Pa / kPa, target_Pa / kPa, kServoLostSamples, 100.0 * s.gamma));
 }
 
 bool DssRun::shear_done(const BoundaryReadings& b) {
@@ -564,7 +594,8 @@ bool DssRun::shear_done(const BoundaryReadings& b) {
   if (sh.mode != ShearMode::cyclic) return b.tilt_rad >= std::atan(sh.gamma_max);
   const CyclicSpec& cy = sh.cyclic;
   ShearState& st = shear_state_;
-  if (cy.frequency_Hz * static_cast<double>(st.steps) * sh.dt_s >= static_cast<double>(cy.cycles)) return true;
+  if (cy.frequency_Hz * static_cast<double>(st.steps) * sh.dt_s >= static_cast<double>(cy.cycles))
+    return true;
   if (st.liquefied && cy.stop_at_liquefaction) return true;
   if (std::abs(std::tan(b.tilt_rad)) >= sh.gamma_max) {
     st.stopped_at_gamma_limit = true;
@@ -592,7 +623,8 @@ double DssRun::shear_tilt_rate(const BoundaryReadings& b) {
     st.gamma_rate_per_s = stress_control_rate(
         b.tau_xz_Pa, st.tau_target_Pa, cap_area_m2_, b.height_m, dt,
         0.5 * (lt.stiffness_sum_N_per_m + lb.stiffness_sum_N_per_m) * wall_shear_to_normal_,
-        (lt.contacts + lb.contacts) / 2, wall_shear_dashpot_, cy.controller_alpha, cy.max_rate_per_s);
+        (lt.contacts + lb.contacts) / 2, wall_shear_dashpot_, cy.controller_alpha,
+        cy.max_rate_per_s);
     gamma_next = gamma + st.gamma_rate_per_s * dt;
   }
   return (std::atan(gamma_next) - b.tilt_rad) / dt;

@@ -52,7 +52,8 @@ class DssRun {
  public:
   DssRun(CaseSpec spec, RunObserver& observer);
   // Resumes a run from a checkpoint's state and engine; run_all() goes on from its position.
-  DssRun(CaseSpec spec, RunObserver& observer, RunState state, std::unique_ptr<dem::Simulation> sim);
+  DssRun(CaseSpec spec, RunObserver& observer, RunState state,
+         std::unique_ptr<dem::Simulation> sim);
   ~DssRun();
 
   // Each stage runs from the position reached (its start, or where a checkpoint left it) to its
@@ -106,11 +107,12 @@ class DssRun {
   double wall_dashpot_ = 0.0;  // normal dashpot of one ball-cap contact, N s/m
   double servo_max_error_Pa_ = 0.0;
   std::int64_t servo_outside_ = 0;
-  RunPosition pos_;  // loop variables of the stages (run_state.hpp)
+  RunPosition pos_;         // loop variables of the stages (run_state.hpp)
   ShearState shear_state_;  // the shear stage's step-to-step state (saved in RunState)
   // Set from the case and the materials at each entry to shear(), a resumed one too.
-  bool shear_drained_ = true;      // the servo holds sigma_zz during shear (else the caps are fixed in z)
-  double wall_shear_dashpot_ = 0.0;  // shear dashpot of one ball-cap contact, N s/m
+  bool shear_drained_ =
+      true;  // the servo holds sigma_zz during shear (else the caps are fixed in z)
+  double wall_shear_dashpot_ = 0.0;    // shear dashpot of one ball-cap contact, N s/m
   double wall_shear_to_normal_ = 1.0;  // a ball-cap contact's k_s / k_n
 };
 

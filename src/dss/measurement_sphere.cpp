@@ -15,8 +15,8 @@ double sphere_intersection_volume(double a, double b, double d) {
   if (d <= std::abs(a - b)) return 4.0 / 3.0 * pi * small * small * small;
   // Sum of the two caps' volumes (standard lens formula).
   const double t = a + b - d;
-  return pi * t * t * (d * d + 2.0 * d * b - 3.0 * b * b + 2.0 * d * a + 6.0 * b * a - 3.0 * a * a) /
-         (12.0 * d);
+  return pi * t * t *
+         (d * d + 2.0 * d * b - 3.0 * b * b + 2.0 * d * a + 6.0 * b * a - 3.0 * a * a) / (12.0 * d);
 }
 
 SphereMeasurement measure_sphere(const dem::Simulation& sim, const dem::Vec3& c, double R) {

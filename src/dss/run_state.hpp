@@ -23,8 +23,8 @@ struct ConsolidationResult {
   double e_c_global = 0.0;     // whole specimen volume
   double sigma_zz_c_Pa = 0.0;  // measurement sphere
   double sigma_zz_caps_Pa = 0.0;
-  double k0 = 0.0;             // sphere sigma_xx / sigma_zz
-  double k0_wall = 0.0;        // lateral wall pressure / cap sigma_zz
+  double k0 = 0.0;       // sphere sigma_xx / sigma_zz
+  double k0_wall = 0.0;  // lateral wall pressure / cap sigma_zz
   double height_m = 0.0;
   double unbalanced_ratio = 0.0;
   bool equilibrium_reached = false;
@@ -35,9 +35,9 @@ struct ConsolidationResult {
 // between two steps resumes the loop where it stopped.
 struct RunPosition {
   Stage stage = Stage::generate;
-  int phase = 0;                  // 0: the stage has not started; then stage-specific
-  std::int64_t phase_steps = 0;   // steps done in the current phase
-  bool finished = false;          // every stage done
+  int phase = 0;                 // 0: the stage has not started; then stage-specific
+  std::int64_t phase_steps = 0;  // steps done in the current phase
+  bool finished = false;         // every stage done
   // generate: placement radius, the radius reached while growing, the mean speed while settling
   double placement_radius_m = 0.0;
   double radius_now_m = 0.0;

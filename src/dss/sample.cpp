@@ -6,9 +6,12 @@ namespace dss {
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::generate: return "generate";
-    case Stage::consolidate: return "consolidate";
-    case Stage::shear: return "shear";
+    case Stage::generate:
+      return "generate";
+    case Stage::consolidate:
+      return "consolidate";
+    case Stage::shear:
+      return "shear";
   }
   return "?";
 }
@@ -23,14 +26,14 @@ std::string history_header() {
 std::string history_row(const Sample& s) {
   return fmt::format(
       "{},{},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.6g},"
-      "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.8g},{:.6g},{:.5g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
+      "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.8g},{:.6g},{:.5g},{:.6g},{:.6g},{:.6g},{:.6g}"
+      "\n",
       stage_name(s.stage), s.step, s.time_s, 100.0 * s.gamma, 1e-3 * s.tau_xz_Pa,
       1e-3 * s.sigma_zz_Pa, s.stress_ratio, 100.0 * s.eps_v, s.void_ratio, s.k_ms, s.k_wall,
       s.coordination, s.unbalanced_ratio, 1e-3 * s.tau_xz_ms_Pa, 1e-3 * s.sigma_xx_ms_Pa,
       1e-3 * s.sigma_yy_ms_Pa, 1e-3 * s.sigma_zz_ms_Pa, 1e-3 * s.sigma_top_Pa,
-      1e-3 * s.sigma_bottom_Pa, 1e-3 * s.lateral_pressure_Pa, 1e3 * s.height_m,
-      s.void_ratio_global, s.kinetic_energy_J, 1e-3 * s.delta_u_Pa, s.r_u, s.cycles,
-      1e-3 * s.tau_target_Pa);
+      1e-3 * s.sigma_bottom_Pa, 1e-3 * s.lateral_pressure_Pa, 1e3 * s.height_m, s.void_ratio_global,
+      s.kinetic_energy_J, 1e-3 * s.delta_u_Pa, s.r_u, s.cycles, 1e-3 * s.tau_target_Pa);
 }
 
 }  // namespace dss

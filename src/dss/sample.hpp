@@ -14,14 +14,14 @@ struct Sample {
   Stage stage = Stage::generate;
   std::int64_t step = 0;
   double time_s = 0.0;
-  double gamma = 0.0;              // boundary shear strain tan(theta)
-  double tau_xz_Pa = 0.0;          // from the caps
-  double sigma_zz_Pa = 0.0;        // from the caps (mean of both)
-  double stress_ratio = 0.0;       // tau_xz / sigma_zz (caps)
-  double eps_v = 0.0;              // (h_ref - h) / h_ref, contraction positive
-  double void_ratio = 0.0;         // measurement sphere
-  double k_ms = 0.0;               // sigma_xx / sigma_zz in the sphere
-  double k_wall = 0.0;             // lateral wall pressure / cap sigma_zz
+  double gamma = 0.0;         // boundary shear strain tan(theta)
+  double tau_xz_Pa = 0.0;     // from the caps
+  double sigma_zz_Pa = 0.0;   // from the caps (mean of both)
+  double stress_ratio = 0.0;  // tau_xz / sigma_zz (caps)
+  double eps_v = 0.0;         // (h_ref - h) / h_ref, contraction positive
+  double void_ratio = 0.0;    // measurement sphere
+  double k_ms = 0.0;          // sigma_xx / sigma_zz in the sphere
+  double k_wall = 0.0;        // lateral wall pressure / cap sigma_zz
   double coordination = 0.0;
   double unbalanced_ratio = 0.0;
   // Beyond the contract's first columns:

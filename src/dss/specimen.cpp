@@ -14,7 +14,9 @@ namespace dss {
 
 namespace {
 // Uniform in [0, 1) from the top 53 bits: the same numbers from every standard library.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 }  // namespace
 
 dem::Particles place_balls(const CaseSpec& spec) {
@@ -73,7 +75,8 @@ dem::Particles place_balls(const CaseSpec& spec) {
     if (!placed) {
       throw io::InputError(fmt::format(
           "[specimen] n_balls: could place only {} of {} balls at the reduced radius {:.3g} mm; "
-          "expected fewer balls or a larger [generation] radius_multiplier", i, s.n_balls, r0 * 1e3));
+          "expected fewer balls or a larger [generation] radius_multiplier",
+          i, s.n_balls, r0 * 1e3));
     }
   }
   dem::Particles p;

@@ -36,7 +36,8 @@ std::vector<BallRecord> read_ball_csv(const std::string& path) {
 
 std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path) {
   std::string line;
-  if (!std::getline(in, line)) throw InputError(fmt::format("{}:1: empty file, expected a header", path));
+  if (!std::getline(in, line))
+    throw InputError(fmt::format("{}:1: empty file, expected a header", path));
   const std::vector<std::string> header = split(line);
   static const std::vector<std::string> required = {"id", "x_m", "y_m", "z_m", "radius_m"};
   static const std::vector<std::string> optional = {"vx_m_s", "vy_m_s", "vz_m_s"};
@@ -47,7 +48,8 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
     for (int k = 0; k < 8; ++k) {
       const std::string& name = k < 5 ? required[k] : optional[k - 5];
       if (header[c] == name) {
-        if (column[k] >= 0) throw InputError(fmt::format("{}:1: column \"{}\" appears twice", path, name));
+        if (column[k] >= 0)
+          throw InputError(fmt::format("{}:1: column \"{}\" appears twice", path, name));
         column[k] = static_cast<int>(c);
         matched = true;
       }
@@ -60,13 +62,16 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
   }
   for (int k = 0; k < 5; ++k) {
     if (column[k] < 0) {
-      throw InputError(fmt::format("{}:1: missing column \"{}\", the header must hold "
-                                   "id,x_m,y_m,z_m,radius_m", path, required[k]));
+      throw InputError(
+          fmt::format("{}:1: missing column \"{}\", the header must hold "
+                      "id,x_m,y_m,z_m,radius_m",
+                      path, required[k]));
     }
   }
   const bool has_v = column[5] >= 0 || column[6] >= 0 || column[7] >= 0;
   if (has_v && (column[5] < 0 || column[6] < 0 || column[7] < 0)) {
-    throw InputError(fmt::format("{}:1: velocity columns must come as a set vx_m_s,vy_m_s,vz_m_s", path));
+    throw InputError(
+        fmt::format("{}:1: velocity columns must come as a set vx_m_s,vy_m_s,vz_m_s", path));
   }
 
   std::vector<BallRecord> balls;
@@ -75,8 +80,8 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> cells = split(line);
     if (cells.size() != header.size()) {
-      throw InputError(fmt::format("{}:{}: {} fields, expected {} as in the header", path,
-                                   line_no, cells.size(), header.size()));
+      throw InputError(fmt::format("{}:{}: {} fields, expected {} as in the header", path, line_no,
+                                   cells.size(), header.size()));
     }
     auto number = [&](int k) {
       const std::string& s = cells[column[k]];
@@ -97,7 +102,8 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
                                    line_no, id_text));
     }
     if (!seen.insert(b.id).second) {
-      throw InputError(fmt::format("{}:{}: duplicate id {}, expected each id once", path, line_no, b.id));
+      throw InputError(
+          fmt::format("{}:{}: duplicate id {}, expected each id once", path, line_no, b.id));
     }
     b.position_m = {number(1), number(2), number(3)};
     b.radius_m = number(4);
@@ -108,7 +114,9 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
     if (has_v) b.velocity_m_s = {number(5), number(6), number(7)};
     balls.push_back(b);
   }
-  if (balls.empty()) throw InputError(fmt::format("{}: no balls, expected at least one line after the header", path));
+  if (balls.empty())
+    throw InputError(
+        fmt::format("{}: no balls, expected at least one line after the header", path));
   return balls;
 }
 

@@ -57,7 +57,9 @@ class ByteReader {
     return v;
   }
   template <class T>
-  void value(T& v) { v = value<T>(); }
+  void value(T& v) {
+    v = value<T>();
+  }
   template <class T>
   void values(std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);

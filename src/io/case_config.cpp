@@ -31,8 +31,9 @@ void read_specimen(TableReader t, dss::SpecimenSpec& s) {
 void read_generation(TableReader t, dss::GenerationSpec& g) {
   g.radius_multiplier = t.number("radius_multiplier", 0.0, Bounds::non_negative());
   if (g.radius_multiplier != 0.0 && g.radius_multiplier < 1.0) {
-    throw InputError(t.where("radius_multiplier") +
-                     fmt::format(": found {}, expected 0 (automatic) or a number >= 1", g.radius_multiplier));
+    throw InputError(
+        t.where("radius_multiplier") +
+        fmt::format(": found {}, expected 0 (automatic) or a number >= 1", g.radius_multiplier));
   }
   g.friction = t.number("friction", 0.0, Bounds::non_negative());
   g.stiffness_N_per_m = t.number("stiffness_N_per_m", 0.0, Bounds::non_negative());
@@ -95,19 +96,23 @@ void read_shear(TableReader t, dss::ShearSpec& s) {
 }
 
 void read_cyclic(TableReader t, dss::CyclicSpec& c) {
-  c.control = t.string("control", "stress", {"stress", "strain"}) == "strain" ? dss::CyclicControl::strain
-                                                                            : dss::CyclicControl::stress;
-  c.constant_volume = t.string("drainage", "constant_volume", {"constant_volume", "drained"}) == "constant_volume";
+  c.control = t.string("control", "stress", {"stress", "strain"}) == "strain"
+                  ? dss::CyclicControl::strain
+                  : dss::CyclicControl::stress;
+  c.constant_volume =
+      t.string("drainage", "constant_volume", {"constant_volume", "drained"}) == "constant_volume";
   c.csr = t.number("csr", 0.1, {0.0, 2.0, true, false});
   c.gamma_amplitude = pct * t.number("gamma_amplitude_pct", 0.5, {0.0, 50.0, true, false});
-  c.waveform = t.string("waveform", "sine", {"sine", "triangle"}) == "triangle" ? dss::Waveform::triangle
-                                                                             : dss::Waveform::sine;
+  c.waveform = t.string("waveform", "sine", {"sine", "triangle"}) == "triangle"
+                   ? dss::Waveform::triangle
+                   : dss::Waveform::sine;
   c.frequency_Hz = t.number("frequency_Hz", 50.0, Bounds::positive());
   c.cycles = t.integer("cycles", 20, 1, 1'000'000);
   c.samples_per_cycle = t.integer("samples_per_cycle", 100, 8, 100'000);
   c.liquefaction_gamma_sa = pct * t.number("liquefaction_gamma_sa_pct", 3.75, Bounds::positive());
   c.liquefaction_r_u = t.number("liquefaction_r_u", 0.95, {0.0, 1.0, true, false});
-  const std::string criterion = t.string("liquefaction_criterion", "either", {"either", "both", "gamma", "r_u"});
+  const std::string criterion =
+      t.string("liquefaction_criterion", "either", {"either", "both", "gamma", "r_u"});
   c.criterion = criterion == "both"    ? dss::LiquefactionCriterion::both
                 : criterion == "gamma" ? dss::LiquefactionCriterion::gamma
                 : criterion == "r_u"   ? dss::LiquefactionCriterion::r_u
@@ -169,14 +174,16 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
     throw InputError(fmt::format(
         "{}: found {}, with which the balls would be placed at a fill fraction of {:.3f}; expected "
         "at least {:.3f} (or 0, automatic) so that they can be placed at random without overlap "
-        "(at most {:.2f})", at("generation", "radius_multiplier"), spec.generation.radius_multiplier,
-        placement_fill, std::cbrt(fill / dss::kMaxPlacementFillFraction), dss::kMaxPlacementFillFraction));
+        "(at most {:.2f})",
+        at("generation", "radius_multiplier"), spec.generation.radius_multiplier, placement_fill,
+        std::cbrt(fill / dss::kMaxPlacementFillFraction), dss::kMaxPlacementFillFraction));
   }
   const double ms = spec.measurement.sphere_radius_m;
   if (ms > 0.5 * sp.height_m - r || ms > 0.5 * sp.diameter_m - r) {
     throw InputError(fmt::format(
         "{}: found {} mm, expected at most {} mm so that the sphere stays a ball radius inside "
-        "the specimen (half height {} mm)", at("measurement", "sphere_radius_mm"), ms / mm,
+        "the specimen (half height {} mm)",
+        at("measurement", "sphere_radius_mm"), ms / mm,
         (std::min(0.5 * sp.height_m, 0.5 * sp.diameter_m) - r) / mm, 0.5 * sp.height_m / mm));
   }
   if (spec.shear.mode == dss::ShearMode::cyclic) {
@@ -192,8 +199,9 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
     if (c.control == dss::CyclicControl::strain && c.gamma_amplitude >= spec.shear.gamma_max) {
       throw InputError(fmt::format(
           "{}: found {}, expected less than [shear] gamma_max_pct {} (a cyclic run stops when "
-          "|gamma| reaches gamma_max_pct)", at("cyclic", "gamma_amplitude_pct"),
-          c.gamma_amplitude / pct, spec.shear.gamma_max / pct));
+          "|gamma| reaches gamma_max_pct)",
+          at("cyclic", "gamma_amplitude_pct"), c.gamma_amplitude / pct,
+          spec.shear.gamma_max / pct));
     }
   }
   struct Stage {
@@ -208,12 +216,14 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
   };
   for (const Stage& s : stages) {
     const dem::CriticalTimeStep crit = dss::critical_time_step(
-        s.section == std::string("generation") ? dss::generation_stage_spec(spec) : spec, s.ball_radius_m);
+        s.section == std::string("generation") ? dss::generation_stage_spec(spec) : spec,
+        s.ball_radius_m);
     if (s.dt > crit.dt_s) {
       throw InputError(fmt::format(
           "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
           "mode with these stiffnesses and damping ratios); use a smaller dt_s or smaller damping "
-          "ratios", at(s.section, "dt_s"), s.dt, crit.dt_s, crit.mode));
+          "ratios",
+          at(s.section, "dt_s"), s.dt, crit.dt_s, crit.mode));
     }
   }
 }
@@ -223,7 +233,9 @@ namespace {
 dss::CaseSpec read_case_table(const toml::table& root, const std::string& path);
 }  // namespace
 
-dss::CaseSpec read_case(const std::string& path) { return read_case_table(parse_toml_file(path), path); }
+dss::CaseSpec read_case(const std::string& path) {
+  return read_case_table(parse_toml_file(path), path);
+}
 
 dss::CaseSpec read_case_text(const std::string& text, const std::string& name) {
   return read_case_table(parse_toml_text(text, name), name);
@@ -236,7 +248,8 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) 
   spec.id = top.required_string("id");
   if (spec.id.empty() || spec.id.find_first_of("/\\ \t") != std::string::npos) {
     throw InputError(top.where("id") + fmt::format(": found \"{}\", expected a non-empty name "
-                                                    "without spaces or slashes", spec.id));
+                                                   "without spaces or slashes",
+                                                   spec.id));
   }
   read_specimen(top.table("specimen"), spec.specimen);
   read_generation(top.table("generation"), spec.generation);
@@ -287,32 +300,36 @@ std::string case_to_toml(const dss::CaseSpec& c) {
   for (std::size_t k = 0; k < c.output.snapshot_gamma.size(); ++k) {
     snapshots += fmt::format("{}{}", k ? ", " : "", c.output.snapshot_gamma[k] / pct);
   }
-  std::string out = fmt::format("# Fully resolved case (every key, defaults included); scale {} applied.\n", c.scale);
+  std::string out = fmt::format(
+      "# Fully resolved case (every key, defaults included); scale {} applied.\n", c.scale);
   out += fmt::format("id = \"{}\"\n\n", c.id);
   out += fmt::format(
       "[specimen]\ndiameter_mm = {}\nheight_mm = {}\nball_diameter_mm = {}\nn_balls = {}\n"
       "specific_gravity = {}\nseed = {}\nlateral = \"{}\"\nring_height_mm = {}\n\n",
       sp.diameter_m / mm, sp.height_m / mm, sp.ball_diameter_m / mm, sp.n_balls,
-      sp.specific_gravity, sp.seed, sp.lateral == dss::LateralBoundary::rings ? "rings" : "cylinder",
-      sp.ring_height_m / mm);
+      sp.specific_gravity, sp.seed,
+      sp.lateral == dss::LateralBoundary::rings ? "rings" : "cylinder", sp.ring_height_m / mm);
   out += fmt::format(
-      "[generation]\nradius_multiplier = {}\nfriction = {}\nstiffness_N_per_m = {}\ngrowth_steps = {}\n"
+      "[generation]\nradius_multiplier = {}\nfriction = {}\nstiffness_N_per_m = {}\ngrowth_steps = "
+      "{}\n"
       "settle_speed_mm_per_s = {}\nsettle_max_steps = {}\ndt_s = {}\nsample_every_steps = {}\n\n",
-      g.radius_multiplier, g.friction, g.stiffness_N_per_m, g.growth_steps, g.settle_speed_m_s / mm, g.settle_max_steps,
-      g.dt_s, g.sample_every_steps);
+      g.radius_multiplier, g.friction, g.stiffness_N_per_m, g.growth_steps, g.settle_speed_m_s / mm,
+      g.settle_max_steps, g.dt_s, g.sample_every_steps);
   out += fmt::format(
       "[contact]\nstiffness_N_per_m = {}\nshear_stiffness_N_per_m = {}\nfriction = {}\n"
       "damping = \"{}\"\n",
       ct.normal_stiffness_N_per_m, ct.shear_stiffness_N_per_m, ct.friction, damping);
   if (damping == "viscous") {
-    out += fmt::format("damping_ratio = {}\nshear_damping_ratio = {}\n\n", ratio, ct.damping.shear_ratio);
+    out += fmt::format("damping_ratio = {}\nshear_damping_ratio = {}\n\n", ratio,
+                       ct.damping.shear_ratio);
   } else {
     out += fmt::format("damping_ratio = {}\n\n", ratio);
   }
   out += fmt::format("[walls]\nstiffness_N_per_m = {}\nshear_stiffness_N_per_m = {}\n\n",
                      c.walls.normal_stiffness_N_per_m, c.walls.shear_stiffness_N_per_m);
   out += fmt::format(
-      "[consolidation]\nsigma_zz_kPa = {}\nplaten_speed_mm_per_s = {}\ndt_s = {}\nwall_friction = {}\n"
+      "[consolidation]\nsigma_zz_kPa = {}\nplaten_speed_mm_per_s = {}\ndt_s = {}\nwall_friction = "
+      "{}\n"
       "servo_alpha = {}\nservo_max_speed_mm_per_s = {}\nsigma_tolerance_kPa = {}\n"
       "unbalanced_ratio_tolerance = {}\nequilibrium_max_steps = {}\nsample_every_steps = {}\n\n",
       co.sigma_zz_Pa / kPa, co.platen_speed_m_s / mm, co.dt_s, co.wall_friction, co.servo_alpha,
@@ -339,7 +356,8 @@ std::string case_to_toml(const dss::CaseSpec& c) {
       cy.samples_per_cycle, cy.liquefaction_gamma_sa / pct, cy.liquefaction_r_u,
       criteria[static_cast<int>(cy.criterion)], cy.stop_at_liquefaction, cy.controller_alpha,
       cy.max_rate_per_s);
-  out += fmt::format("[measurement]\nsphere_radius_mm = {}\n\n", c.measurement.sphere_radius_m / mm);
+  out +=
+      fmt::format("[measurement]\nsphere_radius_mm = {}\n\n", c.measurement.sphere_radius_m / mm);
   out += fmt::format("[output]\nsnapshot_gamma_pct = [{}]\nvtk = {}\n", snapshots, c.output.vtk);
   return out;
 }

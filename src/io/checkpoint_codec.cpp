@@ -18,17 +18,19 @@ namespace {
 constexpr std::uint32_t kSpecMark = 0x53504543, kSimMark = 0x53494D55, kRunMark = 0x52554E53,
                         kResultsMark = 0x52455355, kEndMark = 0x454E4421;
 
-void mark(ByteWriter& w, std::uint32_t m) { w.value(m); }
+void mark(ByteWriter& w, std::uint32_t m) {
+  w.value(m);
+}
 void expect_mark(ByteReader& r, std::uint32_t m, const char* what) {
-  if (r.value<std::uint32_t>() != m) throw CorruptData(fmt::format("the {} section is damaged", what));
+  if (r.value<std::uint32_t>() != m)
+    throw CorruptData(fmt::format("the {} section is damaged", what));
 }
 
 // --- the case -------------------------------------------------------------------------------
 static_assert(sizeof(dss::SpecimenSpec) == 64 && sizeof(dss::GenerationSpec) == 64 &&
                   sizeof(dss::ContactSpec) == 48 && sizeof(dss::WallSpec) == 16 &&
                   sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 184 &&
-                  sizeof(dss::CyclicSpec) == 96 &&
-                  sizeof(dss::MeasurementSpec) == 8,
+                  sizeof(dss::CyclicSpec) == 96 && sizeof(dss::MeasurementSpec) == 8,
               "a case field was added: encode it in encode_spec / decode_spec");
 
 template <class Stream, class Spec>
@@ -38,20 +40,26 @@ void spec_fields(Stream& s, Spec& c) {
   s.value(sp.diameter_m), s.value(sp.height_m), s.value(sp.ball_diameter_m), s.value(sp.n_balls);
   s.value(sp.specific_gravity), s.value(sp.seed), s.value(sp.lateral), s.value(sp.ring_height_m);
   auto& g = c.generation;
-  s.value(g.radius_multiplier), s.value(g.friction), s.value(g.stiffness_N_per_m), s.value(g.growth_steps);
-  s.value(g.settle_speed_m_s), s.value(g.settle_max_steps), s.value(g.dt_s), s.value(g.sample_every_steps);
+  s.value(g.radius_multiplier), s.value(g.friction), s.value(g.stiffness_N_per_m),
+      s.value(g.growth_steps);
+  s.value(g.settle_speed_m_s), s.value(g.settle_max_steps), s.value(g.dt_s),
+      s.value(g.sample_every_steps);
   auto& ct = c.contact;
   s.value(ct.normal_stiffness_N_per_m), s.value(ct.shear_stiffness_N_per_m), s.value(ct.friction);
-  s.value(ct.damping.normal_ratio), s.value(ct.damping.shear_ratio), s.value(ct.damping.local_alpha);
+  s.value(ct.damping.normal_ratio), s.value(ct.damping.shear_ratio),
+      s.value(ct.damping.local_alpha);
   s.value(c.walls.normal_stiffness_N_per_m), s.value(c.walls.shear_stiffness_N_per_m);
   auto& co = c.consolidation;
-  s.value(co.sigma_zz_Pa), s.value(co.platen_speed_m_s), s.value(co.dt_s), s.value(co.wall_friction);
+  s.value(co.sigma_zz_Pa), s.value(co.platen_speed_m_s), s.value(co.dt_s),
+      s.value(co.wall_friction);
   s.value(co.servo_alpha), s.value(co.servo_max_speed_m_s), s.value(co.sigma_tolerance_Pa);
-  s.value(co.unbalanced_ratio_tolerance), s.value(co.equilibrium_max_steps), s.value(co.sample_every_steps);
+  s.value(co.unbalanced_ratio_tolerance), s.value(co.equilibrium_max_steps),
+      s.value(co.sample_every_steps);
   auto& sh = c.shear;
   s.value(sh.mode), s.value(sh.rate_per_s), s.value(sh.dt_s), s.value(sh.gamma_max);
   s.value(sh.cap_friction), s.value(sh.lateral_friction), s.value(sh.sigma_tolerance_Pa);
-  s.value(sh.servo_max_speed_m_s), s.value(sh.servo_integral_time_s), s.value(sh.sample_every_gamma);
+  s.value(sh.servo_max_speed_m_s), s.value(sh.servo_integral_time_s),
+      s.value(sh.sample_every_gamma);
   auto& cy = sh.cyclic;
   s.value(cy.control), s.value(cy.constant_volume), s.value(cy.csr), s.value(cy.gamma_amplitude);
   s.value(cy.waveform), s.value(cy.frequency_Hz), s.value(cy.cycles), s.value(cy.samples_per_cycle);
@@ -88,7 +96,8 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
 
   const dem::MaterialTable& mt = sim.materials();
   std::vector<dem::Material> materials;
-  for (std::size_t m = 0; m < mt.size(); ++m) materials.push_back(mt.material(static_cast<std::uint16_t>(m)));
+  for (std::size_t m = 0; m < mt.size(); ++m)
+    materials.push_back(mt.material(static_cast<std::uint16_t>(m)));
   w.values(materials);
   w.value(mt.damping());
 
@@ -99,7 +108,8 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
     if (const auto* plane = std::get_if<dem::PlaneWall>(&wall.shape)) w.value(*plane);
     if (const auto* cyl = std::get_if<dem::CylinderWall>(&wall.shape)) w.value(*cyl);
     if (const auto* rings = std::get_if<dem::RingStackWall>(&wall.shape)) ring_fields(w, *rings);
-    w.value(wall.normal_stiffness_N_per_m), w.value(wall.shear_stiffness_N_per_m), w.value(wall.friction);
+    w.value(wall.normal_stiffness_N_per_m), w.value(wall.shear_stiffness_N_per_m),
+        w.value(wall.friction);
     w.value(wall.load.force_N), w.value(wall.load.normal_force_sum_N);
     w.value(wall.load.stiffness_sum_N_per_m), w.value(wall.load.contacts);
   }
@@ -110,7 +120,8 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
   w.value(nl.skin_m());
   // Field by field: the struct has padding after `built`, whose bytes are indeterminate.
   const dem::NeighborListCounters counters = nl.counters();
-  w.value(counters.built), w.value(counters.max_displacement_m), w.value(counters.wall_displacement_m);
+  w.value(counters.built), w.value(counters.max_displacement_m),
+      w.value(counters.wall_displacement_m);
   w.value(counters.radius_growth_m), w.value(counters.rebuilds);
   w.values(nl.offset), w.values(nl.partner), w.values(nl.owner), w.values(nl.shear_N);
   w.values(nl.reverse_offset), w.values(nl.reverse_pair);
@@ -128,9 +139,10 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
   r.values(p.mass_kg), r.values(p.inv_mass_per_kg), r.values(p.inv_inertia_per_kg_m2);
   r.values(p.material);
   const std::size_t n = p.id.size();
-  for (std::size_t size : {p.tag.size(), p.position_m.size(), p.velocity_m_s.size(), p.spin_rad_s.size(),
-                           p.force_N.size(), p.torque_N_m.size(), p.radius_m.size(), p.mass_kg.size(),
-                           p.inv_mass_per_kg.size(), p.inv_inertia_per_kg_m2.size(), p.material.size()}) {
+  for (std::size_t size :
+       {p.tag.size(), p.position_m.size(), p.velocity_m_s.size(), p.spin_rad_s.size(),
+        p.force_N.size(), p.torque_N_m.size(), p.radius_m.size(), p.mass_kg.size(),
+        p.inv_mass_per_kg.size(), p.inv_inertia_per_kg_m2.size(), p.material.size()}) {
     if (size != n) throw CorruptData("the ball arrays differ in length");
   }
   std::vector<dem::Material> materials;
@@ -161,7 +173,8 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
     } else {
       throw CorruptData("a wall of unknown shape");
     }
-    r.value(wall.normal_stiffness_N_per_m), r.value(wall.shear_stiffness_N_per_m), r.value(wall.friction);
+    r.value(wall.normal_stiffness_N_per_m), r.value(wall.shear_stiffness_N_per_m),
+        r.value(wall.friction);
     r.value(wall.load.force_N), r.value(wall.load.normal_force_sum_N);
     r.value(wall.load.stiffness_sum_N_per_m), r.value(wall.load.contacts);
   }
@@ -170,12 +183,14 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
   const auto step = r.value<std::int64_t>();
   const auto skin_m = r.value<double>();
   dem::NeighborListCounters counters;
-  r.value(counters.built), r.value(counters.max_displacement_m), r.value(counters.wall_displacement_m);
+  r.value(counters.built), r.value(counters.max_displacement_m),
+      r.value(counters.wall_displacement_m);
   r.value(counters.radius_growth_m), r.value(counters.rebuilds);
-  if (!(skin_m > 0.0) || skin_m != settings.skin_m) throw CorruptData("the neighbour skin is damaged");
+  if (!(skin_m > 0.0) || skin_m != settings.skin_m)
+    throw CorruptData("the neighbour skin is damaged");
 
-  auto sim = std::make_unique<dem::Simulation>(std::move(p), dem::MaterialTable(std::move(materials), damping),
-                                               std::move(walls), settings);
+  auto sim = std::make_unique<dem::Simulation>(
+      std::move(p), dem::MaterialTable(std::move(materials), damping), std::move(walls), settings);
   dem::NeighborList& nl = sim->neighbors();
   r.values(nl.offset), r.values(nl.partner), r.values(nl.owner), r.values(nl.shear_N);
   r.values(nl.reverse_offset), r.values(nl.reverse_pair);
@@ -184,8 +199,10 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
   nl.walls.resize(n_candidates);
   for (dem::WallCandidates& c : nl.walls) {
     r.values(c.ball), r.values(c.shear_N);
-    if (c.ball.size() != c.shear_N.size()) throw CorruptData("a wall's candidate arrays differ in length");
-    for (std::uint32_t b : c.ball) if (b >= n) throw CorruptData("a wall candidate is not a ball");
+    if (c.ball.size() != c.shear_N.size())
+      throw CorruptData("a wall's candidate arrays differ in length");
+    for (std::uint32_t b : c.ball)
+      if (b >= n) throw CorruptData("a wall candidate is not a ball");
   }
   r.values(nl.wall_slot_offset), r.values(nl.wall_slot), r.values(nl.wall_first_slot);
   r.values(nl.position_at_build_m);
@@ -200,11 +217,15 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
       throw CorruptData("the neighbour list's arrays do not fit the balls");
     }
     for (std::size_t i = 0; i < n; ++i) {
-      if (nl.offset[i] > nl.offset[i + 1]) throw CorruptData("the neighbour list's offsets are damaged");
+      if (nl.offset[i] > nl.offset[i + 1])
+        throw CorruptData("the neighbour list's offsets are damaged");
     }
-    for (std::uint32_t j : nl.partner) if (j >= n) throw CorruptData("a neighbour pair names no ball");
-    for (std::uint32_t i : nl.owner) if (i >= n) throw CorruptData("a neighbour pair names no ball");
-    for (std::uint32_t k : nl.reverse_pair) if (k >= nl.partner.size()) throw CorruptData("a reverse pair is damaged");
+    for (std::uint32_t j : nl.partner)
+      if (j >= n) throw CorruptData("a neighbour pair names no ball");
+    for (std::uint32_t i : nl.owner)
+      if (i >= n) throw CorruptData("a neighbour pair names no ball");
+    for (std::uint32_t k : nl.reverse_pair)
+      if (k >= nl.partner.size()) throw CorruptData("a reverse pair is damaged");
   }
   std::vector<char> seen(n, 0);
   for (std::uint32_t t : sim->particles().tag) {
@@ -243,14 +264,17 @@ void run_fields(Stream& s, R& st) {
   s.value(c.e_c), s.value(c.e_c_global), s.value(c.sigma_zz_c_Pa), s.value(c.sigma_zz_caps_Pa);
   s.value(c.k0), s.value(c.k0_wall), s.value(c.height_m), s.value(c.unbalanced_ratio);
   s.value(c.equilibrium_reached);
-  s.value(st.cap_area_m2), s.value(st.radius_m), s.value(st.initial_height_m), s.value(st.height_ref_m);
+  s.value(st.cap_area_m2), s.value(st.radius_m), s.value(st.initial_height_m),
+      s.value(st.height_ref_m);
   s.value(st.solid_volume_m3), s.value(st.wall_dashpot), s.value(st.servo_max_error_Pa);
   s.value(st.servo_outside);
   auto& h = st.shear;
   s.value(h.sigma_zz_0_Pa), s.value(h.height_0_m), s.value(h.steps), s.value(h.elapsed_s);
-  s.value(h.next_sample_gamma), s.value(h.next_snapshot), s.value(h.cycles), s.value(h.tau_target_Pa);
+  s.value(h.next_sample_gamma), s.value(h.next_snapshot), s.value(h.cycles),
+      s.value(h.tau_target_Pa);
   s.value(h.gamma_rate_per_s), s.value(h.gamma_sa_max), s.value(h.r_u_max);
-  s.value(h.gamma_criterion_met), s.value(h.cycles_at_gamma_criterion), s.value(h.r_u_criterion_met);
+  s.value(h.gamma_criterion_met), s.value(h.cycles_at_gamma_criterion),
+      s.value(h.r_u_criterion_met);
   s.value(h.cycles_at_r_u_criterion), s.value(h.liquefied), s.value(h.cycles_at_liquefaction);
   s.value(h.tau_error_max_Pa), s.value(h.height_change_max_m);
   s.value(h.servo_top.integral_m_s), s.value(h.servo_bottom.integral_m_s);

@@ -34,7 +34,9 @@ struct Header {
 };
 static_assert(sizeof(Header) == 32);
 
-std::string file_name(std::int64_t step) { return fmt::format("step-{:012d}.ckpt", step); }
+std::string file_name(std::int64_t step) {
+  return fmt::format("step-{:012d}.ckpt", step);
+}
 
 // The checkpoint files of DIR, newest (largest step) first.
 std::vector<fs::path> checkpoint_files(const std::string& run_dir) {
@@ -52,7 +54,8 @@ std::vector<fs::path> checkpoint_files(const std::string& run_dir) {
 // rename cannot leave a renamed but empty file.
 void sync_file(std::FILE* f, const std::string& path) {
   if (std::fflush(f) != 0 || std::ferror(f) || ::fsync(::fileno(f)) != 0) {
-    throw OutputError(fmt::format("{}: cannot write the checkpoint: {}", path, std::strerror(errno)));
+    throw OutputError(
+        fmt::format("{}: cannot write the checkpoint: {}", path, std::strerror(errno)));
   }
 }
 
@@ -65,7 +68,9 @@ void sync_dir(const std::string& dir) {
 }
 }  // namespace
 
-std::string checkpoint_dir(const std::string& run_dir) { return run_dir + "/checkpoint"; }
+std::string checkpoint_dir(const std::string& run_dir) {
+  return run_dir + "/checkpoint";
+}
 
 std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
                              const std::vector<char>& payload) {
@@ -89,12 +94,15 @@ std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
       const int err = errno;
       f.reset();
       fs::remove(tmp, ec);
-      throw OutputError(fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(err)));
+      throw OutputError(
+          fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(err)));
     }
     sync_file(f.get(), tmp);
   }
   fs::rename(tmp, path, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot rename the checkpoint into place: {}", path, ec.message()));
+  if (ec)
+    throw OutputError(
+        fmt::format("{}: cannot rename the checkpoint into place: {}", path, ec.message()));
   sync_dir(dir);
   // Keep the newest few; older ones (and temporary files a crash left) go.
   const std::vector<fs::path> files = checkpoint_files(run_dir);
@@ -110,21 +118,26 @@ std::vector<char> read_checkpoint_payload(const std::string& file) {
   if (!in) throw CorruptData("cannot be opened");
   Header h{};
   if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) throw CorruptData("shorter than its header");
-  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) throw CorruptData("not a dssdem checkpoint");
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    throw CorruptData("not a dssdem checkpoint");
   if (h.byte_order != kByteOrder || h.double_size != sizeof(double)) {
     throw CorruptData("written on a machine of another byte order or number size");
   }
   if (h.format != kCheckpointFormat) {
-    throw CorruptData(fmt::format("format {}, this dssdem reads format {}", h.format, kCheckpointFormat));
+    throw CorruptData(
+        fmt::format("format {}, this dssdem reads format {}", h.format, kCheckpointFormat));
   }
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec || size != sizeof h + h.payload_size) {
-    throw CorruptData(fmt::format("{} bytes, its header says {} (truncated?)", size, sizeof h + h.payload_size));
+    throw CorruptData(
+        fmt::format("{} bytes, its header says {} (truncated?)", size, sizeof h + h.payload_size));
   }
   std::vector<char> payload(h.payload_size);
-  if (!in.read(payload.data(), static_cast<std::streamsize>(payload.size()))) throw CorruptData("truncated");
-  if (crc32(payload.data(), payload.size()) != h.crc) throw CorruptData("checksum mismatch (damaged)");
+  if (!in.read(payload.data(), static_cast<std::streamsize>(payload.size())))
+    throw CorruptData("truncated");
+  if (crc32(payload.data(), payload.size()) != h.crc)
+    throw CorruptData("checksum mismatch (damaged)");
   return payload;
 }
 
@@ -140,10 +153,13 @@ Checkpoint read_newest_checkpoint(const std::string& run_dir, std::string& path,
       skipped.push_back(fmt::format("{}: {}", f.string(), e.what()));
     }
   }
-  std::string detail = files.empty() ? "there is none" : fmt::format("none of its {} files is valid", files.size());
+  std::string detail =
+      files.empty() ? "there is none" : fmt::format("none of its {} files is valid", files.size());
   for (const std::string& s : skipped) detail += "; " + s;
-  throw InputError(fmt::format("{}: no checkpoint to resume from ({}); expected the folder of a "
-                               "`dssdem run` that wrote one", checkpoint_dir(run_dir), detail));
+  throw InputError(
+      fmt::format("{}: no checkpoint to resume from ({}); expected the folder of a "
+                  "`dssdem run` that wrote one",
+                  checkpoint_dir(run_dir), detail));
 }
 
 void remove_checkpoints(const std::string& run_dir) {

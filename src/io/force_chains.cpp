@@ -25,7 +25,8 @@ void write_force_chains(const dem::Simulation& sim, const std::string& path) {
     const double fn = c.normal_stiffness_N_per_m * c.overlap_m;
     const double fs = dem::norm(c.force_on_i_N + c.normal * fn);
     // 9 significant digits resolve a nanometre at specimen scale, far below any overlap.
-    fmt::print(f.get(), "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+    fmt::print(f.get(),
+               "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
                a.x, a.y, a.z, b.x, b.y, b.z, x.x, x.y, x.z, fn, fs);
   });
   if (std::ferror(f.get()) || std::fclose(f.release()) != 0) {
@@ -58,12 +59,13 @@ std::vector<ForceChainContact> read_force_chains(const std::string& path) {
   if (!in) throw InputError(fmt::format("{}: cannot open the force-chain file", path));
   std::string line;
   if (!std::getline(in, line)) {
-    throw InputError(fmt::format("{}:1: empty file, expected the header {}", path, kForceChainHeader));
+    throw InputError(
+        fmt::format("{}:1: empty file, expected the header {}", path, kForceChainHeader));
   }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != kForceChainHeader) {
-    throw InputError(fmt::format("{}:1: found the header \"{}\", expected {}", path, line,
-                                 kForceChainHeader));
+    throw InputError(
+        fmt::format("{}:1: found the header \"{}\", expected {}", path, line, kForceChainHeader));
   }
   std::vector<ForceChainContact> out;
   double v[11];
@@ -75,10 +77,12 @@ std::vector<ForceChainContact> read_force_chains(const std::string& path) {
     for (int k = 0; k < 11; ++k) {
       const auto r = std::from_chars(p, end, v[k]);
       const bool last = k == 10;
-      if (r.ec != std::errc() || !std::isfinite(v[k]) || (last ? r.ptr != end : (r.ptr == end || *r.ptr != ','))) {
-        throw InputError(fmt::format("{}:{}: column {}: expected a finite number and {} ({} "
-                                     "fields: {})", path, line_no, k + 1,
-                                     last ? "the end of the line" : "a comma", 11, kForceChainHeader));
+      if (r.ec != std::errc() || !std::isfinite(v[k]) ||
+          (last ? r.ptr != end : (r.ptr == end || *r.ptr != ','))) {
+        throw InputError(fmt::format(
+            "{}:{}: column {}: expected a finite number and {} ({} "
+            "fields: {})",
+            path, line_no, k + 1, last ? "the end of the line" : "a comma", 11, kForceChainHeader));
       }
       p = r.ptr + (last ? 0 : 1);
     }

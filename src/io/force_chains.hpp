@@ -14,7 +14,8 @@ namespace io {
 // The header of a force-chain file; one row per touching ball pair follows.
 // x1..z1: centre of the pair's owner ball, x2..z2: its partner, cx..cz: the contact point (m);
 // fn_N: normal spring force (>= 0, compression); fs_N: magnitude of the elastic shear force.
-inline constexpr const char* kForceChainHeader = "x1_m,y1_m,z1_m,x2_m,y2_m,z2_m,cx_m,cy_m,cz_m,fn_N,fs_N";
+inline constexpr const char* kForceChainHeader =
+    "x1_m,y1_m,z1_m,x2_m,y2_m,z2_m,cx_m,cy_m,cz_m,fn_N,fs_N";
 
 // Writes the file at `path` (its folder must exist); the contacts are those of the last force
 // pass (dem::for_each_ball_contact). Throws std::runtime_error when the file cannot be written.

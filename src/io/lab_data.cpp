@@ -44,7 +44,8 @@ std::vector<std::string> split_fields(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    out.push_back(
+        trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) return out;
     start = comma + 1;
   }
@@ -88,7 +89,8 @@ double LabTest::stress_ratio(const LabPoint& p) const {
 
 LabTest read_lab_test(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the lab data file (does it exist?)", path));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the lab data file (does it exist?)", path));
   LabTest t;
   t.file = path;
   std::map<std::string, std::size_t> key_line;  // header keys seen, with their line
@@ -133,8 +135,7 @@ LabTest read_lab_test(const std::string& path) {
       const std::vector<std::string>& known = lab_header_keys();
       if (std::find(known.begin(), known.end(), key) == known.end()) {
         throw InputError(fmt::format("{}:{}: unknown header key \"{}\"{}, expected one of {}", path,
-                                     line_no, key, suggestion(key, known),
-                                     fmt::join(known, ", ")));
+                                     line_no, key, suggestion(key, known), fmt::join(known, ", ")));
       }
       if (const auto it = key_line.find(key); it != key_line.end()) {
         throw InputError(fmt::format("{}:{}: header key {} given twice (first on line {})", path,
@@ -150,9 +151,10 @@ LabTest read_lab_test(const std::string& path) {
       for (std::size_t c = 0; c < names.size(); ++c) {
         const auto it = std::find(known.begin(), known.end(), names[c]);
         if (it == known.end()) {
-          throw InputError(fmt::format("{}:{}: column {}: unknown name \"{}\"{}, expected the "
-                                       "columns {}", path, line_no, c + 1, names[c],
-                                       suggestion(names[c], known), kColumnList));
+          throw InputError(fmt::format(
+              "{}:{}: column {}: unknown name \"{}\"{}, expected the "
+              "columns {}",
+              path, line_no, c + 1, names[c], suggestion(names[c], known), kColumnList));
         }
         const std::size_t k = static_cast<std::size_t>(it - known.begin());
         if (column[k] >= 0) {
@@ -186,9 +188,11 @@ LabTest read_lab_test(const std::string& path) {
       }
       const std::optional<double> v = parse_number(s);
       if (!v) {
-        throw InputError(fmt::format("{}:{}: column {} ({}): found \"{}\", expected a finite "
-                                     "number{}", path, line_no, column[k] + 1, kColumns[k], s,
-                                     optional ? " or an empty field (not measured)" : ""));
+        throw InputError(
+            fmt::format("{}:{}: column {} ({}): found \"{}\", expected a finite "
+                        "number{}",
+                        path, line_no, column[k] + 1, kColumns[k], s,
+                        optional ? " or an empty field (not measured)" : ""));
       }
       value[k] = *v;
     }
@@ -197,14 +201,17 @@ LabTest read_lab_test(const std::string& path) {
 
   for (const char* key : {"test_id", "e_c", "sigma_zz_c_kPa"}) {
     if (!key_line.count(key)) {
-      throw InputError(fmt::format("{}: missing header line \"# {} = ...\", expected the keys "
-                                   "test_id, e_c and sigma_zz_c_kPa before the column header",
-                                   path, key));
+      throw InputError(
+          fmt::format("{}: missing header line \"# {} = ...\", expected the keys "
+                      "test_id, e_c and sigma_zz_c_kPa before the column header",
+                      path, key));
     }
   }
   if (!have_columns) {
-    throw InputError(fmt::format("{}: no column header, expected a line {} after the '#' header "
-                                 "(rows may follow or not)", path, kColumnList));
+    throw InputError(
+        fmt::format("{}: no column header, expected a line {} after the '#' header "
+                    "(rows may follow or not)",
+                    path, kColumnList));
   }
   return t;
 }

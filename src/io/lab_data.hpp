@@ -18,12 +18,12 @@ struct LabPoint {
 };
 
 struct LabTest {
-  std::string file;            // where it was read from, for messages
-  std::string test_id;         // e.g. GLS-2mm-100-D-M
-  double e_c = 0.0;            // void ratio at the end of consolidation
-  double sigma_zz_c_kPa = 0.0; // vertical effective consolidation stress sigma'_zzc, kPa
-  std::string material;        // optional free text
-  std::string source;          // optional: where the numbers come from
+  std::string file;             // where it was read from, for messages
+  std::string test_id;          // e.g. GLS-2mm-100-D-M
+  double e_c = 0.0;             // void ratio at the end of consolidation
+  double sigma_zz_c_kPa = 0.0;  // vertical effective consolidation stress sigma'_zzc, kPa
+  std::string material;         // optional free text
+  std::string source;           // optional: where the numbers come from
   std::vector<LabPoint> points;
 
   // tau_xz / sigma'_zz of a point: its own sigma_zz where measured, else sigma'_zzc.

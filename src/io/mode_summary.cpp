@@ -13,10 +13,13 @@ void add_mode_keys(const dss::DssRun& run, nlohmann::json& j) {
   const dss::ShearSpec& sh = run.spec().shear;
   const dss::ShearState& st = run.shear_state();
   const bool cyclic = sh.mode == dss::ShearMode::cyclic;
-  const bool undrained = sh.mode == dss::ShearMode::constant_volume || (cyclic && sh.cyclic.constant_volume);
+  const bool undrained =
+      sh.mode == dss::ShearMode::constant_volume || (cyclic && sh.cyclic.constant_volume);
   j["shear_mode"] = dss::shear_mode_name(sh.mode);
-  j["lateral_boundary"] = run.spec().specimen.lateral == dss::LateralBoundary::rings ? "rings" : "cylinder";
-  if (const auto* stack = std::get_if<dem::RingStackWall>(&run.simulation().walls()[dss::kLateral].shape)) {
+  j["lateral_boundary"] =
+      run.spec().specimen.lateral == dss::LateralBoundary::rings ? "rings" : "cylinder";
+  if (const auto* stack =
+          std::get_if<dem::RingStackWall>(&run.simulation().walls()[dss::kLateral].shape)) {
     j["lateral_ring_count"] = stack->count;
     j["lateral_ring_height_mm"] = stack->ring_height_m() * 1e3;
   }
@@ -50,20 +53,26 @@ void add_mode_keys(const dss::DssRun& run, nlohmann::json& j) {
   j["cyclic_waveform"] = c.waveform == dss::Waveform::sine ? "sine" : "triangle";
   j["cyclic_frequency_Hz"] = c.frequency_Hz;
   j["csr"] = stress ? nlohmann::json(c.csr) : nlohmann::json(nullptr);
-  j["tau_cyc_kPa"] = stress ? nlohmann::json(c.csr * st.sigma_zz_0_Pa * 1e-3) : nlohmann::json(nullptr);
-  j["gamma_amplitude_pct"] = stress ? nlohmann::json(nullptr) : nlohmann::json(100.0 * c.gamma_amplitude);
+  j["tau_cyc_kPa"] =
+      stress ? nlohmann::json(c.csr * st.sigma_zz_0_Pa * 1e-3) : nlohmann::json(nullptr);
+  j["gamma_amplitude_pct"] =
+      stress ? nlohmann::json(nullptr) : nlohmann::json(100.0 * c.gamma_amplitude);
   j["cycles_run"] = st.cycles;
   const char* criteria[] = {"either", "both", "gamma", "r_u"};
   j["liquefaction_criterion"] = criteria[static_cast<int>(c.criterion)];
   j["liquefaction_gamma_sa_pct"] = 100.0 * c.liquefaction_gamma_sa;
   j["liquefaction_r_u"] = c.liquefaction_r_u;
   j["liquefied"] = st.liquefied;
-  const auto cycles_or_null = [](bool met, double n) { return met ? nlohmann::json(n) : nlohmann::json(nullptr); };
+  const auto cycles_or_null = [](bool met, double n) {
+    return met ? nlohmann::json(n) : nlohmann::json(nullptr);
+  };
   j["cycles_to_liquefaction"] = cycles_or_null(st.liquefied, st.cycles_at_liquefaction);
-  j["cycles_to_gamma_criterion"] = cycles_or_null(st.gamma_criterion_met, st.cycles_at_gamma_criterion);
+  j["cycles_to_gamma_criterion"] =
+      cycles_or_null(st.gamma_criterion_met, st.cycles_at_gamma_criterion);
   j["cycles_to_r_u_criterion"] = cycles_or_null(st.r_u_criterion_met, st.cycles_at_r_u_criterion);
   j["gamma_sa_max_pct"] = 100.0 * st.gamma_sa_max;
-  j["cyclic_tau_error_max_kPa"] = stress ? nlohmann::json(st.tau_error_max_Pa * 1e-3) : nlohmann::json(nullptr);
+  j["cyclic_tau_error_max_kPa"] =
+      stress ? nlohmann::json(st.tau_error_max_Pa * 1e-3) : nlohmann::json(nullptr);
   j["cyclic_stopped_at_gamma_limit"] = st.stopped_at_gamma_limit;
   nlohmann::json table = nlohmann::json::array();
   for (const dss::CycleRecord& r : dss::cycle_table(samples, c.samples_per_cycle)) {

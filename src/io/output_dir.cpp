@@ -17,18 +17,22 @@ void prepare_output_dir(const std::string& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) {
-      throw InputError(fmt::format("{}: exists and is not a folder, expected a results folder", dir));
+      throw InputError(
+          fmt::format("{}: exists and is not a folder, expected a results folder", dir));
     }
     if (!fs::is_empty(dir, ec) && !force) {
       throw InputError(fmt::format(
           "{}: the results folder exists and is not empty; choose another --out or pass --force "
-          "to write over it", dir));
+          "to write over it",
+          dir));
     }
   }
   fs::create_directories(dir, ec);
   if (ec) {
-    throw InputError(fmt::format("{}: cannot create the results folder: {}; expected a folder that "
-                                 "can be written (choose another --out)", dir, ec.message()));
+    throw InputError(
+        fmt::format("{}: cannot create the results folder: {}; expected a folder that "
+                    "can be written (choose another --out)",
+                    dir, ec.message()));
   }
 }
 

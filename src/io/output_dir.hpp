@@ -15,11 +15,16 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Creates `dir` if needed (a folder that cannot be made is bad input: InputError). An existing non-empty folder is refused (InputError) unless `force`.
+// Creates `dir` if needed (a folder that cannot be made is bad input: InputError). An existing
+// non-empty folder is refused (InputError) unless `force`.
 void prepare_output_dir(const std::string& dir, bool force);
 
 // Opens a file for writing or throws OutputError naming it and the system's reason.
-struct FileCloser { void operator()(std::FILE* f) const { if (f) std::fclose(f); } };
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
 std::FILE* open_for_writing(const std::string& path, const char* mode = "w");
 
 }  // namespace io

@@ -33,13 +33,16 @@ HistoryWriter::HistoryWriter(const std::string& path, std::uint64_t keep_bytes) 
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size < keep_bytes) {
-    throw InputError(fmt::format("{}: {} bytes, expected at least the {} the checkpoint recorded "
-                                 "(the file was changed or cut after the run)", path,
-                                 ec ? 0 : size, keep_bytes));
+    throw InputError(
+        fmt::format("{}: {} bytes, expected at least the {} the checkpoint recorded "
+                    "(the file was changed or cut after the run)",
+                    path, ec ? 0 : size, keep_bytes));
   }
   // The rows written after the checkpoint are cut: the resumed run writes them again.
   std::filesystem::resize_file(path, keep_bytes, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot cut to {} bytes: {}", path, keep_bytes, ec.message()));
+  if (ec)
+    throw OutputError(
+        fmt::format("{}: cannot cut to {} bytes: {}", path, keep_bytes, ec.message()));
   file_.reset(open_for_writing(path, "a"));
   bytes_ = keep_bytes;
 }
@@ -83,7 +86,8 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   j["k_at_5pct"] = opt(p.k_at_5pct, 1.0);
   j["steps_total"] = steps;
   j["wall_seconds"] = stats.wall_seconds;
-  j["particle_steps_per_second"] = stats.wall_seconds > 0 ? balls * steps / stats.wall_seconds : 0.0;
+  j["particle_steps_per_second"] =
+      stats.wall_seconds > 0 ? balls * steps / stats.wall_seconds : 0.0;
   j["threads"] = stats.threads;
   j["version"] = stats.version;
   // Beyond the contract:

@@ -39,12 +39,15 @@ dem::Vec3 unit_vector(TableReader& t, const std::string& key, const dem::Vec3& f
 
 // Stiffness convention: "ball" (PFC: springs in series, a contact of two equal bodies gets K/2)
 // or "contact" (the value is what a contact between two bodies of that value gets: stored as 2K).
-double convention_factor(const std::string& convention) { return convention == "contact" ? 2.0 : 1.0; }
+double convention_factor(const std::string& convention) {
+  return convention == "contact" ? 2.0 : 1.0;
+}
 
 dem::Wall read_wall(TableReader t, double factor) {
   dem::Wall w;
   const std::string type = t.string("type", "", {"plane", "cylinder"});
-  if (type.empty()) throw InputError(t.where("type") + ": found nothing, expected \"plane\" or \"cylinder\"");
+  if (type.empty())
+    throw InputError(t.where("type") + ": found nothing, expected \"plane\" or \"cylinder\"");
   w.name = t.string("name", type);
   w.normal_stiffness_N_per_m = factor * t.number("stiffness_N_per_m", 5.0e5, Bounds::positive());
   w.shear_stiffness_N_per_m =
@@ -79,7 +82,9 @@ namespace {
 SceneConfig read_scene_table(const toml::table& root, const std::string& path);
 }  // namespace
 
-SceneConfig read_scene(const std::string& path) { return read_scene_table(parse_toml_file(path), path); }
+SceneConfig read_scene(const std::string& path) {
+  return read_scene_table(parse_toml_file(path), path);
+}
 
 SceneConfig read_scene_text(const std::string& text, const std::string& path) {
   return read_scene_table(parse_toml_text(text, path), path);
@@ -96,7 +101,8 @@ SceneConfig read_scene_table(const toml::table& root, const std::string& path) {
   cfg.dt_where = scene.where("dt_s");
   cfg.steps = scene.integer("steps", 0, 0, std::int64_t{1} << 50);
   if (!scene.has("steps")) {
-    throw InputError(scene.where("steps") + ": found nothing, expected an integer >= 0 (the key is required)");
+    throw InputError(scene.where("steps") +
+                     ": found nothing, expected an integer >= 0 (the key is required)");
   }
   cfg.output_every = scene.integer("output_every", 0, 0, std::int64_t{1} << 50);
   cfg.gravity_m_s2 = scene.vec3("gravity_m_s2", {});

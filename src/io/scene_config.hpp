@@ -13,16 +13,16 @@
 namespace io {
 
 struct SceneConfig {
-  std::string file;                 // the scene file, for messages
-  std::optional<double> dt_s;       // absent: a quarter of the critical time step
-  std::string dt_where;             // "file:line: [scene] dt_s", for the time step's refusal
+  std::string file;            // the scene file, for messages
+  std::optional<double> dt_s;  // absent: a quarter of the critical time step
+  std::string dt_where;        // "file:line: [scene] dt_s", for the time step's refusal
   std::int64_t steps = 0;
-  std::int64_t output_every = 0;    // 0: only the final state
+  std::int64_t output_every = 0;  // 0: only the final state
   dem::Vec3 gravity_m_s2;
   std::optional<double> skin_m;
   dem::Material material;
   dem::Damping damping;
-  std::string particles_file;       // resolved against the scene's folder
+  std::string particles_file;  // resolved against the scene's folder
   std::vector<dem::Wall> walls;
 };
 

@@ -12,7 +12,8 @@ namespace io {
 std::string Bounds::describe() const {
   const bool has_min = min > -1e308, has_max = max < 1e308;
   if (has_min && has_max) {
-    return fmt::format("a number in {}{}, {}{}", min_open ? "(" : "[", min, max, max_open ? ")" : "]");
+    return fmt::format("a number in {}{}, {}{}", min_open ? "(" : "[", min, max,
+                       max_open ? ")" : "]");
   }
   if (has_min) return fmt::format("a number {} {}", min_open ? ">" : ">=", min);
   if (has_max) return fmt::format("a number {} {}", max_open ? "<" : "<=", max);
@@ -160,7 +161,7 @@ dem::Vec3 TableReader::vec3(const std::string& key, const dem::Vec3& fallback) {
 }
 
 std::vector<double> TableReader::numbers(const std::string& key,
-                                        const std::vector<double>& fallback, Bounds b) {
+                                         const std::vector<double>& fallback, Bounds b) {
   const toml::node* node = lookup(key);
   if (!node) return fallback;
   const auto* a = node->as_array();
@@ -184,7 +185,7 @@ std::vector<double> TableReader::numbers(const std::string& key,
 }
 
 std::vector<std::string> TableReader::strings(const std::string& key,
-                                             const std::vector<std::string>& fallback) {
+                                              const std::vector<std::string>& fallback) {
   const toml::node* node = lookup(key);
   if (!node) return fallback;
   if (const auto* s = node->as_string()) return {s->get()};
@@ -273,8 +274,8 @@ toml::table parse_toml_text(const std::string& text, const std::string& name) {
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name,
-                                 e.source().begin.line, e.source().begin.column, e.description()));
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
   }
 }
 

@@ -44,7 +44,8 @@ class TableReader {
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback,
                               Bounds b = {});
   // A string or an array of strings (a lone string reads as a one-element array).
-  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& fallback);
+  std::vector<std::string> strings(const std::string& key,
+                                   const std::vector<std::string>& fallback);
   bool has(const std::string& key) const { return table_.contains(key); }
 
   // A sub-table (absent: an empty one) and an array of tables.

@@ -212,9 +212,10 @@ Box sphere_box(const dem::Particles& p) {
 // Two unit vectors completing `n` to a right-handed frame.
 void tangent_frame(const dem::Vec3& n, dem::Vec3& u, dem::Vec3& v) {
   // Start from the world axis least aligned with n, so the cross product is well conditioned.
-  const dem::Vec3 a = std::abs(n.x) <= std::abs(n.y) && std::abs(n.x) <= std::abs(n.z)
-                          ? dem::Vec3{1, 0, 0}
-                          : (std::abs(n.y) <= std::abs(n.z) ? dem::Vec3{0, 1, 0} : dem::Vec3{0, 0, 1});
+  const dem::Vec3 a =
+      std::abs(n.x) <= std::abs(n.y) && std::abs(n.x) <= std::abs(n.z)
+          ? dem::Vec3{1, 0, 0}
+          : (std::abs(n.y) <= std::abs(n.z) ? dem::Vec3{0, 1, 0} : dem::Vec3{0, 0, 1});
   u = dem::normalized(dem::cross(n, a));
   v = dem::cross(n, u);
 }
@@ -272,7 +273,8 @@ std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box&
       const std::int64_t first = static_cast<std::int64_t>(piece.point_count());
       for (int k = 0; k < kCylinderSegments; ++k) {
         const double phi = 2.0 * std::numbers::pi * k / kCylinderSegments;
-        const dem::Vec3 radial{stack->radius_m * std::cos(phi), stack->radius_m * std::sin(phi), 0.0};
+        const dem::Vec3 radial{stack->radius_m * std::cos(phi), stack->radius_m * std::sin(phi),
+                               0.0};
         add_point(c + radial + dem::Vec3{0.0, 0.0, z_lo});
         add_point(c + radial + dem::Vec3{0.0, 0.0, z_hi});
       }
@@ -337,7 +339,8 @@ void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
     normal.push_back(c.normal);
     overlap.push_back(c.overlap_m);
   });
-  dem::for_each_wall_contact(sim, [&](const dem::WallContactView& c) { ++wall_contacts[p.tag[c.ball]]; });
+  dem::for_each_wall_contact(
+      sim, [&](const dem::WallContactView& c) { ++wall_contacts[p.tag[c.ball]]; });
 
   const std::vector<double> centres = flatten(gather_vec(by_tag, p.position_m));
   const std::vector<std::int64_t> ids =
@@ -349,7 +352,8 @@ void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
   balls.point_data.push_back(make_array("id", 1, ids));
   balls.point_data.push_back(make_array(
       "radius_m", 1, gather<double>(by_tag, [&](std::uint32_t i) { return p.radius_m[i]; })));
-  balls.point_data.push_back(make_array("velocity_m_s", 3, flatten(gather_vec(by_tag, p.velocity_m_s))));
+  balls.point_data.push_back(
+      make_array("velocity_m_s", 3, flatten(gather_vec(by_tag, p.velocity_m_s))));
   balls.point_data.push_back(make_array("force_N", 3, flatten(gather_vec(by_tag, p.force_N))));
   balls.point_data.push_back(make_array("coordination", 1, coordination));
   balls.point_data.push_back(make_array("wall_contacts", 1, wall_contacts));
@@ -396,7 +400,8 @@ std::size_t PvdSeries::load_existing() {
   std::ifstream in(path_);
   if (!in) return 0;
   // Only this class's own format is read back: one DataSet element per line.
-  const std::regex entry(R"re(<DataSet timestep="([^"]*)" group="[^"]*" part="(-?\d+)" file="([^"]*)"/>)re");
+  const std::regex entry(
+      R"re(<DataSet timestep="([^"]*)" group="[^"]*" part="(-?\d+)" file="([^"]*)"/>)re");
   auto unescape = [](std::string s) {
     const std::pair<const char*, const char*> codes[] = {
         {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}};
@@ -423,11 +428,20 @@ std::string xml_attribute(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -444,7 +458,8 @@ void PvdSeries::write() const {
                std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian");
     fmt::print(f.get(), "  <Collection>\n");
     for (const Entry& e : entries_) {
-      fmt::print(f.get(), "    <DataSet timestep=\"{:.17g}\" group=\"\" part=\"{}\" file=\"{}\"/>\n",
+      fmt::print(f.get(),
+                 "    <DataSet timestep=\"{:.17g}\" group=\"\" part=\"{}\" file=\"{}\"/>\n",
                  e.time_s, e.part, xml_attribute(e.file));
     }
     fmt::print(f.get(), "  </Collection>\n</VTKFile>\n");
@@ -453,7 +468,8 @@ void PvdSeries::write() const {
     }
   }
   if (std::rename(tmp.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error(fmt::format("{}: cannot rename to {}: {}", tmp, path_, std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename to {}: {}", tmp, path_, std::strerror(errno)));
   }
 }
 

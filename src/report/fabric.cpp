@@ -58,7 +58,8 @@ Rose strong_contact_rose(const std::vector<io::ForceChainContact>& contacts, dou
     const double len = std::hypot(dx, dz);
     if (len == 0.0) continue;  // a branch along y has no x-z orientation
     ++rose.strong_count;
-    const std::size_t bin = std::min(bins - 1, static_cast<std::size_t>(xz_orientation_deg(c) / bin_deg));
+    const std::size_t bin =
+        std::min(bins - 1, static_cast<std::size_t>(xz_orientation_deg(c) / bin_deg));
     rose.percent[bin] += 1.0;
     const double mx = dx / len, mz = dz / len;
     fxx += mx * mx;

@@ -36,7 +36,7 @@ struct Rose {
   // Major direction of the strong contacts' x-z fabric tensor F = <m m^T> (m the unit projected
   // branch vector), degrees in [0, 180): 90 is vertical chains.
   double principal_deg = 90.0;
-  double anisotropy = 0.0;      // (F1 - F2) / (F1 + F2), 0 isotropic, 1 all along one line
+  double anisotropy = 0.0;  // (F1 - F2) / (F1 + F2), 0 isotropic, 1 all along one line
 };
 
 // bin_deg must divide 180.

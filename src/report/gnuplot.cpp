@@ -1,8 +1,8 @@
 #include "report/gnuplot.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,8 +15,10 @@ namespace report {
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
-    if (c == '\'') out += "''";
-    else if (c != '\n' && c != '\r') out += c;
+    if (c == '\'')
+      out += "''";
+    else if (c != '\n' && c != '\r')
+      out += c;
   }
   return out + "'";
 }
@@ -40,12 +42,14 @@ void run_gnuplot(const std::string& work_dir, const std::string& script_name) {
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw PlotError(fmt::format("waiting for gnuplot: {}", std::strerror(errno)));
+    if (errno != EINTR)
+      throw PlotError(fmt::format("waiting for gnuplot: {}", std::strerror(errno)));
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
-    throw PlotError("gnuplot was not found on PATH: the report draws its figures with it; "
-                    "install Debian's gnuplot-nox (tools/bootstrap does)");
+    throw PlotError(
+        "gnuplot was not found on PATH: the report draws its figures with it; "
+        "install Debian's gnuplot-nox (tools/bootstrap does)");
   }
   std::ifstream log(log_path);
   std::stringstream text;

@@ -23,12 +23,23 @@ std::string html_escape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -92,7 +103,8 @@ std::string number(std::optional<double> v, int decimals) {
 std::string cell(std::optional<double> v, int decimals, const char* cls = nullptr) {
   const bool missing = !v || !std::isfinite(*v);
   const std::string c = missing ? "na" : (cls ? cls : "");
-  return fmt::format("<td{}>{}</td>", c.empty() ? "" : fmt::format(" class=\"{}\"", c), number(v, decimals));
+  return fmt::format("<td{}>{}</td>", c.empty() ? "" : fmt::format(" class=\"{}\"", c),
+                     number(v, decimals));
 }
 
 std::string read_bytes(const std::string& path) {
@@ -114,9 +126,12 @@ std::string figure_html(const FigureFile& f, const std::string& out_dir) {
 // Consolidation state beside the paper's Table 2, one row per run.
 std::string cases_table(const std::vector<RunData>& runs) {
   std::string s =
-      "<div class=\"scroll\"><table class=\"cases\">\n<thead><tr><th class=\"id\" rowspan=\"2\">Simulation ID</th>"
-      "<th colspan=\"2\">K (kN/m)</th><th colspan=\"2\">F</th><th colspan=\"2\">σ'<sub>zzc</sub> (kPa)</th>"
-      "<th colspan=\"2\">e<sub>c</sub></th><th colspan=\"2\">k<sub>o</sub> (σ'<sub>xxo</sub>/σ'<sub>zzc</sub>)</th>"
+      "<div class=\"scroll\"><table class=\"cases\">\n<thead><tr><th class=\"id\" "
+      "rowspan=\"2\">Simulation ID</th>"
+      "<th colspan=\"2\">K (kN/m)</th><th colspan=\"2\">F</th><th colspan=\"2\">σ'<sub>zzc</sub> "
+      "(kPa)</th>"
+      "<th colspan=\"2\">e<sub>c</sub></th><th colspan=\"2\">k<sub>o</sub> "
+      "(σ'<sub>xxo</sub>/σ'<sub>zzc</sub>)</th>"
       "</tr>\n<tr>";
   for (int k = 0; k < 5; ++k) s += "<th>dssdem</th><th>paper</th>";
   s += "</tr></thead>\n<tbody>\n";
@@ -127,7 +142,8 @@ std::string cases_table(const std::vector<RunData>& runs) {
       return field(*p);
     };
     s += fmt::format("<tr><td class=\"id\">{}</td>", html_escape(r.label));
-    s += cell(r.stiffness_N_per_m ? std::optional<double>(*r.stiffness_N_per_m * 1e-3) : std::nullopt, 0);
+    s += cell(
+        r.stiffness_N_per_m ? std::optional<double>(*r.stiffness_N_per_m * 1e-3) : std::nullopt, 0);
     s += cell(paper([](const PaperSimulation& q) { return q.stiffness_kN_per_m; }), 0, "paper");
     s += cell(r.friction, 2);
     s += cell(paper([](const PaperSimulation& q) { return q.friction; }), 2, "paper");
@@ -145,7 +161,8 @@ std::string cases_table(const std::vector<RunData>& runs) {
 // What dssdem measured during shear (the paper gives these only as curves).
 std::string shear_table(const std::vector<RunData>& runs) {
   std::string s =
-      "<div class=\"scroll\"><table class=\"shear\">\n<thead><tr><th class=\"id\">Simulation ID</th>"
+      "<div class=\"scroll\"><table class=\"shear\">\n<thead><tr><th class=\"id\">Simulation "
+      "ID</th>"
       "<th>balls</th><th>peak τ<sub>xz</sub>/σ'<sub>zz</sub></th><th>γ at peak (%)</th>"
       "<th>τ<sub>xz</sub>/σ'<sub>zz</sub> at γ = 5 %</th><th>ε<sub>v</sub> at γ = 5 % (%)</th>"
       "<th>k at γ = 5 %</th></tr></thead>\n<tbody>\n";
@@ -165,9 +182,12 @@ std::string shear_table(const std::vector<RunData>& runs) {
 // Constant-volume and cyclic runs: the pore-pressure and liquefaction numbers (docs/MODES.md).
 std::string modes_table(const std::vector<RunData>& runs) {
   std::string s =
-      "<div class=\"scroll\"><table class=\"modes\">\n<thead><tr><th class=\"id\">Simulation ID</th>"
-      "<th>mode</th><th>σ'<sub>zz0</sub> (kPa)</th><th>r<sub>u</sub> max</th><th>r<sub>u</sub> at the end</th>"
-      "<th>CSR</th><th>cycles run</th><th>cycles to liquefaction</th><th>max |γ| (%)</th></tr></thead>\n<tbody>\n";
+      "<div class=\"scroll\"><table class=\"modes\">\n<thead><tr><th class=\"id\">Simulation "
+      "ID</th>"
+      "<th>mode</th><th>σ'<sub>zz0</sub> (kPa)</th><th>r<sub>u</sub> max</th><th>r<sub>u</sub> at "
+      "the end</th>"
+      "<th>CSR</th><th>cycles run</th><th>cycles to liquefaction</th><th>max |γ| "
+      "(%)</th></tr></thead>\n<tbody>\n";
   bool any = false;
   for (const RunData& r : runs) {
     if (r.shear_mode == "drained") continue;
@@ -184,19 +204,23 @@ std::string modes_table(const std::vector<RunData>& runs) {
     s += "</tr>\n";
   }
   if (!any) return "";
-  return "<p>Constant-volume and cyclic shearing (r<sub>u</sub> = Δu/σ'<sub>zz0</sub>, the equivalent excess "
-         "pore pressure ratio; empty cells do not apply):</p>\n" + s + "</tbody></table></div>\n";
+  return "<p>Constant-volume and cyclic shearing (r<sub>u</sub> = Δu/σ'<sub>zz0</sub>, the "
+         "equivalent excess "
+         "pore pressure ratio; empty cells do not apply):</p>\n" +
+         s + "</tbody></table></div>\n";
 }
 
 std::string paper_table2() {
   std::string s =
       "<details><summary>The paper's Table 2 (all its simulations)</summary>\n<table>\n"
       "<thead><tr><th class=\"id\">Simulation ID</th><th>K (kN/m)</th><th>F</th>"
-      "<th>σ'<sub>zzc</sub> (kPa)</th><th>e<sub>c</sub></th><th>k<sub>o</sub></th></tr></thead>\n<tbody>\n";
+      "<th>σ'<sub>zzc</sub> "
+      "(kPa)</th><th>e<sub>c</sub></th><th>k<sub>o</sub></th></tr></thead>\n<tbody>\n";
   for (const PaperSimulation& p : kPaperTable2) {
-    s += fmt::format("<tr><td class=\"id\">{}</td><td>{:.0f}</td><td>{:.2f}</td><td>{:.1f}</td>"
-                     "<td>{:.3f}</td><td>{:.2f}</td></tr>\n", html_escape(p.id), p.stiffness_kN_per_m,
-                     p.friction, p.sigma_zz_c_kPa, p.e_c, p.k0);
+    s += fmt::format(
+        "<tr><td class=\"id\">{}</td><td>{:.0f}</td><td>{:.2f}</td><td>{:.1f}</td>"
+        "<td>{:.3f}</td><td>{:.2f}</td></tr>\n",
+        html_escape(p.id), p.stiffness_kN_per_m, p.friction, p.sigma_zz_c_kPa, p.e_c, p.k0);
   }
   return s + "</tbody></table></details>\n";
 }
@@ -204,13 +228,17 @@ std::string paper_table2() {
 std::string lab_table(const std::vector<io::LabTest>& labs) {
   std::string s =
       "<table class=\"lab\">\n<thead><tr><th class=\"id\" rowspan=\"2\">Lab test ID</th>"
-      "<th colspan=\"2\">paper Table 1</th><th colspan=\"3\">lab file given to the report</th></tr>\n"
+      "<th colspan=\"2\">paper Table 1</th><th colspan=\"3\">lab file given to the "
+      "report</th></tr>\n"
       "<tr><th>e<sub>c</sub></th><th>σ'<sub>zzc</sub> (kPa)</th><th>e<sub>c</sub></th>"
       "<th>σ'<sub>zzc</sub> (kPa)</th><th>curve points</th></tr></thead>\n<tbody>\n";
   auto file_cells = [](const io::LabTest* t) {
-    if (!t) return std::string("<td class=\"na\">—</td><td class=\"na\">—</td><td class=\"na\">not given</td>");
-    return fmt::format("<td>{:.3f}</td><td>{:.1f}</td><td>{}</td>", t->e_c, t->sigma_zz_c_kPa,
-                       t->points.empty() ? std::string("none (header only)") : std::to_string(t->points.size()));
+    if (!t)
+      return std::string(
+          "<td class=\"na\">—</td><td class=\"na\">—</td><td class=\"na\">not given</td>");
+    return fmt::format(
+        "<td>{:.3f}</td><td>{:.1f}</td><td>{}</td>", t->e_c, t->sigma_zz_c_kPa,
+        t->points.empty() ? std::string("none (header only)") : std::to_string(t->points.size()));
   };
   auto find_lab = [&](std::string_view id) -> const io::LabTest* {
     for (const io::LabTest& t : labs) {
@@ -219,13 +247,16 @@ std::string lab_table(const std::vector<io::LabTest>& labs) {
     return nullptr;
   };
   for (const PaperLabTest& p : kPaperTable1) {
-    s += fmt::format("<tr><td class=\"id\">{}</td><td class=\"paper\">{:.3f}</td><td class=\"paper\">{:.1f}</td>{}</tr>\n",
-                     html_escape(p.id), p.e_c, p.sigma_zz_c_kPa, file_cells(find_lab(p.id)));
+    s += fmt::format(
+        "<tr><td class=\"id\">{}</td><td class=\"paper\">{:.3f}</td><td "
+        "class=\"paper\">{:.1f}</td>{}</tr>\n",
+        html_escape(p.id), p.e_c, p.sigma_zz_c_kPa, file_cells(find_lab(p.id)));
   }
   for (const io::LabTest& t : labs) {
     if (find_paper_lab_test(t.test_id)) continue;
-    s += fmt::format("<tr><td class=\"id\">{}</td><td class=\"na\">—</td><td class=\"na\">—</td>{}</tr>\n",
-                     html_escape(t.test_id), file_cells(&t));
+    s += fmt::format(
+        "<tr><td class=\"id\">{}</td><td class=\"na\">—</td><td class=\"na\">—</td>{}</tr>\n",
+        html_escape(t.test_id), file_cells(&t));
   }
   return s + "</tbody></table>\n";
 }
@@ -233,22 +264,25 @@ std::string lab_table(const std::vector<io::LabTest>& labs) {
 std::string snapshot_table(const RunFigures& rf) {
   std::string s =
       "<table>\n<thead><tr><th>γ (%)</th><th>contacts</th><th>in slab</th><th>slab (mm)</th>"
-      "<th>max f<sub>n</sub> in slab (N)</th><th>mean f<sub>n</sub> (N)</th><th>strong contacts</th>"
+      "<th>max f<sub>n</sub> in slab (N)</th><th>mean f<sub>n</sub> (N)</th><th>strong "
+      "contacts</th>"
       "<th>principal direction (° from x)</th><th>anisotropy</th></tr></thead>\n<tbody>\n";
   for (const ForceChainSummary& f : rf.snapshots) {
-    s += fmt::format("<tr><td>{:.2f}</td><td>{}</td><td>{}</td><td>{:.2f}</td><td>{:.4g}</td><td>{:.4g}</td>"
-                     "<td>{}</td><td>{:.1f}</td><td>{:.3f}</td></tr>\n", f.gamma_pct, f.contacts,
-                     f.slab_contacts, f.slab_thickness_mm, f.max_fn_N, f.rose.mean_fn_N, f.rose.strong_count,
-                     f.rose.principal_deg, f.rose.anisotropy);
+    s += fmt::format(
+        "<tr><td>{:.2f}</td><td>{}</td><td>{}</td><td>{:.2f}</td><td>{:.4g}</td><td>{:.4g}</td>"
+        "<td>{}</td><td>{:.1f}</td><td>{:.3f}</td></tr>\n",
+        f.gamma_pct, f.contacts, f.slab_contacts, f.slab_thickness_mm, f.max_fn_N, f.rose.mean_fn_N,
+        f.rose.strong_count, f.rose.principal_deg, f.rose.anisotropy);
   }
   return s + "</tbody></table>\n";
 }
 
 std::string metadata(const RunData& r) {
-  std::string s = fmt::format("<h3>{}</h3>\n<table class=\"meta-table\"><tbody>\n", html_escape(r.label));
+  std::string s =
+      fmt::format("<h3>{}</h3>\n<table class=\"meta-table\"><tbody>\n", html_escape(r.label));
   auto row = [&](const std::string& key, const std::string& value) {
-    s += fmt::format("<tr><th class=\"id\">{}</th><td class=\"id\">{}</td></tr>\n", html_escape(key),
-                     html_escape(value));
+    s += fmt::format("<tr><th class=\"id\">{}</th><td class=\"id\">{}</td></tr>\n",
+                     html_escape(key), html_escape(value));
   };
   row("folder", fs::absolute(r.dir).lexically_normal().string());
   row("history rows (all stages / shear)", fmt::format("{} / {}", r.history_rows, r.shear.size()));
@@ -258,9 +292,11 @@ std::string metadata(const RunData& r) {
     }
   }
   s += "</tbody></table>\n";
-  for (const std::string& n : r.notes) s += fmt::format("<p class=\"note\">{}</p>\n", html_escape(n));
+  for (const std::string& n : r.notes)
+    s += fmt::format("<p class=\"note\">{}</p>\n", html_escape(n));
   if (!r.case_toml.empty()) {
-    s += fmt::format("<details><summary>case.toml</summary><pre>{}</pre></details>\n", html_escape(r.case_toml));
+    s += fmt::format("<details><summary>case.toml</summary><pre>{}</pre></details>\n",
+                     html_escape(r.case_toml));
   }
   return s;
 }
@@ -271,21 +307,27 @@ void write_report_html(const PageInputs& page, const std::string& path) {
   std::vector<std::string> labels;
   for (const RunData& r : page.runs) labels.push_back(r.label);
   std::string title = "dssdem report";
-  if (!labels.empty()) title += ": " + labels.front() + (labels.size() > 1 ? fmt::format(" and {} more", labels.size() - 1) : "");
+  if (!labels.empty())
+    title += ": " + labels.front() +
+             (labels.size() > 1 ? fmt::format(" and {} more", labels.size() - 1) : "");
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   h += "<link rel=\"icon\" href=\"data:,\">\n";  // no favicon request
-  h += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", html_escape(title), kStyle);
+  h += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", html_escape(title),
+                   kStyle);
   h += "<h1>Direct simple shear: dssdem report</h1>\n";
-  h += fmt::format("<p class=\"meta\">{} run(s), {} lab file(s). Generated {} by dssdem {}. Signs: "
-                   "compression and contraction positive; strains in %, stresses in kPa.</p>\n",
-                   page.runs.size(), page.labs.size(), html_escape(page.generated), html_escape(page.version));
-  h += "<nav><a href=\"#cases\">Cases</a><a href=\"#lab\">Lab tests</a><a href=\"#curves\">Shear response</a>"
+  h += fmt::format(
+      "<p class=\"meta\">{} run(s), {} lab file(s). Generated {} by dssdem {}. Signs: "
+      "compression and contraction positive; strains in %, stresses in kPa.</p>\n",
+      page.runs.size(), page.labs.size(), html_escape(page.generated), html_escape(page.version));
+  h += "<nav><a href=\"#cases\">Cases</a><a href=\"#lab\">Lab tests</a><a href=\"#curves\">Shear "
+       "response</a>"
        "<a href=\"#chains\">Force chains</a><a href=\"#runs\">Run metadata</a></nav>\n";
 
-  h += "<h2 id=\"cases\">Cases</h2>\n<p>At the end of consolidation (measurement sphere): dssdem's values "
+  h += "<h2 id=\"cases\">Cases</h2>\n<p>At the end of consolidation (measurement sphere): dssdem's "
+       "values "
        "beside the paper's Table 2 where the case ID matches one of its simulations.</p>\n";
   h += cases_table(page.runs);
   h += paper_table2();
@@ -293,8 +335,10 @@ void write_report_html(const PageInputs& page, const std::string& path) {
   h += shear_table(page.runs);
   h += modes_table(page.runs);
 
-  h += "<h2 id=\"lab\">Lab tests</h2>\n<p>The paper's Table 1 (drained monotonic DSS tests on 2 mm glass "
-       "beads), and the lab files given with <code>--lab</code>. Files with curve points are overlaid on the "
+  h += "<h2 id=\"lab\">Lab tests</h2>\n<p>The paper's Table 1 (drained monotonic DSS tests on 2 mm "
+       "glass "
+       "beads), and the lab files given with <code>--lab</code>. Files with curve points are "
+       "overlaid on the "
        "figures.</p>\n";
   h += lab_table(page.labs);
 
@@ -312,7 +356,8 @@ void write_report_html(const PageInputs& page, const std::string& path) {
     for (const FigureFile& f : rf.force_chains) h += figure_html(f, page.out_dir);
     if (rf.rose) h += figure_html(*rf.rose, page.out_dir);
   }
-  if (!any_chain) h += "<p class=\"note\">No run holds force-chain snapshots (forcechains/*.csv).</p>\n";
+  if (!any_chain)
+    h += "<p class=\"note\">No run holds force-chain snapshots (forcechains/*.csv).</p>\n";
 
   h += "<h2 id=\"runs\">Run metadata</h2>\n";
   for (const RunData& r : page.runs) h += metadata(r);

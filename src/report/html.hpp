@@ -16,9 +16,9 @@ struct PageInputs {
   std::vector<RunData> runs;
   std::vector<io::LabTest> labs;
   FigureSet figures;
-  std::string out_dir;     // where the figures are, and where the page goes
-  std::string generated;   // date and time of the report, local
-  std::string version;     // dssdem's
+  std::string out_dir;    // where the figures are, and where the page goes
+  std::string generated;  // date and time of the report, local
+  std::string version;    // dssdem's
 };
 
 // Writes `out_dir`/report.html; reads each figure's PNG to embed it.

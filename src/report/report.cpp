@@ -28,7 +28,8 @@ std::string default_report_dir(const std::vector<std::string>& run_dirs) {
 }
 
 ReportResult make_report(const ReportOptions& options) {
-  if (options.run_dirs.empty()) throw io::InputError("report: no results folder given, expected at least one DIR");
+  if (options.run_dirs.empty())
+    throw io::InputError("report: no results folder given, expected at least one DIR");
   if (options.slab_thickness_mm && !(*options.slab_thickness_mm > 0.0)) {
     throw io::InputError(fmt::format("report: --slab-mm: found {}, expected a thickness > 0 (mm)",
                                      *options.slab_thickness_mm));
@@ -43,11 +44,13 @@ ReportResult make_report(const ReportOptions& options) {
   result.out_dir = options.out_dir.empty() ? default_report_dir(options.run_dirs) : options.out_dir;
   std::error_code ec;
   if (fs::exists(result.out_dir, ec) && !fs::is_directory(result.out_dir, ec)) {
-    throw io::InputError(fmt::format("{}: exists and is not a folder, expected the report folder (--out)",
-                                     result.out_dir));
+    throw io::InputError(fmt::format(
+        "{}: exists and is not a folder, expected the report folder (--out)", result.out_dir));
   }
   fs::create_directories(result.out_dir, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the folder: {}", result.out_dir, ec.message()));
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("{}: cannot create the folder: {}", result.out_dir, ec.message()));
 
   FigureOptions fo;
   fo.slab_thickness_mm = options.slab_thickness_mm;

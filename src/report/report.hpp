@@ -9,17 +9,17 @@
 namespace report {
 
 struct ReportOptions {
-  std::vector<std::string> run_dirs;   // at least one
+  std::vector<std::string> run_dirs;  // at least one
   std::vector<std::string> lab_files;
-  std::string out_dir;                 // empty: default_report_dir(run_dirs)
+  std::string out_dir;  // empty: default_report_dir(run_dirs)
   std::optional<double> slab_thickness_mm;
-  std::string version;                 // for the page; empty: this build's version
+  std::string version;  // for the page; empty: this build's version
 };
 
 struct ReportResult {
   std::string out_dir;
   std::string html_path;
-  std::vector<std::string> figures;    // PNG and SVG paths written
+  std::vector<std::string> figures;  // PNG and SVG paths written
 };
 
 // The first folder's figures/ for one run; report/ in the current folder for several.

@@ -23,7 +23,8 @@ namespace {
 
 // The history.csv columns a report plots (DESIGN.md names them; more may follow in the file).
 constexpr std::array<const char*, 8> kHistoryColumns = {
-    "stage", "gamma_pct", "tau_xz_kPa", "sigma_zz_kPa", "stress_ratio", "eps_v_pct", "k_ms", "k_wall"};
+    "stage",        "gamma_pct", "tau_xz_kPa", "sigma_zz_kPa",
+    "stress_ratio", "eps_v_pct", "k_ms",       "k_wall"};
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
@@ -46,8 +47,8 @@ double history_number(const std::string& s, const std::string& path, std::size_t
   double v = 0.0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-    throw io::InputError(fmt::format("{}:{}: column {}: found \"{}\", expected a number", path,
-                                     line_no, column, s));
+    throw io::InputError(
+        fmt::format("{}:{}: column {}: found \"{}\", expected a number", path, line_no, column, s));
   }
   return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
 }
@@ -55,19 +56,23 @@ double history_number(const std::string& s, const std::string& path, std::size_t
 void read_history(RunData& run, const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw io::InputError(fmt::format("{}: cannot open; expected the history.csv of a dssdem run "
-                                     "(is {} a results folder?)", path, run.dir));
+    throw io::InputError(
+        fmt::format("{}: cannot open; expected the history.csv of a dssdem run "
+                    "(is {} a results folder?)",
+                    path, run.dir));
   }
   std::string line;
-  if (!std::getline(in, line)) throw io::InputError(fmt::format("{}:1: empty file, expected a header", path));
+  if (!std::getline(in, line))
+    throw io::InputError(fmt::format("{}:1: empty file, expected a header", path));
   const std::vector<std::string> header = split_csv(line);
   std::array<std::size_t, kHistoryColumns.size()> col{};
   for (std::size_t k = 0; k < kHistoryColumns.size(); ++k) {
     const auto it = std::find(header.begin(), header.end(), kHistoryColumns[k]);
     if (it == header.end()) {
-      throw io::InputError(fmt::format("{}:1: missing column \"{}\", expected the history.csv "
-                                       "columns of DESIGN.md (stage,step,time_s,gamma_pct,...)",
-                                       path, kHistoryColumns[k]));
+      throw io::InputError(
+          fmt::format("{}:1: missing column \"{}\", expected the history.csv "
+                      "columns of DESIGN.md (stage,step,time_s,gamma_pct,...)",
+                      path, kHistoryColumns[k]));
     }
     col[k] = static_cast<std::size_t>(it - header.begin());
   }
@@ -95,11 +100,13 @@ void read_history(RunData& run, const std::string& path) {
     ShearSample row{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
     double* mode_value[] = {&row.delta_u_kPa, &row.r_u, &row.cycles};
     for (std::size_t k = 0; k < kModeColumns.size(); ++k) {
-      if (mode_col[k] >= 0) *mode_value[k] = history_number(cells[mode_col[k]], path, line_no, kModeColumns[k]);
+      if (mode_col[k] >= 0)
+        *mode_value[k] = history_number(cells[mode_col[k]], path, line_no, kModeColumns[k]);
     }
     run.shear.push_back(row);
   }
-  if (run.shear.empty()) run.notes.push_back("history.csv has no shear-stage rows: no curves drawn");
+  if (run.shear.empty())
+    run.notes.push_back("history.csv has no shear-stage rows: no curves drawn");
 }
 
 void read_summary(RunData& run, const std::string& path) {
@@ -134,8 +141,8 @@ void read_case(RunData& run, const std::string& path) {
     run.friction = t["contact"]["friction"].value<double>();
     if (auto mode = t["shear"]["mode"].value<std::string>()) run.shear_mode = *mode;
   } catch (const toml::parse_error& e) {
-    run.notes.push_back(fmt::format("case.toml could not be parsed ({}): K and F unknown",
-                                    e.description()));
+    run.notes.push_back(
+        fmt::format("case.toml could not be parsed ({}): K and F unknown", e.description()));
   }
 }
 
@@ -151,8 +158,11 @@ void read_force_chain_snapshots(RunData& run, const fs::path& folder) {
     run.force_chains.push_back({*g, e.path().string(), io::read_force_chains(e.path().string())});
   }
   std::sort(run.force_chains.begin(), run.force_chains.end(),
-            [](const ForceChainSnapshot& a, const ForceChainSnapshot& b) { return a.gamma_pct < b.gamma_pct; });
-  if (run.force_chains.empty()) run.notes.push_back("forcechains/ holds no contacts_gamma_*pct.csv");
+            [](const ForceChainSnapshot& a, const ForceChainSnapshot& b) {
+              return a.gamma_pct < b.gamma_pct;
+            });
+  if (run.force_chains.empty())
+    run.notes.push_back("forcechains/ holds no contacts_gamma_*pct.csv");
 }
 
 }  // namespace
@@ -167,7 +177,8 @@ std::optional<double> RunData::summary_number(const std::string& key) const {
 RunData read_run(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    throw io::InputError(fmt::format("{}: not a folder, expected a results folder of dssdem run", dir));
+    throw io::InputError(
+        fmt::format("{}: not a folder, expected a results folder of dssdem run", dir));
   }
   RunData run;
   run.dir = dir;
@@ -178,11 +189,13 @@ RunData read_run(const std::string& dir) {
   if (run.summary && run.summary->contains("case_id") && (*run.summary)["case_id"].is_string()) {
     run.case_id = (*run.summary)["case_id"].get<std::string>();
   }
-  if (run.summary && run.summary->contains("shear_mode") && (*run.summary)["shear_mode"].is_string()) {
+  if (run.summary && run.summary->contains("shear_mode") &&
+      (*run.summary)["shear_mode"].is_string()) {
     run.shear_mode = (*run.summary)["shear_mode"].get<std::string>();
   }
   if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().filename().string();
-  if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
+  if (run.case_id.empty())
+    run.case_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
   read_force_chain_snapshots(run, root / "forcechains");
   return run;
 }
@@ -192,7 +205,8 @@ void assign_labels(std::vector<RunData>& runs) {
   for (const RunData& r : runs) ++count[r.case_id];
   for (RunData& r : runs) {
     r.label = r.case_id;
-    if (count[r.case_id] > 1) r.label += fmt::format(" ({})", fs::path(r.dir).lexically_normal().string());
+    if (count[r.case_id] > 1)
+      r.label += fmt::format(" ({})", fs::path(r.dir).lexically_normal().string());
   }
 }
 

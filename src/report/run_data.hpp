@@ -31,16 +31,16 @@ struct ForceChainSnapshot {
 
 struct RunData {
   std::string dir;
-  std::string case_id;       // from summary.json, else case.toml's id, else the folder's name
-  std::string label;         // legend text; unique within a report
+  std::string case_id;  // from summary.json, else case.toml's id, else the folder's name
+  std::string label;    // legend text; unique within a report
   std::vector<ShearSample> shear;
   std::string shear_mode = "drained";  // summary.json's shear_mode, else case.toml's [shear] mode
-  std::size_t history_rows = 0;  // all stages
+  std::size_t history_rows = 0;        // all stages
   std::optional<nlohmann::json> summary;
-  std::string case_toml;     // the resolved case file's text, empty when absent
+  std::string case_toml;  // the resolved case file's text, empty when absent
   std::optional<double> stiffness_N_per_m, friction;  // [contact] of case.toml
-  std::vector<ForceChainSnapshot> force_chains;        // by increasing strain
-  std::vector<std::string> notes;  // what was missing or odd, shown on the page
+  std::vector<ForceChainSnapshot> force_chains;       // by increasing strain
+  std::vector<std::string> notes;                     // what was missing or odd, shown on the page
 
   // A number from summary.json, nullopt when absent or not a number.
   std::optional<double> summary_number(const std::string& key) const;

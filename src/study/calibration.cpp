@@ -48,26 +48,33 @@ double to_unit(const Parameter& p, double x) {
 nlohmann::json fingerprint(const CalibrationSpec& s) {
   nlohmann::json labs = nlohmann::json::array();
   for (const LabEntry& l : s.labs) {
-    labs.push_back({{"test_id", l.test.test_id}, {"weight", l.weight}, {"text", read_text_file(l.path)}});
+    labs.push_back(
+        {{"test_id", l.test.test_id}, {"weight", l.weight}, {"text", read_text_file(l.path)}});
   }
   nlohmann::json params = nlohmann::json::array();
   for (const Parameter& p : s.parameters) params.push_back({{"name", p.name}, {"keys", p.keys}});
   const MisfitSpec& m = s.misfit;
-  return {{"base_case_text", s.base_case_text}, {"scale", s.scale ? exact_number(*s.scale) : "none"},
-          {"gamma_max_pct", exact_number(s.gamma_max_pct)}, {"seeds", s.seeds}, {"labs", labs},
-          {"parameters", params},
-          {"misfit", {exact_number(m.stress_ratio_weight), exact_number(m.stress_ratio_scale),
-                      exact_number(m.eps_v_weight), exact_number(m.eps_v_scale_pct),
-                      exact_number(m.e_c_weight), exact_number(m.e_c_scale), m.e_c_from,
-                      exact_number(m.gamma_min_pct), exact_number(m.failure_misfit),
-                      exact_number(m.modulus_weight), exact_number(m.modulus_scale),
-                      exact_number(m.modulus_gamma_max_pct)}}};
+  return {
+      {"base_case_text", s.base_case_text},
+      {"scale", s.scale ? exact_number(*s.scale) : "none"},
+      {"gamma_max_pct", exact_number(s.gamma_max_pct)},
+      {"seeds", s.seeds},
+      {"labs", labs},
+      {"parameters", params},
+      {"misfit",
+       {exact_number(m.stress_ratio_weight), exact_number(m.stress_ratio_scale),
+        exact_number(m.eps_v_weight), exact_number(m.eps_v_scale_pct), exact_number(m.e_c_weight),
+        exact_number(m.e_c_scale), m.e_c_from, exact_number(m.gamma_min_pct),
+        exact_number(m.failure_misfit), exact_number(m.modulus_weight),
+        exact_number(m.modulus_scale), exact_number(m.modulus_gamma_max_pct)}}};
 }
 
 class Calibrator {
  public:
   Calibrator(const CalibrationSpec& spec, std::string out_dir, RunPool& pool)
-      : spec_(spec), out_(std::move(out_dir)), pool_(pool),
+      : spec_(spec),
+        out_(std::move(out_dir)),
+        pool_(pool),
         table_(out_ + "/evaluations.csv", parameter_names(spec), lab_ids(spec)) {
     for (EvaluationRecord& r : table_.load()) {
       last_index_ = std::max(last_index_, r.index);
@@ -83,10 +90,11 @@ class Calibrator {
 
   // Evaluates a batch of points together (their runs all in the pool at once); returns what the
   // optimiser sees: the misfit, or failure_misfit for a failed evaluation.
-  std::vector<double> evaluate(const std::vector<std::vector<double>>& xs, const std::string& phase) {
+  std::vector<double> evaluate(const std::vector<std::vector<double>>& xs,
+                               const std::string& phase) {
     struct Pending {
-      std::size_t record;               // in records_
-      std::vector<std::size_t> runs;    // indices into requests
+      std::size_t record;             // in records_
+      std::vector<std::size_t> runs;  // indices into requests
     };
     std::vector<study::RunRequest> requests;
     std::vector<Pending> pending;
@@ -106,9 +114,11 @@ class Calibrator {
           study::RunRequest q;
           q.label = fmt::format("evaluation {} {}", r.index, name);
           q.case_file = fmt::format("{}/{}/{}.toml", out_, r.dir, name);
-          q.case_text = run_case_text(spec_, x, lab, seed, fmt::format("{}-e{:04d}-{}", spec_.base_id, r.index, name));
+          q.case_text = run_case_text(spec_, x, lab, seed,
+                                      fmt::format("{}-e{:04d}-{}", spec_.base_id, r.index, name));
           q.out_dir = fmt::format("{}/{}/{}", out_, r.dir, name);
-          if (spec_.scale) q.run_args.insert(q.run_args.end(), {"--scale", exact_number(*spec_.scale)});
+          if (spec_.scale)
+            q.run_args.insert(q.run_args.end(), {"--scale", exact_number(*spec_.scale)});
           q.run_args.insert(q.run_args.end(), {"--gamma-max", exact_number(spec_.gamma_max_pct)});
           evaluation_of_run[requests.size()] = pending.size();
           p.runs.push_back(requests.size());
@@ -168,8 +178,10 @@ class Calibrator {
           continue;
         }
         try {
-          const report::RunData d = report::read_run(fmt::format("{}/{}/{}", out_, r.dir, run_name(lab, seed)));
-          const std::optional<double> e_c = d.summary_number(spec_.misfit.e_c_from == "global" ? "e_c_global" : "e_c");
+          const report::RunData d =
+              report::read_run(fmt::format("{}/{}/{}", out_, r.dir, run_name(lab, seed)));
+          const std::optional<double> e_c =
+              d.summary_number(spec_.misfit.e_c_from == "global" ? "e_c_global" : "e_c");
           if (!e_c) throw io::InputError("summary.json has no e_c");
           const RunMisfit rm = run_misfit(lab.test, d.shear, *e_c, spec_.misfit);
           m += rm.value;
@@ -197,7 +209,8 @@ class Calibrator {
       values += fmt::format("{}{} = {:.5g}", k ? ", " : "", spec_.parameters[k].name, r.x[k]);
     }
     fmt::print(stderr, "calibrate: evaluation {} ({}): {} -> {}\n", r.index, r.phase, values,
-               ok ? fmt::format("misfit {:.5g}", r.misfit) : std::string("FAILED (see its runs' .out files)"));
+               ok ? fmt::format("misfit {:.5g}", r.misfit)
+                  : std::string("FAILED (see its runs' .out files)"));
   }
 
   const CalibrationSpec& spec_;
@@ -210,7 +223,8 @@ class Calibrator {
 };
 
 // A Latin hypercube in the unit box: each parameter's range cut into n strata, one point in each.
-std::vector<std::vector<double>> latin_hypercube(std::size_t n, std::size_t dims, std::uint64_t seed) {
+std::vector<std::vector<double>> latin_hypercube(std::size_t n, std::size_t dims,
+                                                 std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<std::vector<double>> u(n, std::vector<double>(dims));
@@ -218,7 +232,8 @@ std::vector<std::vector<double>> latin_hypercube(std::size_t n, std::size_t dims
     std::vector<std::size_t> strata(n);
     for (std::size_t k = 0; k < n; ++k) strata[k] = k;
     std::shuffle(strata.begin(), strata.end(), rng);
-    for (std::size_t k = 0; k < n; ++k) u[k][d] = (static_cast<double>(strata[k]) + uniform(rng)) / static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k)
+      u[k][d] = (static_cast<double>(strata[k]) + uniform(rng)) / static_cast<double>(n);
   }
   return u;
 }
@@ -247,7 +262,8 @@ std::vector<std::vector<double>> box_check_points(const CalibrationSpec& spec) {
   if (n <= 6) {
     for (std::size_t mask = 0; mask < (std::size_t{1} << n); ++mask) {
       std::vector<double> x(n);
-      for (std::size_t k = 0; k < n; ++k) x[k] = (mask >> k & 1) ? spec.parameters[k].max : spec.parameters[k].min;
+      for (std::size_t k = 0; k < n; ++k)
+        x[k] = (mask >> k & 1) ? spec.parameters[k].max : spec.parameters[k].min;
       points.push_back(x);
     }
   } else {
@@ -277,10 +293,13 @@ int calibrate(const CalibrationSpec& spec, const CalibrationOptions& options, Ru
     if (previous == print) {
       resume = true;
     } else if (!options.force) {
-      throw io::InputError(fmt::format(
-          "{}: holds a calibration of another spec (its base case, lab tests, seeds, scale, strain, "
-          "parameter keys or misfit differ), expected the same spec to resume; choose another --out, "
-          "or --force to start over", out));
+      throw io::InputError(
+          fmt::format("{}: holds a calibration of another spec (its base case, lab tests, seeds, "
+                      "scale, strain, "
+                      "parameter keys or misfit differ), expected the same spec to resume; choose "
+                      "another --out, "
+                      "or --force to start over",
+                      out));
     }
   }
   if (resume) {
@@ -295,11 +314,14 @@ int calibrate(const CalibrationSpec& spec, const CalibrationOptions& options, Ru
   io::write_file_atomically(out + "/spec.toml", read_text_file(spec.file));
 
   Calibrator cal(spec, out, pool);
-  fmt::print(stderr, "calibrate: {} parameter(s), {} lab test(s) x {} seed(s) = {} run(s) per evaluation, "
+  fmt::print(stderr,
+             "calibrate: {} parameter(s), {} lab test(s) x {} seed(s) = {} run(s) per evaluation, "
              "budget {} evaluations; {}; results in {}{}\n",
-             spec.parameters.size(), spec.labs.size(), spec.seeds.size(), spec.labs.size() * spec.seeds.size(),
-             spec.optimiser.max_evaluations, pool.describe(), out,
-             resume ? fmt::format(" (resuming: {} evaluation(s) already in evaluations.csv)", cal.previous_evaluations())
+             spec.parameters.size(), spec.labs.size(), spec.seeds.size(),
+             spec.labs.size() * spec.seeds.size(), spec.optimiser.max_evaluations, pool.describe(),
+             out,
+             resume ? fmt::format(" (resuming: {} evaluation(s) already in evaluations.csv)",
+                                  cal.previous_evaluations())
                     : std::string());
 
   const std::size_t n = spec.parameters.size();
@@ -324,11 +346,14 @@ int calibrate(const CalibrationSpec& spec, const CalibrationOptions& options, Ru
   std::vector<double> u_best = u_start;
   if (design > 0) {
     std::vector<std::vector<double>> us = {u_start};
-    for (const auto& u : latin_hypercube(static_cast<std::size_t>(design - 1), n, spec.optimiser.design_seed)) us.push_back(u);
+    for (const auto& u :
+         latin_hypercube(static_cast<std::size_t>(design - 1), n, spec.optimiser.design_seed))
+      us.push_back(u);
     std::vector<std::vector<double>> xs;
     for (const auto& u : us) xs.push_back(to_x(u));
     const std::vector<double> f = cal.evaluate(xs, "design");
-    const std::size_t best = static_cast<std::size_t>(std::min_element(f.begin(), f.end()) - f.begin());
+    const std::size_t best =
+        static_cast<std::size_t>(std::min_element(f.begin(), f.end()) - f.begin());
     u_best = us[best];
   }
 
@@ -352,13 +377,16 @@ int calibrate(const CalibrationSpec& spec, const CalibrationOptions& options, Ru
   for (const EvaluationRecord& r : records) {
     if (r.status == "ok" && (!best || r.misfit < best->misfit)) best = &r;
   }
-  fmt::print(stderr, "calibrate: {}; {} evaluation(s) asked for, {} run now, {} in the table\n", stop_reason,
-             cal.calls(), cal.new_evaluations(), records.size());
+  fmt::print(stderr, "calibrate: {}; {} evaluation(s) asked for, {} run now, {} in the table\n",
+             stop_reason, cal.calls(), cal.new_evaluations(), records.size());
   if (!best) {
-    fmt::print(stderr, "calibrate: no evaluation completed; see the runs' .out files under {}/evaluations\n", out);
+    fmt::print(
+        stderr,
+        "calibrate: no evaluation completed; see the runs' .out files under {}/evaluations\n", out);
     return 3;
   }
-  write_calibration_outputs(spec, out, records, *best, stop_reason, cal.calls(), cal.new_evaluations());
+  write_calibration_outputs(spec, out, records, *best, stop_reason, cal.calls(),
+                            cal.new_evaluations());
   return 0;
 }
 

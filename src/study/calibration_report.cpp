@@ -43,12 +43,14 @@ void draw_progress(const CalibrationSpec& spec, const std::string& report_dir,
   const fs::path gp = fs::path(report_dir) / "gnuplot";
   fs::create_directories(gp);
   std::vector<EvaluationRecord> rows = records;
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.index < b.index; });
   std::string data = "# evaluation misfit(NaN: failed) best_so_far parameters...\n";
   double best = INFINITY;
   for (const EvaluationRecord& r : rows) {
     if (r.status == "ok") best = std::min(best, r.misfit);
-    data += fmt::format("{} {} {}", r.index, r.status == "ok" ? fmt::format("{:.10g}", r.misfit) : "NaN",
+    data += fmt::format("{} {} {}", r.index,
+                        r.status == "ok" ? fmt::format("{:.10g}", r.misfit) : "NaN",
                         std::isfinite(best) ? fmt::format("{:.10g}", best) : "NaN");
     for (double v : r.x) data += fmt::format(" {:.10g}", v);
     data += "\n";
@@ -56,25 +58,37 @@ void draw_progress(const CalibrationSpec& spec, const std::string& report_dir,
   io::write_file_atomically((gp / "calibration.dat").string(), data);
   const std::size_t panels = 1 + spec.parameters.size();
   const int height = static_cast<int>(260 * panels);
-  std::string body = "reset\nset encoding utf8\nset datafile missing 'NaN'\nset grid lc rgb '#dddddd'\n";
+  std::string body =
+      "reset\nset encoding utf8\nset datafile missing 'NaN'\nset grid lc rgb '#dddddd'\n";
   body += fmt::format("set multiplot layout {},1\n", panels);
-  body += "set logscale y\nset ylabel 'misfit'\nset xlabel 'evaluation'\nset key top right\n"
-          "plot 'calibration.dat' using 1:2 with points pt 7 ps 0.8 lc rgb '#0072B2' title 'evaluation', "
-          "'' using 1:3 with steps lw 2 lc rgb '#D55E00' title 'best so far'\n"
-          "unset logscale y\n";
+  body +=
+      "set logscale y\nset ylabel 'misfit'\nset xlabel 'evaluation'\nset key top right\n"
+      "plot 'calibration.dat' using 1:2 with points pt 7 ps 0.8 lc rgb '#0072B2' title "
+      "'evaluation', "
+      "'' using 1:3 with steps lw 2 lc rgb '#D55E00' title 'best so far'\n"
+      "unset logscale y\n";
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
     const Parameter& p = spec.parameters[k];
     body += fmt::format("set ylabel {} noenhanced\n", report::gnuplot_quote(p.name));
     body += p.log_scale ? "set logscale y\n" : "unset logscale y\n";
     body += fmt::format("set yrange [{}:{}]\n", p.min, p.max);
-    body += fmt::format("plot 'calibration.dat' using 1:{} with linespoints pt 7 ps 0.8 lc rgb '#009E73' notitle\n", 4 + k);
+    body += fmt::format(
+        "plot 'calibration.dat' using 1:{} with linespoints pt 7 ps 0.8 lc rgb '#009E73' notitle\n",
+        4 + k);
     body += "set autoscale y\n";
   }
   body += "unset multiplot\n";
-  std::string script = "png_terminal = strstrt(GPVAL_TERMINALS, 'pngcairo') > 0 ? 'pngcairo' : 'png'\n";
-  script += fmt::format("set terminal @png_terminal size 800,{} enhanced font 'Sans,11'\nset output '../calibration_progress.png'\n", height);
+  std::string script =
+      "png_terminal = strstrt(GPVAL_TERMINALS, 'pngcairo') > 0 ? 'pngcairo' : 'png'\n";
+  script += fmt::format(
+      "set terminal @png_terminal size 800,{} enhanced font 'Sans,11'\nset output "
+      "'../calibration_progress.png'\n",
+      height);
   script += body + "unset output\n";
-  script += fmt::format("set terminal svg size 800,{} enhanced font 'Sans,11' background '#ffffff'\nset output '../calibration_progress.svg'\n", height);
+  script += fmt::format(
+      "set terminal svg size 800,{} enhanced font 'Sans,11' background '#ffffff'\nset output "
+      "'../calibration_progress.svg'\n",
+      height);
   script += body + "unset output\n";
   io::write_file_atomically((gp / "calibration.gp").string(), script);
   report::run_gnuplot(gp.string(), "calibration.gp");
@@ -100,7 +114,8 @@ void write_calibration_outputs(const CalibrationSpec& spec, const std::string& o
   j["best_misfit"] = best.misfit;
   j["best_dir"] = best.dir;
   nlohmann::json params = nlohmann::json::object();
-  for (std::size_t k = 0; k < spec.parameters.size(); ++k) params[spec.parameters[k].name] = best.x[k];
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k)
+    params[spec.parameters[k].name] = best.x[k];
   j["best_parameters"] = params;
   nlohmann::json labs = nlohmann::json::object();
   for (std::size_t l = 0; l < spec.labs.size(); ++l) {
@@ -119,7 +134,8 @@ void write_calibration_outputs(const CalibrationSpec& spec, const std::string& o
   try {
     report::ReportOptions ro;
     for (const LabEntry& lab : spec.labs) {
-      ro.run_dirs.push_back(fmt::format("{}/{}/{}-s{}", out, best.dir, lab.test.test_id, spec.seeds.front()));
+      ro.run_dirs.push_back(
+          fmt::format("{}/{}/{}-s{}", out, best.dir, lab.test.test_id, spec.seeds.front()));
       ro.lab_files.push_back(lab.path);
     }
     ro.out_dir = report_dir;
@@ -132,7 +148,8 @@ void write_calibration_outputs(const CalibrationSpec& spec, const std::string& o
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
     values += fmt::format("{}{} = {:.6g}", k ? ", " : "", spec.parameters[k].name, best.x[k]);
   }
-  fmt::print(stderr, "calibrate: best: evaluation {} with {} (misfit {:.5g}); case in {}/best.toml, "
+  fmt::print(stderr,
+             "calibrate: best: evaluation {} with {} (misfit {:.5g}); case in {}/best.toml, "
              "table in {}/evaluations.csv, report in {}/report.html\n",
              best.index, values, best.misfit, out, out, report_dir);
 }

@@ -27,32 +27,42 @@ Parameter read_parameter(io::TableReader& t) {
   Parameter p;
   p.keys = t.strings("keys", {});
   if (p.keys.empty()) {
-    throw io::InputError(t.where("keys") + ": missing, expected the case keys this parameter sets, "
-                         "e.g. keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]");
+    throw io::InputError(
+        t.where("keys") +
+        ": missing, expected the case keys this parameter sets, "
+        "e.g. keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]");
   }
   for (const std::string& k : p.keys) {
     if (k.find('.') == std::string::npos || k.front() == '.' || k.back() == '.') {
-      throw io::InputError(fmt::format("{}: found \"{}\", expected a case key \"section.key\", e.g. "
-                                       "\"contact.friction\"", t.where("keys"), k));
+      throw io::InputError(
+          fmt::format("{}: found \"{}\", expected a case key \"section.key\", e.g. "
+                      "\"contact.friction\"",
+                      t.where("keys"), k));
     }
     if (kReservedKeys.count(k)) {
-      throw io::InputError(fmt::format("{}: found \"{}\", which calibrate sets itself (from the lab "
-                                       "tests and the seeds); expected another case key", t.where("keys"), k));
+      throw io::InputError(
+          fmt::format("{}: found \"{}\", which calibrate sets itself (from the lab "
+                      "tests and the seeds); expected another case key",
+                      t.where("keys"), k));
     }
   }
   p.name = t.string("name", p.keys.front());
   if (p.name.empty() || p.name.find_first_of(", \"\n") != std::string::npos) {
-    throw io::InputError(fmt::format("{}: found \"{}\", expected a column name without commas, "
-                                     "spaces or quotes, with its unit (e.g. K_N_per_m)", t.where("name"), p.name));
+    throw io::InputError(
+        fmt::format("{}: found \"{}\", expected a column name without commas, "
+                    "spaces or quotes, with its unit (e.g. K_N_per_m)",
+                    t.where("name"), p.name));
   }
   p.log_scale = t.string("scale", "linear", {"linear", "log"}) == "log";
   p.min = t.required_number("min");
   p.max = t.required_number("max");
   if (!(p.max > p.min)) {
-    throw io::InputError(fmt::format("{}: found {}, expected a number above min = {}", t.where("max"), p.max, p.min));
+    throw io::InputError(fmt::format("{}: found {}, expected a number above min = {}",
+                                     t.where("max"), p.max, p.min));
   }
   if (p.log_scale && !(p.min > 0.0)) {
-    throw io::InputError(fmt::format("{}: found {}, expected a number > 0 (scale = \"log\")", t.where("min"), p.min));
+    throw io::InputError(fmt::format("{}: found {}, expected a number > 0 (scale = \"log\")",
+                                     t.where("min"), p.min));
   }
   const double middle = p.log_scale ? std::sqrt(p.min * p.max) : 0.5 * (p.min + p.max);
   p.start = t.number("start", middle, {p.min, p.max, false, false});
@@ -77,12 +87,16 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   s.base_case = cal.required_string("base_case");
   s.base_case_path = resolve(s.base_case);
   s.scale = cal.optional_number("scale", io::Bounds::positive());
-  const std::optional<double> gamma = cal.optional_number("gamma_max_pct", {0.0, 100.0, true, false});
+  const std::optional<double> gamma =
+      cal.optional_number("gamma_max_pct", {0.0, 100.0, true, false});
   const std::vector<double> seeds = cal.numbers("seeds", {1.0}, {0.0, 9.0e15});
-  if (seeds.empty()) throw io::InputError(cal.where("seeds") + ": found [], expected at least one seed");
+  if (seeds.empty())
+    throw io::InputError(cal.where("seeds") + ": found [], expected at least one seed");
   s.seeds.clear();
   for (double v : seeds) {
-    if (v != std::floor(v)) throw io::InputError(fmt::format("{}: found {}, expected whole numbers", cal.where("seeds"), v));
+    if (v != std::floor(v))
+      throw io::InputError(
+          fmt::format("{}: found {}, expected whole numbers", cal.where("seeds"), v));
     s.seeds.push_back(static_cast<std::uint64_t>(v));
   }
   cal.finish();
@@ -94,8 +108,10 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
 
   std::vector<io::TableReader> labs = top.array_of_tables("lab");
   if (labs.empty()) {
-    throw io::InputError(fmt::format("{}: no [[lab]] table, expected at least one lab test "
-                                     "([[lab]] with file = \"...\")", path));
+    throw io::InputError(
+        fmt::format("{}: no [[lab]] table, expected at least one lab test "
+                    "([[lab]] with file = \"...\")",
+                    path));
   }
   std::set<std::string> ids;
   for (io::TableReader& t : labs) {
@@ -107,7 +123,8 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     try {
       e.test = io::read_lab_test(e.path);
     } catch (const io::InputError& err) {
-      throw io::InputError(fmt::format("{} (the lab file named at {})", err.what(), t.where("file")));
+      throw io::InputError(
+          fmt::format("{} (the lab file named at {})", err.what(), t.where("file")));
     }
     if (!ids.insert(e.test.test_id).second) {
       throw io::InputError(fmt::format("{}: lab test \"{}\" appears twice, expected each test once",
@@ -118,17 +135,20 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
 
   std::vector<io::TableReader> params = top.array_of_tables("parameter");
   if (params.empty()) {
-    throw io::InputError(fmt::format("{}: no [[parameter]] table, expected at least one parameter to fit", path));
+    throw io::InputError(
+        fmt::format("{}: no [[parameter]] table, expected at least one parameter to fit", path));
   }
   std::set<std::string> names, keys;
   for (io::TableReader& t : params) {
     Parameter p = read_parameter(t);
     if (!names.insert(p.name).second) {
-      throw io::InputError(fmt::format("{}: parameter name \"{}\" used twice", t.where("name"), p.name));
+      throw io::InputError(
+          fmt::format("{}: parameter name \"{}\" used twice", t.where("name"), p.name));
     }
     for (const std::string& k : p.keys) {
       if (!keys.insert(k).second) {
-        throw io::InputError(fmt::format("{}: case key \"{}\" is set by two parameters", t.where("keys"), k));
+        throw io::InputError(
+            fmt::format("{}: case key \"{}\" is set by two parameters", t.where("keys"), k));
       }
     }
     s.parameters.push_back(std::move(p));
@@ -152,7 +172,8 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   io::TableReader o = top.table("optimiser");
   s.optimiser.algorithm = o.string("algorithm", "LN_BOBYQA", optimiser_names());
   s.optimiser.max_evaluations = static_cast<int>(o.integer("max_evaluations", 30, 1, 100000));
-  s.optimiser.initial_design_points = static_cast<int>(o.integer("initial_design_points", 0, 0, 100000));
+  s.optimiser.initial_design_points =
+      static_cast<int>(o.integer("initial_design_points", 0, 0, 100000));
   s.optimiser.design_seed = static_cast<std::uint64_t>(o.integer("design_seed", 1, 0, INT64_MAX));
   s.optimiser.initial_step = o.number("initial_step", 0.25, {0.0, 1.0, true, false});
   s.optimiser.x_tolerance = o.number("x_tolerance", 0.01, {0.0, 1.0, true, false});
@@ -166,10 +187,13 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     for (const io::LabPoint& p : e.test.points) lab_gamma = std::max(lab_gamma, p.gamma_pct);
   }
   s.gamma_max_pct = gamma ? *gamma : (lab_gamma > 0.0 ? lab_gamma : 100.0 * base.shear.gamma_max);
-  // A run ends within a sample interval of its final strain, so a reading that far beyond it is kept.
+  // A run ends within a sample interval of its final strain, so a reading that far beyond it is
+  // kept.
   if (gamma && lab_gamma > *gamma + 0.05) {
-    throw io::InputError(fmt::format("{}: found {}, expected at least the lab readings' largest strain "
-                                     "{} % (or leave it out)", cal.where("gamma_max_pct"), *gamma, lab_gamma));
+    throw io::InputError(
+        fmt::format("{}: found {}, expected at least the lab readings' largest strain "
+                    "{} % (or leave it out)",
+                    cal.where("gamma_max_pct"), *gamma, lab_gamma));
   }
   return s;
 }

@@ -21,8 +21,8 @@ struct Parameter {
 };
 
 struct LabEntry {
-  std::string file;   // as given, relative to the spec's folder
-  std::string path;   // resolved
+  std::string file;  // as given, relative to the spec's folder
+  std::string path;  // resolved
   double weight = 1.0;
   io::LabTest test;
 };
@@ -40,35 +40,36 @@ struct MisfitSpec {
   // The small-strain term: the curves past the first few tenths of a percent hardly tell a stiffer
   // K from a lower F (docs/CALIBRATION.md, "Why a modulus term"), the initial slope does.
   double modulus_weight = 1.0;
-  double modulus_scale = 0.2;            // relative error counting one unit
-  double modulus_gamma_max_pct = 0.05;   // no term when the first reading lies beyond this strain
+  double modulus_scale = 0.2;           // relative error counting one unit
+  double modulus_gamma_max_pct = 0.05;  // no term when the first reading lies beyond this strain
   double eps_v_weight = 1.0;
   double eps_v_scale_pct = 0.5;
   double e_c_weight = 1.0;
   double e_c_scale = 0.02;
-  std::string e_c_from = "global";  // "global" (the specimen's) or "sphere" (the measurement sphere's)
-  double gamma_min_pct = 0.0;       // lab readings below this strain are left out
-  double failure_misfit = 100.0;    // what a failed evaluation counts as for the optimiser
+  std::string e_c_from =
+      "global";                // "global" (the specimen's) or "sphere" (the measurement sphere's)
+  double gamma_min_pct = 0.0;  // lab readings below this strain are left out
+  double failure_misfit = 100.0;  // what a failed evaluation counts as for the optimiser
 };
 
 struct OptimiserSpec {
   std::string algorithm = "LN_BOBYQA";
-  int max_evaluations = 30;           // in all, the initial design included
-  int initial_design_points = 0;      // evaluated together, in parallel, before the optimiser
+  int max_evaluations = 30;       // in all, the initial design included
+  int initial_design_points = 0;  // evaluated together, in parallel, before the optimiser
   std::uint64_t design_seed = 1;
-  double initial_step = 0.25;         // first step, as a fraction of each parameter's range
-  double x_tolerance = 0.01;          // stop when a step moves less (fraction of the range)
+  double initial_step = 0.25;           // first step, as a fraction of each parameter's range
+  double x_tolerance = 0.01;            // stop when a step moves less (fraction of the range)
   std::optional<double> misfit_target;  // stop once a misfit this small is found
 };
 
 struct CalibrationSpec {
-  std::string file;                 // the spec file, for messages
-  std::string base_case;            // as given
-  std::string base_case_path;       // resolved
+  std::string file;            // the spec file, for messages
+  std::string base_case;       // as given
+  std::string base_case_path;  // resolved
   std::string base_case_text;
   std::string base_id;
-  std::optional<double> scale;      // --scale of every run
-  double gamma_max_pct = 0.0;       // final strain of every run
+  std::optional<double> scale;             // --scale of every run
+  double gamma_max_pct = 0.0;              // final strain of every run
   std::vector<std::uint64_t> seeds = {1};  // specimens per evaluation (the misfit is their mean)
   std::vector<LabEntry> labs;
   std::vector<Parameter> parameters;

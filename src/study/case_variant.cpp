@@ -34,7 +34,8 @@ std::string edit_case(const std::string& case_text, const std::string& source_na
   try {
     root = toml::parse(case_text, source_name);
   } catch (const toml::parse_error& e) {
-    throw io::InputError(fmt::format("{}:{}: {}", source_name, e.source().begin.line, e.description()));
+    throw io::InputError(
+        fmt::format("{}:{}: {}", source_name, e.source().begin.line, e.description()));
   }
   for (const CaseEdit& e : edits) {
     const std::size_t dot = e.key.find('.');
@@ -44,7 +45,8 @@ std::string edit_case(const std::string& case_text, const std::string& source_na
     }
     const std::string section = e.key.substr(0, dot), key = e.key.substr(dot + 1);
     if (key.empty() || key.find('.') != std::string::npos) {
-      throw io::InputError(fmt::format("case key \"{}\": expected \"section.key\", e.g. contact.friction", e.key));
+      throw io::InputError(
+          fmt::format("case key \"{}\": expected \"section.key\", e.g. contact.friction", e.key));
     }
     toml::node* node = root.get(section);
     if (!node) {
@@ -52,7 +54,9 @@ std::string edit_case(const std::string& case_text, const std::string& source_na
       node = root.get(section);
     }
     toml::table* t = node->as_table();
-    if (!t) throw io::InputError(fmt::format("case key \"{}\": {} in {} is not a table", e.key, section, source_name));
+    if (!t)
+      throw io::InputError(
+          fmt::format("case key \"{}\": {} in {} is not a table", e.key, section, source_name));
     set_node(*t, key, e.value);
   }
   std::ostringstream out;

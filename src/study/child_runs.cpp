@@ -36,7 +36,9 @@ void ensure_file_content(const std::string& path, const std::string& text) {
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the folder: {}", parent.string(), ec.message()));
+    if (ec)
+      throw std::runtime_error(
+          fmt::format("{}: cannot create the folder: {}", parent.string(), ec.message()));
   }
   io::write_file_atomically(path, text);
 }
@@ -46,8 +48,15 @@ void ChildRuns::start(std::size_t tag, const RunRequest& r) {
   std::error_code ec;
   const fs::path parent = fs::path(r.out_dir).parent_path();
   if (!parent.empty()) fs::create_directories(parent, ec);
-  std::vector<std::string> args = {"/proc/self/exe", "run", r.case_file, "--out", r.out_dir,
-                                   "--threads", std::to_string(threads_per_run_), "--quiet", "--force"};
+  std::vector<std::string> args = {"/proc/self/exe",
+                                   "run",
+                                   r.case_file,
+                                   "--out",
+                                   r.out_dir,
+                                   "--threads",
+                                   std::to_string(threads_per_run_),
+                                   "--quiet",
+                                   "--force"};
   args.insert(args.end(), r.run_args.begin(), r.run_args.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -63,7 +72,8 @@ void ChildRuns::start(std::size_t tag, const RunRequest& r) {
   const int err = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (err != 0) {
-    throw std::runtime_error(fmt::format("cannot start a run for {}: {}", r.label, std::strerror(err)));
+    throw std::runtime_error(
+        fmt::format("cannot start a run for {}: {}", r.label, std::strerror(err)));
   }
   running_[pid] = {tag, std::chrono::steady_clock::now()};
 }

@@ -25,7 +25,8 @@ std::vector<std::string> split(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    out.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) return out;
     start = comma + 1;
   }
@@ -58,7 +59,9 @@ std::string point_key(const std::vector<double>& x) {
 
 EvaluationTable::EvaluationTable(std::string path, std::vector<std::string> parameter_names,
                                  std::vector<std::string> lab_ids)
-    : path_(std::move(path)), parameter_names_(std::move(parameter_names)), lab_ids_(std::move(lab_ids)) {}
+    : path_(std::move(path)),
+      parameter_names_(std::move(parameter_names)),
+      lab_ids_(std::move(lab_ids)) {}
 
 std::string EvaluationTable::header() const {
   std::string h = "evaluation,phase,status,misfit";
@@ -77,9 +80,11 @@ std::vector<EvaluationRecord> EvaluationTable::load() const {
   std::size_t line_no = 1;
   if (!std::getline(in, line)) return rows;
   if (line != header()) {
-    throw io::InputError(fmt::format("{}:1: found the header \"{}\", expected this spec's \"{}\" (the "
-                                     "table belongs to another calibration; choose another --out, or "
-                                     "--force to start over)", path_, line, header()));
+    throw io::InputError(
+        fmt::format("{}:1: found the header \"{}\", expected this spec's \"{}\" (the "
+                    "table belongs to another calibration; choose another --out, or "
+                    "--force to start over)",
+                    path_, line, header()));
   }
   const std::size_t n_params = parameter_names_.size(), n_terms = kTermsPerLab * lab_ids_.size();
   const std::size_t n_cols = 4 + n_params + n_terms + 2;
@@ -99,7 +104,8 @@ std::vector<EvaluationRecord> EvaluationTable::load() const {
     r.status = f[2];
     r.misfit = parse(f[3], where);
     for (std::size_t k = 0; k < n_params; ++k) r.x.push_back(parse(f[4 + k], where));
-    for (std::size_t k = 0; k < n_terms; ++k) r.lab_terms.push_back(parse(f[4 + n_params + k], where));
+    for (std::size_t k = 0; k < n_terms; ++k)
+      r.lab_terms.push_back(parse(f[4 + n_params + k], where));
     r.wall_seconds = parse(f[4 + n_params + n_terms], where);
     r.dir = f[5 + n_params + n_terms];
     rows.push_back(std::move(r));

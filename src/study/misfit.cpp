@@ -23,8 +23,9 @@ std::optional<double> at_strain(const std::vector<report::ShearSample>& shear, d
     const double v = shear.back().*field;
     return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
   }
-  const auto it = std::upper_bound(shear.begin(), shear.end(), gamma_pct,
-                                   [](double g, const report::ShearSample& s) { return g < s.gamma_pct; });
+  const auto it =
+      std::upper_bound(shear.begin(), shear.end(), gamma_pct,
+                       [](double g, const report::ShearSample& s) { return g < s.gamma_pct; });
   const report::ShearSample& b = *it;
   const report::ShearSample& a = *(it - 1);
   const double va = a.*field, vb = b.*field;

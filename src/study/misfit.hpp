@@ -15,15 +15,15 @@ namespace study {
 struct RunMisfit {
   std::size_t stress_ratio_points = 0;  // lab readings compared
   std::size_t eps_v_points = 0;
-  double stress_ratio_rms = 0.0;        // RMS difference, dimensionless (0 when no points)
-  double eps_v_rms_pct = 0.0;           // RMS difference, % (0 when no points)
-  double e_c_run = 0.0;                 // the run's void ratio at the end of consolidation
+  double stress_ratio_rms = 0.0;  // RMS difference, dimensionless (0 when no points)
+  double eps_v_rms_pct = 0.0;     // RMS difference, % (0 when no points)
+  double e_c_run = 0.0;           // the run's void ratio at the end of consolidation
   // The secant modulus at the lab's first reading: (run's stress ratio / lab's) - 1 at that strain
   // (the stress ratio over the strain is the modulus over sigma'); 0 and left out of J when the lab
   // test has no reading in (0, modulus_gamma_max_pct] or the run does not reach it.
   double modulus_rel_error = 0.0;
-  double modulus_gamma_pct = 0.0;       // the strain it was taken at (0: no term)
-  double value = 0.0;                   // J (calibration_spec.hpp)
+  double modulus_gamma_pct = 0.0;  // the strain it was taken at (0: no term)
+  double value = 0.0;              // J (calibration_spec.hpp)
 };
 
 // `shear` is the run's shear stage in increasing strain; `e_c_run` its e_c (global or sphere, as

@@ -37,7 +37,9 @@ bool launched_by_mpi() {
 
 #ifdef DSSDEM_HAVE_MPI
 
-bool built_with_mpi() { return true; }
+bool built_with_mpi() {
+  return true;
+}
 
 std::unique_ptr<MpiSession> MpiSession::start_if_launched() {
   if (srun_without_mpi()) {
@@ -63,11 +65,15 @@ std::unique_ptr<MpiSession> MpiSession::start_if_launched() {
   return s;
 }
 
-MpiSession::~MpiSession() { MPI_Finalize(); }
+MpiSession::~MpiSession() {
+  MPI_Finalize();
+}
 
 void MpiSession::send(int dest, int tag, const std::string& text) {
-  const int rc = MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
-  if (rc != MPI_SUCCESS) throw std::runtime_error(fmt::format("MPI: sending to rank {} failed", dest));
+  const int rc =
+      MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
+  if (rc != MPI_SUCCESS)
+    throw std::runtime_error(fmt::format("MPI: sending to rank {} failed", dest));
 }
 
 namespace {
@@ -80,7 +86,8 @@ MpiMessage receive_matched(const MPI_Status& st) {
   m.text.resize(static_cast<std::size_t>(count));
   const int rc = MPI_Recv(m.text.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
                           MPI_STATUS_IGNORE);
-  if (rc != MPI_SUCCESS) throw std::runtime_error(fmt::format("MPI: receiving from rank {} failed", m.source));
+  if (rc != MPI_SUCCESS)
+    throw std::runtime_error(fmt::format("MPI: receiving from rank {} failed", m.source));
   return m;
 }
 }  // namespace
@@ -101,7 +108,9 @@ MpiMessage MpiSession::receive() {
 
 #else  // built without MPI
 
-bool built_with_mpi() { return false; }
+bool built_with_mpi() {
+  return false;
+}
 
 std::unique_ptr<MpiSession> MpiSession::start_if_launched() {
   if (launched_by_mpi() || srun_without_mpi()) {
@@ -115,8 +124,12 @@ std::unique_ptr<MpiSession> MpiSession::start_if_launched() {
 
 MpiSession::~MpiSession() = default;
 void MpiSession::send(int, int, const std::string&) {}
-std::optional<MpiMessage> MpiSession::poll() { return std::nullopt; }
-MpiMessage MpiSession::receive() { return {}; }
+std::optional<MpiMessage> MpiSession::poll() {
+  return std::nullopt;
+}
+MpiMessage MpiSession::receive() {
+  return {};
+}
 
 #endif
 

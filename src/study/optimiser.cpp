@@ -48,17 +48,28 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
 
 std::string reason(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "converged";
-    case NLOPT_STOPVAL_REACHED: return "misfit target reached";
-    case NLOPT_FTOL_REACHED: return "misfit no longer improving (ftol)";
-    case NLOPT_XTOL_REACHED: return "steps below x_tolerance";
-    case NLOPT_MAXEVAL_REACHED: return "evaluation budget spent";
-    case NLOPT_MAXTIME_REACHED: return "time limit";
-    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited (noise larger than the model's step)";
-    case NLOPT_FORCED_STOP: return "stopped";
-    case NLOPT_INVALID_ARGS: return "invalid arguments";
-    case NLOPT_OUT_OF_MEMORY: return "out of memory";
-    default: return fmt::format("NLopt failure {}", static_cast<int>(r));
+    case NLOPT_SUCCESS:
+      return "converged";
+    case NLOPT_STOPVAL_REACHED:
+      return "misfit target reached";
+    case NLOPT_FTOL_REACHED:
+      return "misfit no longer improving (ftol)";
+    case NLOPT_XTOL_REACHED:
+      return "steps below x_tolerance";
+    case NLOPT_MAXEVAL_REACHED:
+      return "evaluation budget spent";
+    case NLOPT_MAXTIME_REACHED:
+      return "time limit";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "roundoff limited (noise larger than the model's step)";
+    case NLOPT_FORCED_STOP:
+      return "stopped";
+    case NLOPT_INVALID_ARGS:
+      return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY:
+      return "out of memory";
+    default:
+      return fmt::format("NLopt failure {}", static_cast<int>(r));
   }
 }
 

@@ -21,21 +21,26 @@ namespace {
 // Message tags between rank 0 and the others.
 constexpr int kTagHello = 1;  // worker -> 0: {"slots": n, "node": name}
 constexpr int kTagWork = 2;   // 0 -> worker: {"tag": k, "request": {...}}
-constexpr int kTagDone = 3;   // worker -> 0: {"tag": k, "exit_code": c, "wall_seconds": s, "files": {...}}
-constexpr int kTagStop = 4;   // 0 -> worker
+constexpr int kTagDone =
+    3;  // worker -> 0: {"tag": k, "exit_code": c, "wall_seconds": s, "files": {...}}
+constexpr int kTagStop = 4;  // 0 -> worker
 
 constexpr auto kPollPause = std::chrono::milliseconds(20);
 
 // The files of a results folder that rank 0 needs (the study's tables and reports read them).
-const std::vector<std::string> kResultFiles = {"summary.json", "history.csv", "log.txt", "case.toml"};
+const std::vector<std::string> kResultFiles = {"summary.json", "history.csv", "log.txt",
+                                               "case.toml"};
 
 std::string dump(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 nlohmann::json request_json(const RunRequest& r) {
-  return {{"label", r.label}, {"case_file", r.case_file}, {"case_text", r.case_text},
-          {"out_dir", r.out_dir}, {"run_args", r.run_args}};
+  return {{"label", r.label},
+          {"case_file", r.case_file},
+          {"case_text", r.case_text},
+          {"out_dir", r.out_dir},
+          {"run_args", r.run_args}};
 }
 
 RunRequest request_from_json(const nlohmann::json& j) {
@@ -67,7 +72,9 @@ RunPool::RunPool(const PoolOptions& options, MpiSession* mpi)
   remote_nodes_.assign(static_cast<std::size_t>(mpi_->size()), "");
   for (int k = 1; k < mpi_->size(); ++k) {
     const MpiMessage m = mpi_->receive();
-    if (m.tag != kTagHello) throw std::runtime_error(fmt::format("MPI: rank {} sent tag {} before its hello", m.source, m.tag));
+    if (m.tag != kTagHello)
+      throw std::runtime_error(
+          fmt::format("MPI: rank {} sent tag {} before its hello", m.source, m.tag));
     const nlohmann::json j = nlohmann::json::parse(m.text);
     remote_slots_[static_cast<std::size_t>(m.source)] = j.at("slots").get<int>();
     remote_nodes_[static_cast<std::size_t>(m.source)] = j.at("node").get<std::string>();
@@ -93,16 +100,20 @@ int RunPool::total_slots() const {
 
 std::string RunPool::describe() const {
   if (!mpi_ || mpi_->size() == 1) {
-    return fmt::format("{} run(s) at once, {} thread(s) each", local_slots_, options_.threads_per_run);
+    return fmt::format("{} run(s) at once, {} thread(s) each", local_slots_,
+                       options_.threads_per_run);
   }
   int remote = 0;
   for (int s : remote_slots_) remote += s;
-  return fmt::format("{} run(s) at once over {} MPI ranks ({} on rank 0 at {}, {} on the other {}), "
-                     "{} thread(s) each", total_slots(), mpi_->size(), local_slots_, mpi_->node_name(),
-                     remote, mpi_->size() - 1, options_.threads_per_run);
+  return fmt::format(
+      "{} run(s) at once over {} MPI ranks ({} on rank 0 at {}, {} on the other {}), "
+      "{} thread(s) each",
+      total_slots(), mpi_->size(), local_slots_, mpi_->node_name(), remote, mpi_->size() - 1,
+      options_.threads_per_run);
 }
 
-std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests, const DoneFn& on_done) {
+std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests,
+                                     const DoneFn& on_done) {
   std::vector<RunOutcome> outcomes(requests.size());
   std::deque<std::size_t> pending;
   for (std::size_t k = 0; k < requests.size(); ++k) pending.push_back(k);
@@ -124,7 +135,8 @@ std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests, co
       while (!pending.empty() && busy[r] < remote_slots_[r]) {
         const std::size_t k = pending.front();
         pending.pop_front();
-        mpi_->send(static_cast<int>(r), kTagWork, dump({{"tag", k}, {"request", request_json(requests[k])}}));
+        mpi_->send(static_cast<int>(r), kTagWork,
+                   dump({{"tag", k}, {"request", request_json(requests[k])}}));
         ++busy[r];
         ++remote_outstanding;
       }
@@ -142,7 +154,8 @@ std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests, co
       const std::size_t k = j.at("tag").get<std::size_t>();
       // Gather the results on rank 0 (unchanged files of a shared file system are left alone).
       for (const auto& [name, text] : j.at("files").items()) {
-        const std::string path = name == ".out" ? requests[k].out_dir + ".out" : requests[k].out_dir + "/" + name;
+        const std::string path =
+            name == ".out" ? requests[k].out_dir + ".out" : requests[k].out_dir + "/" + name;
         ensure_file_content(path, text.get<std::string>());
       }
       --busy[static_cast<std::size_t>(m->source)];
@@ -152,7 +165,8 @@ std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests, co
     }
     if (progress || finished == requests.size()) continue;
     if (remote_outstanding == 0 && local.running() > 0) {
-      for (const ChildRuns::Finished& f : local.reap(true)) record(f.tag, {f.exit_code, 0, f.wall_seconds});
+      for (const ChildRuns::Finished& f : local.reap(true))
+        record(f.tag, {f.exit_code, 0, f.wall_seconds});
     } else {
       std::this_thread::sleep_for(kPollPause);
     }
@@ -174,12 +188,16 @@ int serve_runs(MpiSession& mpi, const PoolOptions& options) {
         if (!text.empty()) files[name] = text;
       }
       files[".out"] = read_text_file(r.out_dir + ".out");
-      mpi.send(0, kTagDone, dump({{"tag", f.tag}, {"exit_code", f.exit_code},
-                                  {"wall_seconds", f.wall_seconds}, {"files", files}}));
+      mpi.send(0, kTagDone,
+               dump({{"tag", f.tag},
+                     {"exit_code", f.exit_code},
+                     {"wall_seconds", f.wall_seconds},
+                     {"files", files}}));
       running.erase(f.tag);
     }
     // Nothing running: wait for rank 0; otherwise look in now and then.
-    std::optional<MpiMessage> m = children.running() ? mpi.poll() : std::optional<MpiMessage>(mpi.receive());
+    std::optional<MpiMessage> m =
+        children.running() ? mpi.poll() : std::optional<MpiMessage>(mpi.receive());
     if (!m) {
       std::this_thread::sleep_for(kPollPause);
       continue;
@@ -193,8 +211,13 @@ int serve_runs(MpiSession& mpi, const PoolOptions& options) {
       children.start(tag, r);
       running[tag] = std::move(r);
     } catch (const std::exception& e) {
-      mpi.send(0, kTagDone, dump({{"tag", tag}, {"exit_code", 127}, {"wall_seconds", 0.0},
-                                  {"files", {{".out", std::string("rank could not start the run: ") + e.what() + "\n"}}}}));
+      mpi.send(
+          0, kTagDone,
+          dump({{"tag", tag},
+                {"exit_code", 127},
+                {"wall_seconds", 0.0},
+                {"files",
+                 {{".out", std::string("rank could not start the run: ") + e.what() + "\n"}}}}));
     }
   }
   // Rank 0 stops the others only after the last result, so nothing is left running here.

@@ -22,12 +22,14 @@ namespace fs = std::filesystem;
 const std::string kCorpus = std::string(DSSDEM_SOURCE_DIR) + "/tests/bad_input";
 
 struct BadInput {
-  std::string name;      // for the test's name
-  std::string input;     // the case or scene file
-  std::string verb;      // check, run or scene
+  std::string name;                  // for the test's name
+  std::string input;                 // the case or scene file
+  std::string verb;                  // check, run or scene
   std::vector<std::string> message;  // substrings the message must hold
 };
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+void PrintTo(const BadInput& b, std::ostream* os) {
+  *os << b.name;
+}
 
 BadInput read_expected(const std::string& name, const std::string& input, const fs::path& sidecar) {
   BadInput b{name, input, "", {}};
@@ -45,14 +47,17 @@ std::vector<BadInput> corpus() {
   for (const auto& e : fs::directory_iterator(kCorpus + "/case")) {
     if (e.path().extension() != ".expected") continue;
     const std::string stem = e.path().stem().string();
-    out.push_back(read_expected("case_" + stem, (e.path().parent_path() / (stem + ".toml")).string(), e.path()));
+    out.push_back(read_expected("case_" + stem,
+                                (e.path().parent_path() / (stem + ".toml")).string(), e.path()));
   }
   for (const auto& e : fs::directory_iterator(kCorpus + "/scene")) {
     if (!e.is_directory()) continue;
     const std::string stem = e.path().filename().string();
-    out.push_back(read_expected("scene_" + stem, (e.path() / "scene.toml").string(), e.path() / "expected"));
+    out.push_back(
+        read_expected("scene_" + stem, (e.path() / "scene.toml").string(), e.path() / "expected"));
   }
-  std::sort(out.begin(), out.end(), [](const BadInput& a, const BadInput& b) { return a.name < b.name; });
+  std::sort(out.begin(), out.end(),
+            [](const BadInput& a, const BadInput& b) { return a.name < b.name; });
   return out;
 }
 
@@ -74,7 +79,8 @@ TEST_P(BadInputCorpus, ExitsTwoWithOneMessageAndWritesNothing) {
   const fs::path cwd = work / "cwd";
   fs::create_directories(cwd);
   const fs::path out = work / "results";
-  std::string cmd = "cd '" + cwd.string() + "' && '" + std::string(DSSDEM_BINARY) + "' " + b.verb + " '" + b.input + "'";
+  std::string cmd = "cd '" + cwd.string() + "' && '" + std::string(DSSDEM_BINARY) + "' " + b.verb +
+                    " '" + b.input + "'";
   if (b.verb != "check") cmd += " --out '" + out.string() + "'";
   cmd += " > '" + (work / "stdout").string() + "' 2> '" + (work / "stderr").string() + "'";
   const int status = std::system(cmd.c_str());

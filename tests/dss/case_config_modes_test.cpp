@@ -6,9 +6,9 @@
 #include <fstream>
 #include <string>
 
+#include "case_files.hpp"
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
-#include "case_files.hpp"
 
 namespace {
 
@@ -32,7 +32,8 @@ TEST(CaseConfigModes, Defaults) {
 }
 
 TEST(CaseConfigModes, EveryKeyReadsBackTheSame) {
-  const std::string text = kMinimal +
+  const std::string text =
+      kMinimal +
       "[specimen]\nlateral = \"rings\"\nring_height_mm = 1.5\n"
       "[shear]\nmode = \"cyclic\"\nconstant_volume_caps = \"hold_volume\"\n"
       "[cyclic]\ncontrol = \"strain\"\ndrainage = \"drained\"\ngamma_amplitude_pct = 0.25\n"
@@ -57,7 +58,8 @@ TEST(CaseConfigModes, EveryKeyReadsBackTheSame) {
 
 TEST(CaseConfigModes, ShippedCasesAreValidAndNamedByTheirIds) {
   int count = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/modes")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/modes")) {
     const dss::CaseSpec c = io::read_case(e.path().string());
     EXPECT_EQ(c.id + ".toml", e.path().filename().string());
     ++count;
@@ -78,12 +80,15 @@ TEST(CaseConfigModes, Refusals) {
   m = error_of(kMinimal + "[cyclic]\nfrequncy_Hz = 10\n");
   EXPECT_NE(m.find("frequency_Hz"), std::string::npos) << "suggests the nearest key: " << m;
   // More samples than steps in a cycle: 1 / (5000 Hz x 0.5e-6 s) = 400 steps.
-  m = error_of(kMinimal + "[shear]\nmode = \"cyclic\"\n[cyclic]\nfrequency_Hz = 5000\nsamples_per_cycle = 500\n");
+  m = error_of(
+      kMinimal +
+      "[shear]\nmode = \"cyclic\"\n[cyclic]\nfrequency_Hz = 5000\nsamples_per_cycle = 500\n");
   EXPECT_NE(m.find("samples_per_cycle"), std::string::npos) << m;
   EXPECT_NE(m.find("400"), std::string::npos) << m;
   // A strain amplitude at or beyond the cyclic run's strain limit.
-  m = error_of(kMinimal + "[shear]\nmode = \"cyclic\"\ngamma_max_pct = 2\n[cyclic]\ncontrol = \"strain\"\n"
-                          "gamma_amplitude_pct = 3\n");
+  m = error_of(kMinimal +
+               "[shear]\nmode = \"cyclic\"\ngamma_max_pct = 2\n[cyclic]\ncontrol = \"strain\"\n"
+               "gamma_amplitude_pct = 3\n");
   EXPECT_NE(m.find("gamma_amplitude_pct"), std::string::npos) << m;
   EXPECT_NE(m.find("gamma_max_pct"), std::string::npos) << m;
 }

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "case_files.hpp"
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
-#include "case_files.hpp"
 
 namespace {
 
@@ -40,7 +40,8 @@ TEST(CaseConfig, ResolvedCaseReadsBackTheSame) {
 }
 
 TEST(CaseConfig, PaperCasesAreValid) {
-  for (const auto& e : std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/paper")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/paper")) {
     const dss::CaseSpec c = io::read_case(e.path().string());
     EXPECT_EQ(c.id + ".toml", e.path().filename().string()) << "a paper case is named by its ID";
   }
@@ -51,15 +52,22 @@ TEST(CaseConfig, Refusals) {
     std::string text, must_contain;
   };
   const Bad cases[] = {
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstifness_N_per_m = 5e5\n", "did you mean \"stiffness_N_per_m\""},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstifness_N_per_m = 5e5\n",
+       "did you mean \"stiffness_N_per_m\""},
       {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = -0.1\n", "[contact] friction"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = \"high\"\n", "expected a number"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstiffness_N_per_m = nan\n", "stiffness_N_per_m"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\ndamping_ratio = 1.5\n", "[contact] damping_ratio"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = \"high\"\n",
+       "expected a number"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nstiffness_N_per_m = nan\n",
+       "stiffness_N_per_m"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\ndamping_ratio = 1.5\n",
+       "[contact] damping_ratio"},
       {"[contact]\nshear_damping_ratio = 0.0\n", "id"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nn_balls = 20000\n", "n_balls"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nball_diameter_mm = 25.0\n", "ball_diameter_mm"},
-      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[measurement]\nsphere_radius_mm = 12.0\n", "sphere_radius_mm"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nn_balls = 20000\n",
+       "n_balls"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[specimen]\nball_diameter_mm = 25.0\n",
+       "ball_diameter_mm"},
+      {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[measurement]\nsphere_radius_mm = 12.0\n",
+       "sphere_radius_mm"},
       {"id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[shear]\ndt_s = 1e-5\n", "[shear] dt_s"},
       {"id = \"x\"\n", "critical time step"},  // the shear dashpot at 0.7 is unstable at 1e-6 s
       {"id = \"x\"\n[contact\n", "TOML syntax error"},
@@ -70,17 +78,22 @@ TEST(CaseConfig, Refusals) {
     EXPECT_NE(msg.find("bad.toml"), std::string::npos) << "the message names the file: " << msg;
   }
   // Line numbers where TOML gives them.
-  EXPECT_NE(error_of("id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = -1\n").find("bad.toml:4"),
+  EXPECT_NE(error_of("id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\nfriction = -1\n")
+                .find("bad.toml:4"),
             std::string::npos);
 }
 
 TEST(CaseConfig, CheckVerbExitCodes) {
   const std::string bin = DSSDEM_BINARY;
   const std::string good = write_case("good.toml", kMinimal);
-  const std::string bad = write_case("bad_dt.toml", "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[consolidation]\ndt_s = 1e-5\n");
+  const std::string bad = write_case(
+      "bad_dt.toml",
+      "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[consolidation]\ndt_s = 1e-5\n");
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + good + " > /dev/null 2>&1").c_str())), 0);
   EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + bad + " > /dev/null 2>&1").c_str())), 2);
-  EXPECT_EQ(WEXITSTATUS(std::system((bin + " check " + good + " --scale -1 > /dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(
+      WEXITSTATUS(std::system((bin + " check " + good + " --scale -1 > /dev/null 2>&1").c_str())),
+      2);
 }
 
 }  // namespace

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <string>
 
+#include "../support/process_temp_dir.hpp"
 #include "io/case_config.hpp"
 #include "io/input_error.hpp"
-#include "../support/process_temp_dir.hpp"
 
 namespace case_files {
 

@@ -39,7 +39,8 @@ TEST(Cyclic, TargetsScaleWithCsrAndAmplitude) {
 TEST(Cyclic, StressControllerTakesAlphaOfTheErrorThroughTheCapContacts) {
   const double area = 3.8e-3, h = 0.02, dt = 0.5e-6, ks_sum = 100 * 2.5e5, alpha = 0.05;
   const double tau = 10e3, target = 12e3;
-  const double rate = dss::stress_control_rate(tau, target, area, h, dt, ks_sum, 100, 0.0, alpha, 1e3);
+  const double rate =
+      dss::stress_control_rate(tau, target, area, h, dt, ks_sum, 100, 0.0, alpha, 1e3);
   // Both caps move by (h/2) rate dt against contacts of stiffness ks_sum: the mean cap stress
   // changes by ks_sum (h/2) rate dt / A, which is alpha times the error.
   EXPECT_NEAR(ks_sum * 0.5 * h * rate * dt / area, alpha * (target - tau), 1e-6);
@@ -48,7 +49,8 @@ TEST(Cyclic, StressControllerTakesAlphaOfTheErrorThroughTheCapContacts) {
   // Dashpots add to the immediate response and lower the rate.
   EXPECT_LT(dss::stress_control_rate(tau, target, area, h, dt, ks_sum, 100, 0.5, alpha, 1e3), rate);
   // Capped, and no contact gives no command.
-  EXPECT_DOUBLE_EQ(dss::stress_control_rate(0.0, 1e6, area, h, dt, ks_sum, 100, 0.0, alpha, 10.0), 10.0);
+  EXPECT_DOUBLE_EQ(dss::stress_control_rate(0.0, 1e6, area, h, dt, ks_sum, 100, 0.0, alpha, 10.0),
+                   10.0);
   EXPECT_DOUBLE_EQ(dss::stress_control_rate(0.0, 1e3, area, h, dt, 0.0, 0, 0.0, alpha, 10.0), 0.0);
 }
 
@@ -86,7 +88,8 @@ TEST(Cyclic, LiquefactionCriteriaAreRecordedWhenFirstMet) {
 
 // Samples of an elliptic loop tau = G gamma_a sin(phi) + tau_d cos(phi), gamma = gamma_a sin(phi):
 // the loop's area is pi gamma_a tau_d and the damping ratio tau_d / (2 G gamma_a).
-std::vector<dss::Sample> ellipse(int cycles, int per_cycle, double G, double gamma_a, double tau_d) {
+std::vector<dss::Sample> ellipse(int cycles, int per_cycle, double G, double gamma_a,
+                                 double tau_d) {
   std::vector<dss::Sample> out;
   for (int k = 0; k <= cycles * per_cycle; ++k) {
     const double phi = 2.0 * std::numbers::pi * k / per_cycle;

@@ -17,11 +17,12 @@ TEST(SphereIntersection, LimitsAndEqualSpheres) {
   // Two equal spheres of radius r at distance d: V = pi (4r + d)(2r - d)^2 / 12.
   for (double d : {0.1, 0.7, 1.3, 1.9}) {
     const double r = 1.0;
-    EXPECT_NEAR(dss::sphere_intersection_volume(r, r, d), pi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12.0,
-                1e-12);
+    EXPECT_NEAR(dss::sphere_intersection_volume(r, r, d),
+                pi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12.0, 1e-12);
   }
   // Symmetric in the two radii.
-  EXPECT_NEAR(dss::sphere_intersection_volume(2.0, 0.7, 2.1), dss::sphere_intersection_volume(0.7, 2.0, 2.1), 1e-12);
+  EXPECT_NEAR(dss::sphere_intersection_volume(2.0, 0.7, 2.1),
+              dss::sphere_intersection_volume(0.7, 2.0, 2.1), 1e-12);
 }
 
 TEST(SphereIntersection, MonteCarloUnequal) {
@@ -33,7 +34,8 @@ TEST(SphereIntersection, MonteCarloUnequal) {
       for (double z = -1.0; z <= 1.0; z += h)
         if (x * x + y * y + z * z < a * a && (x - d) * (x - d) + y * y + z * z < b * b) count += 1;
   const double grid = count * h * h * h;
-  EXPECT_NEAR(dss::sphere_intersection_volume(a, b, d) / grid, 1.0, 0.01) << "lens vs grid count, 1 %";
+  EXPECT_NEAR(dss::sphere_intersection_volume(a, b, d) / grid, 1.0, 0.01)
+      << "lens vs grid count, 1 %";
 }
 
 // A simple cubic lattice with spacing s = 2r horizontally (touching, but made contact-free by

@@ -1,10 +1,10 @@
 // The shear modes beyond the drained monotonic test, each run from its shipped case in
 // cases/modes/ at small scale (--scale 0.3: about 270 balls, a 21 mm x 6 mm specimen; one at
-// half size), with short strains or few cycles. What is asserted is what each mode promises (docs/MODES.md):
-// constant volume holds the height and accounts the pore pressure from the measured stresses;
-// a ring stack keeps the horizontal section (constant volume really is constant volume); a
-// small drained cycle is near-elastic and returns to its start; the stress controller holds
-// the target shear stress and a constant-volume cycle builds pore pressure.
+// half size), with short strains or few cycles. What is asserted is what each mode promises
+// (docs/MODES.md): constant volume holds the height and accounts the pore pressure from the
+// measured stresses; a ring stack keeps the horizontal section (constant volume really is constant
+// volume); a small drained cycle is near-elastic and returns to its start; the stress controller
+// holds the target shear stress and a constant-volume cycle builds pore pressure.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +29,9 @@ int run(const std::string& args) {
   return test_files::run_command(kBin + " " + args + " > /dev/null 2>&1");
 }
 
-nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(test_files::read_text(dir + "/summary.json")); }
+nlohmann::json summary(const std::string& dir) {
+  return nlohmann::json::parse(test_files::read_text(dir + "/summary.json"));
+}
 
 // A shipped case with some "key = value" lines replaced (the first line that starts with the key),
 // written under a name of its own per test (tests run side by side).
@@ -70,7 +72,8 @@ std::map<std::string, std::vector<double>> shear_rows(const std::string& dir) {
     std::stringstream cells(line);
     std::string c;
     std::getline(cells, c, ',');
-    for (std::size_t k = 1; std::getline(cells, c, ','); ++k) cols[names.at(k)].push_back(std::stod(c));
+    for (std::size_t k = 1; std::getline(cells, c, ','); ++k)
+      cols[names.at(k)].push_back(std::stod(c));
   }
   return cols;
 }
@@ -97,7 +100,8 @@ TEST(ModesRun, ConstantVolumeHoldsHeightAndAccountsPorePressure) {
     const double sigma = c["sigma_zz_kPa"][i];
     const double du = c["delta_u_kPa"][i];
     EXPECT_NEAR(du, sigma0 - sigma, 2e-5 * sigma0);
-    EXPECT_NEAR(du, sigma0 - 0.5 * (c["sigma_top_kPa"][i] + c["sigma_bottom_kPa"][i]), 2e-5 * sigma0);
+    EXPECT_NEAR(du, sigma0 - 0.5 * (c["sigma_top_kPa"][i] + c["sigma_bottom_kPa"][i]),
+                2e-5 * sigma0);
     EXPECT_NEAR(c["r_u"][i], du / sigma0, 2e-5);
   }
   // Held at constant volume the specimen's tendency to change volume shows as a change of
@@ -116,7 +120,8 @@ TEST(ModesRun, CylinderCanHoldTheVolumeInsteadOfTheHeight) {
   // constant_volume_caps = "hold_volume": the caps close to h_0 cos(theta), so that the tilted
   // cylinder's pi R^2 h / cos(theta) stays at its start.
   const std::string dir = process_temp_dir() + "/modes_cv_hold";
-  const std::string file = edited_case("K5e5-F0.2-100-CV-M", {{"lateral_friction", "0.0\nconstant_volume_caps = \"hold_volume\""}});
+  const std::string file = edited_case(
+      "K5e5-F0.2-100-CV-M", {{"lateral_friction", "0.0\nconstant_volume_caps = \"hold_volume\""}});
   ASSERT_EQ(run("run " + file + " --gamma-max 2" + kSmall + dir), 0);
   const nlohmann::json s = summary(dir);
   EXPECT_EQ(s["status"], "complete");
@@ -127,23 +132,27 @@ TEST(ModesRun, CylinderCanHoldTheVolumeInsteadOfTheHeight) {
     const double g = c["gamma_pct"][i] / 100.0;
     EXPECT_NEAR(c["height_mm"][i], h0 / std::sqrt(1.0 + g * g), 1e-6) << "h = h0 cos(theta)";
     EXPECT_NEAR(c["void_ratio_global"][i], c["void_ratio_global"].front(), 2e-6);
-    EXPECT_NEAR(c["delta_u_kPa"][i], s["sigma_zz_0_kPa"].get<double>() - c["sigma_zz_kPa"][i], 2e-3);
+    EXPECT_NEAR(c["delta_u_kPa"][i], s["sigma_zz_0_kPa"].get<double>() - c["sigma_zz_kPa"][i],
+                2e-3);
   }
   // The height change, h0 (1 - cos theta) at 2 %: 0.02 % of h0.
-  EXPECT_NEAR(s["shear_height_change_max_mm"].get<double>(), h0 * (1.0 - 1.0 / std::sqrt(1.0004)), 1e-5);
+  EXPECT_NEAR(s["shear_height_change_max_mm"].get<double>(), h0 * (1.0 - 1.0 / std::sqrt(1.0004)),
+              1e-5);
 }
 
 TEST(ModesRun, RingStackKeepsTheSectionAndTheConsolidatedSpecimen) {
   const std::string rings = process_temp_dir() + "/modes_rings";
   const std::string rings_cv = process_temp_dir() + "/modes_rings_cv";
-  ASSERT_EQ(run("run " + kCases + "K5e5-F0.2-100-D-M-rings.toml --gamma-max 1" + kSmall + rings), 0);
+  ASSERT_EQ(run("run " + kCases + "K5e5-F0.2-100-D-M-rings.toml --gamma-max 1" + kSmall + rings),
+            0);
   const std::string cv = edited_case("K5e5-F0.2-100-D-M-rings", {{"mode", "\"constant_volume\""}});
   ASSERT_EQ(run("run " + cv + " --gamma-max 1" + kSmall + rings_cv), 0);
   const nlohmann::json s = summary(rings);
   EXPECT_EQ(s["status"], "complete");
   EXPECT_EQ(s["lateral_boundary"], "rings");
   // The consolidated height (~6 mm at this scale) split into rings about 2 mm high.
-  EXPECT_EQ(s["lateral_ring_count"].get<int>(), static_cast<int>(std::lround(s["height_c_mm"].get<double>() / 2.0)));
+  EXPECT_EQ(s["lateral_ring_count"].get<int>(),
+            static_cast<int>(std::lround(s["height_c_mm"].get<double>() / 2.0)));
   EXPECT_NEAR(s["lateral_ring_height_mm"].get<double>(), 2.0, 0.5);
   auto c = shear_rows(rings);
   ASSERT_GE(c["gamma_pct"].size(), 30u);
@@ -152,7 +161,8 @@ TEST(ModesRun, RingStackKeepsTheSectionAndTheConsolidatedSpecimen) {
     EXPECT_GT(k, 0.1) << "the rings carry the lateral stress";
     EXPECT_LT(k, 3.0);
   }
-  EXPECT_LE(s["shear_servo_max_error_kPa"].get<double>(), 2.0) << "drained: the servo still holds sigma_zz";
+  EXPECT_LE(s["shear_servo_max_error_kPa"].get<double>(), 2.0)
+      << "drained: the servo still holds sigma_zz";
   // Both runs share the specimen and consolidation (the stack goes in when shearing starts).
   const nlohmann::json t = summary(rings_cv);
   EXPECT_EQ(t["e_c"], s["e_c"]);
@@ -181,7 +191,8 @@ TEST(ModesRun, SmallDrainedCyclesAreNearElastic) {
     // The controller holds the target: the loop's stress peaks are +-tau_cyc.
     EXPECT_NEAR(cycle["tau_max_kPa"].get<double>(), tau_cyc, 0.1 * tau_cyc);
     EXPECT_NEAR(cycle["tau_min_kPa"].get<double>(), -tau_cyc, 0.1 * tau_cyc);
-    const double gamma_a = 0.5 * (cycle["gamma_max_pct"].get<double>() - cycle["gamma_min_pct"].get<double>());
+    const double gamma_a =
+        0.5 * (cycle["gamma_max_pct"].get<double>() - cycle["gamma_min_pct"].get<double>());
     EXPECT_GT(gamma_a, 0.0);
     EXPECT_LT(gamma_a, 0.1) << "a small amplitude: well below 0.1 % of strain";
     // Near-elastic: a thin loop, and back to its start after each cycle (the strain left over is a
@@ -191,7 +202,8 @@ TEST(ModesRun, SmallDrainedCyclesAreNearElastic) {
     EXPECT_LT(std::abs(cycle["eps_v_end_pct"].get<double>()), 0.05);
   }
   // The second loop repeats the first: same secant modulus within 10 %.
-  const double g1 = table[0]["secant_modulus_MPa"].get<double>(), g2 = table[1]["secant_modulus_MPa"].get<double>();
+  const double g1 = table[0]["secant_modulus_MPa"].get<double>(),
+               g2 = table[1]["secant_modulus_MPa"].get<double>();
   EXPECT_NEAR(g2, g1, 0.1 * g1);
   // (The table is kept in a variable: a range-for over a member of a temporary would read it
   // after its end, which AddressSanitizer caught.)
@@ -217,7 +229,8 @@ TEST(ModesRun, ConstantVolumeStressCyclesBuildPorePressure) {
   EXPECT_LT(s["shear_height_change_max_mm"].get<double>(), 1e-9);
   const nlohmann::json& table = s["cycle_table"];
   ASSERT_GE(table.size(), 1u);
-  EXPECT_NEAR(table[0]["tau_max_kPa"].get<double>(), tau_cyc, 0.1 * tau_cyc) << "the controller reaches the target";
+  EXPECT_NEAR(table[0]["tau_max_kPa"].get<double>(), tau_cyc, 0.1 * tau_cyc)
+      << "the controller reaches the target";
   // Pore pressure builds up cycle by cycle.
   ASSERT_EQ(table.size(), 2u);
   EXPECT_GT(table[1]["r_u_max"].get<double>(), table[0]["r_u_max"].get<double>());
@@ -270,13 +283,16 @@ TEST(ModesRun, StrainControlFollowsTheWaveform) {
 TEST(ModesRun, CyclicControlIsTheSameAtOneAndTwoThreads) {
   // The controller reads the caps' loads, which the engine sums in an order independent of the
   // thread count: the stress-controlled constant-volume cycle, rings included, is bitwise the same.
-  const std::string file = edited_case("K5e5-F0.2-100-CV-C", {{"cycles", "1"}, {"seed", "1\nlateral = \"rings\""}});
-  const std::string a = process_temp_dir() + "/modes_cvc_t1", b = process_temp_dir() + "/modes_cvc_t2";
+  const std::string file =
+      edited_case("K5e5-F0.2-100-CV-C", {{"cycles", "1"}, {"seed", "1\nlateral = \"rings\""}});
+  const std::string a = process_temp_dir() + "/modes_cvc_t1",
+                    b = process_temp_dir() + "/modes_cvc_t2";
   const std::string args = "run " + file + " --scale 0.3 --force --quiet ";
   ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
   ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
   EXPECT_EQ(summary(a)["lateral_boundary"], "rings");
-  const std::string ha = test_files::read_text(a + "/history.csv"), hb = test_files::read_text(b + "/history.csv");
+  const std::string ha = test_files::read_text(a + "/history.csv"),
+                    hb = test_files::read_text(b + "/history.csv");
   EXPECT_GT(ha.size(), 10000u);
   EXPECT_EQ(ha, hb);
 }

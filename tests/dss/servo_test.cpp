@@ -29,7 +29,8 @@ TEST(Servo, CappedAndClosingWithoutContact) {
   load.stiffness_sum_N_per_m = 10 * 2.5e5;
   EXPECT_DOUBLE_EQ(dss::servo_speed(load, 200e3, 100e3, 3.8e-3, 1e-6, 0.5, 2e-3, 0.0), 2e-3);
   EXPECT_DOUBLE_EQ(dss::servo_speed(load, 0.0, 100e3, 3.8e-3, 1e-6, 0.5, 2e-3, 0.0), -2e-3);
-  EXPECT_DOUBLE_EQ(dss::servo_speed(dem::WallLoad{}, 0.0, 100e3, 3.8e-3, 1e-6, 0.5, 2e-3, 0.0), -2e-3);
+  EXPECT_DOUBLE_EQ(dss::servo_speed(dem::WallLoad{}, 0.0, 100e3, 3.8e-3, 1e-6, 0.5, 2e-3, 0.0),
+                   -2e-3);
 }
 
 // A cap on a specimen whose surface recedes at a steady speed (a contracting specimen), springs

@@ -29,7 +29,8 @@ TEST(Specimen, PlacedInsideWithoutOverlap) {
     EXPECT_LE(std::hypot(x.x, x.y), 0.015 - r + 1e-15);
     EXPECT_LE(std::abs(x.z), 0.005 - r + 1e-15);
     for (std::size_t j = i + 1; j < p.size(); ++j) {
-      ASSERT_GE(dem::norm(p.position_m[j] - x), 2 * r) << "balls " << i << " and " << j << " overlap";
+      ASSERT_GE(dem::norm(p.position_m[j] - x), 2 * r)
+          << "balls " << i << " and " << j << " overlap";
     }
   }
 }

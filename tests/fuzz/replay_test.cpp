@@ -39,7 +39,8 @@ int replay(const std::vector<fs::path>& dirs, Parse parse) {
 
 TEST(FuzzReplay, CaseInputs) {
   const int n = replay({kSource / "tests/fuzz/regressions/case", kSource / "cases/paper",
-                        kSource / "tests/bad_input/case"}, fuzz::parse_case);
+                        kSource / "tests/bad_input/case"},
+                       fuzz::parse_case);
   EXPECT_GT(n, 40);
   // The seeds are not all refusals: the paper's cases are accepted.
   EXPECT_TRUE(fuzz::parse_case(slurp(kSource / "cases/paper/K5e5-F0.2-100-D-M.toml")));
@@ -47,14 +48,16 @@ TEST(FuzzReplay, CaseInputs) {
 
 TEST(FuzzReplay, SceneInputs) {
   const int n = replay({kSource / "tests/fuzz/regressions/scene", kSource / "examples",
-                        kSource / "tests/bad_input/scene"}, fuzz::parse_scene);
+                        kSource / "tests/bad_input/scene"},
+                       fuzz::parse_scene);
   EXPECT_GT(n, 20);
   EXPECT_TRUE(fuzz::parse_scene(slurp(kSource / "examples/two-ball-impact/scene.toml")));
 }
 
 TEST(FuzzReplay, BallInputs) {
   const int n = replay({kSource / "tests/fuzz/regressions/balls", kSource / "examples",
-                        kSource / "tests/bad_input/scene"}, fuzz::parse_balls);
+                        kSource / "tests/bad_input/scene"},
+                       fuzz::parse_balls);
   EXPECT_GT(n, 20);
   EXPECT_TRUE(fuzz::parse_balls(slurp(kSource / "examples/two-ball-impact/balls.csv")));
 }

@@ -30,11 +30,15 @@ int run(const std::string& args) {
   return test_files::run_command(kBin + " " + args + " > /dev/null 2>&1");
 }
 
-nlohmann::json summary(const std::string& dir) { return nlohmann::json::parse(test_files::read_text(dir + "/summary.json")); }
+nlohmann::json summary(const std::string& dir) {
+  return nlohmann::json::parse(test_files::read_text(dir + "/summary.json"));
+}
 
 TEST(RegressionDss, HalfScaleReferenceCase) {
   const std::string dir = process_temp_dir() + "/regression_half";
-  ASSERT_EQ(run("run " + kCase + " --scale 0.5 --gamma-max 1 --threads 2 --force --quiet --out " + dir), 0);
+  ASSERT_EQ(
+      run("run " + kCase + " --scale 0.5 --gamma-max 1 --threads 2 --force --quiet --out " + dir),
+      0);
   const nlohmann::json s = summary(dir);
   EXPECT_EQ(s["status"], "complete");
   EXPECT_EQ(s["n_balls"], 1250);
@@ -83,11 +87,13 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
 TEST(RegressionDss, SameResultsAtOneAndTwoThreads) {
   // The engine sums forces in an order independent of the thread count, so the whole test,
   // servo included, gives the same history to the last digit.
-  const std::string a = process_temp_dir() + "/regression_t1", b = process_temp_dir() + "/regression_t2";
+  const std::string a = process_temp_dir() + "/regression_t1",
+                    b = process_temp_dir() + "/regression_t2";
   const std::string args = "run " + kCase + " --scale 0.35 --gamma-max 0.2 --force --quiet ";
   ASSERT_EQ(run(args + "--threads 1 --out " + a), 0);
   ASSERT_EQ(run(args + "--threads 2 --out " + b), 0);
-  const std::string ha = test_files::read_text(a + "/history.csv"), hb = test_files::read_text(b + "/history.csv");
+  const std::string ha = test_files::read_text(a + "/history.csv"),
+                    hb = test_files::read_text(b + "/history.csv");
   EXPECT_GT(ha.size(), 1000u);
   EXPECT_EQ(ha, hb);
   EXPECT_EQ(summary(a)["threads"], 1);

@@ -124,7 +124,8 @@ std::string refusal(const fs::path& file) {
 
 TEST(CheckpointFormat, RefusesDamagedTruncatedAndForeignFiles) {
   auto sim = settled_column();
-  const std::vector<char> bytes = io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
+  const std::vector<char> bytes =
+      io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
   const fs::path dir = fresh_dir("refusals");
   const fs::path good = io::write_checkpoint(dir.string(), 10, bytes);
   EXPECT_EQ(refusal(good), "");
@@ -140,12 +141,14 @@ TEST(CheckpointFormat, RefusesDamagedTruncatedAndForeignFiles) {
   std::string flipped = original;
   flipped[flipped.size() - 100] ^= 0x01;
   EXPECT_EQ(refusal(write("flipped", flipped)), "checksum mismatch (damaged)");
-  EXPECT_NE(refusal(write("cut", original.substr(0, original.size() - 1))).find("truncated"), std::string::npos);
+  EXPECT_NE(refusal(write("cut", original.substr(0, original.size() - 1))).find("truncated"),
+            std::string::npos);
   EXPECT_EQ(refusal(write("short", original.substr(0, 10))), "shorter than its header");
   EXPECT_EQ(refusal(write("foreign", std::string(64, 'x'))), "not a dssdem checkpoint");
   std::string other_version = original;
   other_version[8] = static_cast<char>(io::kCheckpointFormat + 1);
-  EXPECT_NE(refusal(write("version", other_version)).find("this dssdem reads format"), std::string::npos);
+  EXPECT_NE(refusal(write("version", other_version)).find("this dssdem reads format"),
+            std::string::npos);
   // A payload that passes its checksum but is cut short still fails to decode, not crash.
   std::vector<char> half(bytes.begin(), bytes.begin() + bytes.size() / 2);
   EXPECT_THROW(io::decode_checkpoint(half), io::CorruptData);
@@ -153,11 +156,13 @@ TEST(CheckpointFormat, RefusesDamagedTruncatedAndForeignFiles) {
 
 TEST(CheckpointFormat, KeepsTheNewestTwoAndFallsBack) {
   auto sim = settled_column();
-  const std::vector<char> bytes = io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
+  const std::vector<char> bytes =
+      io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
   const fs::path dir = fresh_dir("keep");
   for (int step : {5, 30, 20, 40}) io::write_checkpoint(dir.string(), step, bytes);
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir / "checkpoint")) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"step-000000000030.ckpt", "step-000000000040.ckpt"}));
   // The newest damaged: the one before is taken, and the damaged one is named.

@@ -56,11 +56,13 @@ TEST_F(Faults, ServoThatCannotHoldItsTargetStopsTheRun) {
   // 36 kPa of the target after the balls' memory order changed (F = 0.5; at F = 0.2 it rose to
   // 165 kPa, or stayed within 41 kPa, after a change in the last bits of the contact law). To
   // 20 % it left the band with both orders (at 8 % and at 14 % strain).
-  const std::string c = variant({{"gamma_max_pct = 0.5",
-                                  "gamma_max_pct = 20.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0"},
-                                 {"friction = 0.2", "friction = 0.5"}});
+  const std::string c =
+      variant({{"gamma_max_pct = 0.5",
+                "gamma_max_pct = 20.0\nservo_max_speed_mm_per_s = 0.001\nrate_per_s = 25.0"},
+               {"friction = 0.2", "friction = 0.5"}});
   const fs::path dir = work() / "out", log = work() / "log";
-  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
+  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3)
+      << slurp(log);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("the servo could not hold sigma_zz"), std::string::npos) << out;
   EXPECT_NE(out.find("try a lower [shear] rate_per_s"), std::string::npos) << out;
@@ -73,7 +75,8 @@ TEST_F(Faults, ServoThatCannotHoldItsTargetStopsTheRun) {
 TEST_F(Faults, ContactsTooSoftForTheTargetStopTheRun) {
   const std::string c = variant({{"sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0"}});
   const fs::path dir = work() / "out", log = work() / "log";
-  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
+  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3)
+      << slurp(log);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("consolidate stage"), std::string::npos) << out;
   // Two checks can stop this run, and which comes first is chaotic: a contact overlapping by
@@ -97,11 +100,12 @@ TEST_F(Faults, CapsThatCloseWithoutReachingTheTargetSayWhatToChange) {
   // As above, with history rows (and so health checks) only every 30,000 steps: the caps reach two
   // ball diameters at step 56,500, before the first row at which a contact has overlapped by
   // half a radius (about step 53,000 on).
-  const std::string c = variant({{"sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0"},
-                                 {"sample_every_steps = 500\n\n[shear]",
-                                  "sample_every_steps = 30000\n\n[shear]"}});
+  const std::string c =
+      variant({{"sigma_zz_kPa = 100.0", "sigma_zz_kPa = 100000.0"},
+               {"sample_every_steps = 500\n\n[shear]", "sample_every_steps = 30000\n\n[shear]"}});
   const fs::path dir = work() / "out", log = work() / "log";
-  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3) << slurp(log);
+  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 3)
+      << slurp(log);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("without reaching 100000 kPa"), std::string::npos) << out;
   EXPECT_NE(out.find("try a higher [contact] stiffness_N_per_m"), std::string::npos) << out;
@@ -111,7 +115,8 @@ TEST_F(Faults, ResultsFolderThatCannotBeMadeIsBadInput) {
   const fs::path file = work() / "a_file";
   std::ofstream(file) << "not a folder\n";
   const fs::path log = work() / "log";
-  EXPECT_EQ(run({"run", kCase, "--out", (file / "out").string(), "--threads", "1", "--quiet"}, log), 2);
+  EXPECT_EQ(run({"run", kCase, "--out", (file / "out").string(), "--threads", "1", "--quiet"}, log),
+            2);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("cannot create the results folder"), std::string::npos) << out;
   EXPECT_NE(out.find("choose another --out"), std::string::npos) << out;
@@ -122,10 +127,12 @@ TEST_F(Faults, FullDiskIsAClearError) {
   const fs::path dir = work() / "out", log = work() / "log";
   fs::create_directories(dir);
   fs::create_symlink("/dev/full", dir / "history.csv");
-  EXPECT_EQ(run({"run", kCase, "--out", dir.string(), "--force", "--threads", "1", "--quiet"}, log), 3);
+  EXPECT_EQ(run({"run", kCase, "--out", dir.string(), "--force", "--threads", "1", "--quiet"}, log),
+            3);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("cannot write the results"), std::string::npos) << out;
-  EXPECT_NE(out.find("history.csv: write failed: No space left on device"), std::string::npos) << out;
+  EXPECT_NE(out.find("history.csv: write failed: No space left on device"), std::string::npos)
+      << out;
 }
 
 TEST_F(Faults, CheckWritesNothing) {

@@ -45,7 +45,8 @@ std::vector<std::int64_t> mid_stage_steps(const fs::path& history) {
 }
 
 // The steps of the shear rows of a history.csv at the given fractions of the stage's rows.
-std::vector<std::int64_t> shear_steps(const fs::path& history, std::initializer_list<double> fractions) {
+std::vector<std::int64_t> shear_steps(const fs::path& history,
+                                      std::initializer_list<double> fractions) {
   std::vector<std::int64_t> steps;
   std::stringstream in(slurp(history));
   std::string line;
@@ -56,7 +57,8 @@ std::vector<std::int64_t> shear_steps(const fs::path& history, std::initializer_
   }
   std::vector<std::int64_t> out;
   if (steps.empty()) return out;
-  for (double f : fractions) out.push_back(steps[static_cast<std::size_t>(f * static_cast<double>(steps.size() - 1))]);
+  for (double f : fractions)
+    out.push_back(steps[static_cast<std::size_t>(f * static_cast<double>(steps.size() - 1))]);
   return out;
 }
 
@@ -74,7 +76,9 @@ class Resume : public testing::Test {
     fs::remove_all(work());
     fs::create_directories(work());
     ASSERT_EQ(run({"run", case_file(), "--out", reference().string(), "--threads", "1", "--quiet",
-                   "--checkpoint-every", "0"}, work() / "reference.log"), 0)
+                   "--checkpoint-every", "0"},
+                  work() / "reference.log"),
+              0)
         << slurp(work() / "reference.log");
   }
   void expect_same_results(const fs::path& dir) {
@@ -93,13 +97,15 @@ TEST_F(Resume, KilledInEachStageResumesToTheSameBits) {
   ASSERT_EQ(kills.size(), 3u);
   // Checkpoints every 20 ms of wall time: many per stage, and a kill lands between two of them,
   // after rows the next session must cut.
-  std::vector<std::string> args = {"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
-                                   "--checkpoint-every", "0.02"};
+  std::vector<std::string> args = {"run",       kCase, "--out",   dir.string(),
+                                   "--threads", "1",   "--quiet", "--checkpoint-every",
+                                   "0.02"};
   for (std::int64_t step : kills) {
     const pid_t pid = start(args, log);
     ASSERT_GT(pid, 0);
     ASSERT_EQ(signal_at_checkpoint(pid, dir, step, SIGKILL), 128 + SIGKILL)
-        << "the run ended before a checkpoint at step " << step << ":\n" << slurp(log);
+        << "the run ended before a checkpoint at step " << step << ":\n"
+        << slurp(log);
     // A write torn by the kill: half a row, no newline. The resume must cut it with the rest.
     std::ofstream(dir / "history.csv", std::ios::app) << "shear,999999,0.0123,4";
     args = {"resume", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0.02"};
@@ -109,8 +115,10 @@ TEST_F(Resume, KilledInEachStageResumesToTheSameBits) {
   // Each resume said where it went on from, and that it cut the history.
   const std::string text = slurp(dir / "log.txt");
   std::size_t resumes = 0;
-  for (std::size_t p = text.find("resume "); p != std::string::npos; p = text.find("resume ", p + 1)) {
-    resumes += text.compare(p, 7, "resume ") == 0 && text.find("history.csv cut", p) != std::string::npos;
+  for (std::size_t p = text.find("resume "); p != std::string::npos;
+       p = text.find("resume ", p + 1)) {
+    resumes +=
+        text.compare(p, 7, "resume ") == 0 && text.find("history.csv cut", p) != std::string::npos;
   }
   EXPECT_GE(resumes, 3u) << text;
 }
@@ -122,13 +130,15 @@ void kill_in_shear_and_resume(const fs::path& work, const std::string& case_file
                               const std::vector<std::int64_t>& kills) {
   const fs::path dir = work / "killed_in_shear";
   const fs::path log = work / "killed_in_shear.log";
-  std::vector<std::string> args = {"run", case_file, "--out", dir.string(), "--threads", "1",
-                                   "--quiet", "--checkpoint-every", "0.01"};
+  std::vector<std::string> args = {"run",       case_file, "--out",   dir.string(),
+                                   "--threads", "1",       "--quiet", "--checkpoint-every",
+                                   "0.01"};
   for (std::int64_t step : kills) {
     const pid_t pid = start(args, log);
     ASSERT_GT(pid, 0);
     ASSERT_EQ(signal_at_checkpoint(pid, dir, step, SIGKILL), 128 + SIGKILL)
-        << "the run ended before a checkpoint at step " << step << ":\n" << slurp(log);
+        << "the run ended before a checkpoint at step " << step << ":\n"
+        << slurp(log);
     args = {"resume", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0.01"};
   }
   ASSERT_EQ(run(args, log), 0) << slurp(log);
@@ -162,7 +172,9 @@ TEST_P(ResumeInShear, KilledTwiceInShearResumesToTheSameBits) {
   // Each case runs the stage it stands for.
   const std::string name = GetParam();
   const bool cyclic = name.find("cyclic") != std::string::npos;
-  EXPECT_EQ(s["shear_mode"], cyclic ? "cyclic" : name == "tiny_hold_volume_case" ? "constant_volume" : "drained")
+  EXPECT_EQ(s["shear_mode"], cyclic                            ? "cyclic"
+                             : name == "tiny_hold_volume_case" ? "constant_volume"
+                                                               : "drained")
       << s.dump();
   if (cyclic) {
     const bool strain = name == "tiny_strain_cyclic_case";
@@ -187,8 +199,9 @@ TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
   const fs::path dir = work() / "interrupted";
   const fs::path log = work() / "interrupted.log";
   // No periodic checkpoints: the ones there are come from the stage ends and the interrupt.
-  const pid_t pid = start({"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
-                           "--checkpoint-every", "0"}, log);
+  const pid_t pid = start(
+      {"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet", "--checkpoint-every", "0"},
+      log);
   ASSERT_GT(pid, 0);
   // The first checkpoint is the end of generation; interrupt during consolidation.
   const int code = signal_at_checkpoint(pid, dir, 1, SIGINT);
@@ -214,10 +227,12 @@ TEST_F(Resume, DamagedNewestCheckpointIsPassedOver) {
   const fs::path dir = work() / "damaged";
   const fs::path log = work() / "damaged.log";
   const pid_t pid = start({"run", kCase, "--out", dir.string(), "--threads", "1", "--quiet",
-                           "--checkpoint-every", "0.02"}, log);
+                           "--checkpoint-every", "0.02"},
+                          log);
   ASSERT_GT(pid, 0);
-  ASSERT_EQ(signal_at_checkpoint(pid, dir, mid_stage_steps(reference() / "history.csv")[1], SIGKILL),
-            128 + SIGKILL);
+  ASSERT_EQ(
+      signal_at_checkpoint(pid, dir, mid_stage_steps(reference() / "history.csv")[1], SIGKILL),
+      128 + SIGKILL);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir / "checkpoint")) {
     if (e.path().extension() == ".ckpt") files.push_back(e.path());
@@ -239,7 +254,9 @@ TEST_F(Resume, DamagedNewestCheckpointIsPassedOver) {
   }
   ASSERT_EQ(run({"resume", dir.string(), "--threads", "1", "--quiet"}, log), 0) << slurp(log);
   const std::string text = slurp(dir / "log.txt");
-  EXPECT_NE(text.find("passed over " + files.back().string() + ": checksum mismatch"), std::string::npos) << text;
+  EXPECT_NE(text.find("passed over " + files.back().string() + ": checksum mismatch"),
+            std::string::npos)
+      << text;
   expect_same_results(dir);
 }
 
@@ -251,7 +268,8 @@ TEST_F(Resume, RefusalsExitTwo) {
   fs::create_directories(empty);
   EXPECT_EQ(run({"resume", empty.string()}, log), 2);
   // A folder with a checkpoint is not started again without --force.
-  EXPECT_EQ(run({"run", kCase, "--out", reference().string(), "--threads", "1", "--quiet"}, log), 2);
+  EXPECT_EQ(run({"run", kCase, "--out", reference().string(), "--threads", "1", "--quiet"}, log),
+            2);
   const std::string out = slurp(log);
   EXPECT_NE(out.find("no such results folder"), std::string::npos) << out;
   EXPECT_NE(out.find("no checkpoint to resume from (there is none)"), std::string::npos) << out;

@@ -24,9 +24,15 @@ std::ofstream open(const std::filesystem::path& p) {
 
 // Smooth made-up curves with the shapes the paper describes: hardening stress ratio, contraction,
 // k rising from 0.7 toward 0.9.
-double ratio_at(double g) { return 0.5 * (1.0 - std::exp(-g / 0.8)); }
-double eps_v_at(double g) { return 0.9 * (1.0 - std::exp(-g / 2.5)); }
-double k_wall_at(double g) { return 0.7 + 0.2 * (1.0 - std::exp(-g / 3.0)); }
+double ratio_at(double g) {
+  return 0.5 * (1.0 - std::exp(-g / 0.8));
+}
+double eps_v_at(double g) {
+  return 0.9 * (1.0 - std::exp(-g / 2.5));
+}
+double k_wall_at(double g) {
+  return 0.7 + 0.2 * (1.0 - std::exp(-g / 3.0));
+}
 
 void write_chains(const std::filesystem::path& file, double gamma_pct) {
   std::ofstream f = open(file);
@@ -49,8 +55,9 @@ void write_chains(const std::filesystem::path& file, double gamma_pct) {
           const double noise = 0.85 + 0.3 * (seed >> 8) / double(1u << 24);
           const double c = std::cos(theta - major);
           const double fn = 20.0 * (0.2 + 2.0 * std::pow(c * c, 4)) * noise;
-          fmt::print(f, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                     x1, y, z1, x2, y, z2, 0.5 * (x1 + x2), y, 0.5 * (z1 + z2), fn, 0.2 * fn);
+          fmt::print(
+              f, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+              x1, y, z1, x2, y, z2, 0.5 * (x1 + x2), y, 0.5 * (z1 + z2), fn, 0.2 * fn);
         }
       }
     }
@@ -73,19 +80,22 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
          "k_ms,k_wall,coordination,unbalanced_ratio,kinetic_energy_J\n";
     long step = 0;
     for (int i = 0; i < 3; ++i, step += 1000) {
-      fmt::print(f, "generate,{},{:.6g},0,nan,0,nan,0,0.9,nan,nan,{:.3g},0.5,1e-3\n", step, step * 1e-6, 2.0 + i);
+      fmt::print(f, "generate,{},{:.6g},0,nan,0,nan,0,0.9,nan,nan,{:.3g},0.5,1e-3\n", step,
+                 step * 1e-6, 2.0 + i);
     }
     for (int i = 1; i <= 5; ++i, step += 1000) {
       const double s = spec.sigma_zz_kPa * i / 5.0;
-      fmt::print(f, "consolidate,{},{:.6g},0,0.1,{:.6g},0.001,{:.4g},0.62,0.7,0.72,5.2,1e-2,1e-4\n", step,
-                 step * 1e-6, s, 0.05 * i, 0.0);
+      fmt::print(f, "consolidate,{},{:.6g},0,0.1,{:.6g},0.001,{:.4g},0.62,0.7,0.72,5.2,1e-2,1e-4\n",
+                 step, step * 1e-6, s, 0.05 * i, 0.0);
     }
     for (int i = 0; i < spec.shear_rows; ++i, step += 100) {
       const double g = 10.0 * i / (spec.shear_rows - 1);
       const double ratio = ratio_at(g), k = k_wall_at(g);
-      fmt::print(f, "shear,{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.5g},5.4,2e-3,1e-5\n",
-                 step, step * 1e-6, g, ratio * spec.sigma_zz_kPa, spec.sigma_zz_kPa, ratio, eps_v_at(g),
-                 0.614 - 0.01 * eps_v_at(g), k - 0.03, k);
+      fmt::print(
+          f,
+          "shear,{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.5g},5.4,2e-3,1e-5\n",
+          step, step * 1e-6, g, ratio * spec.sigma_zz_kPa, spec.sigma_zz_kPa, ratio, eps_v_at(g),
+          0.614 - 0.01 * eps_v_at(g), k - 0.03, k);
     }
   }
   if (spec.write_summary) {
@@ -98,15 +108,20 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
   "steps_total": 123456, "wall_seconds": 12.5, "particle_steps_per_second": 9.9e7,
   "threads": 2, "version": "synthetic-fixture"
 }}
-)", spec.case_id, spec.sigma_zz_kPa, ratio_at(10.0), ratio_at(5.0), eps_v_at(5.0), k_wall_at(5.0));
+)",
+               spec.case_id, spec.sigma_zz_kPa, ratio_at(10.0), ratio_at(5.0), eps_v_at(5.0),
+               k_wall_at(5.0));
   }
   {
     std::ofstream f = open(root / "case.toml");
-    fmt::print(f, "# synthetic fixture, not a real case\nid = \"{}\"\n[contact]\nstiffness_N_per_m = {:g}\n"
-               "friction = {:g}\n[consolidation]\nsigma_zz_kPa = {:g}\n",
-               spec.case_id, spec.stiffness_N_per_m, spec.friction, spec.sigma_zz_kPa);
+    fmt::print(
+        f,
+        "# synthetic fixture, not a real case\nid = \"{}\"\n[contact]\nstiffness_N_per_m = {:g}\n"
+        "friction = {:g}\n[consolidation]\nsigma_zz_kPa = {:g}\n",
+        spec.case_id, spec.stiffness_N_per_m, spec.friction, spec.sigma_zz_kPa);
   }
-  for (double g : spec.chain_strains_pct) write_chains(root / "forcechains" / io::force_chain_file_name(g), g);
+  for (double g : spec.chain_strains_pct)
+    write_chains(root / "forcechains" / io::force_chain_file_name(g), g);
 }
 
 }  // namespace test_fixture

@@ -13,7 +13,7 @@ struct SyntheticRun {
   double sigma_zz_kPa = 100.0;
   double stiffness_N_per_m = 5.0e5;
   double friction = 0.2;
-  int shear_rows = 400;                  // gamma from 0 to 10 %
+  int shear_rows = 400;  // gamma from 0 to 10 %
   std::vector<double> chain_strains_pct = {0.0, 4.0};
   bool write_summary = true;
 };

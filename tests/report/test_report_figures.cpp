@@ -46,17 +46,19 @@ struct Fixture {
   fs::path root;
   // One folder per test: ctest runs the cases of this file in parallel processes.
   Fixture()
-      : root(test_fixture::scratch_path(std::string("report_") +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+      : root(test_fixture::scratch_path(
+            std::string("report_") +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
     fs::remove_all(root);
     test_fixture::write_synthetic_run((root / "run100").string());
     test_fixture::SyntheticRun b;
     b.case_id = "K5e5-F0.2-200-D-M";
     b.sigma_zz_kPa = 200.0;
     test_fixture::write_synthetic_run((root / "run200").string(), b);
-    std::ofstream(root / "lab.csv") << "# test_id = SYNTHETIC-LAB\n# e_c = 0.6\n# sigma_zz_c_kPa = 100\n"
-                                       "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n0,0,100,0\n1,30,100,0.2\n"
-                                       "2,40,,0.3\n";
+    std::ofstream(root / "lab.csv")
+        << "# test_id = SYNTHETIC-LAB\n# e_c = 0.6\n# sigma_zz_c_kPa = 100\n"
+           "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n0,0,100,0\n1,30,100,0.2\n"
+           "2,40,,0.3\n";
   }
 };
 
@@ -91,7 +93,8 @@ TEST(Report, TwoRunsAndLabDataGiveEveryFigureAndAPageThatEmbedsThem) {
   EXPECT_NE(svg.find("SYNTHETIC-LAB (lab)"), std::string::npos);
   EXPECT_EQ(svg.find("GLS-2mm-100-D-M (lab)"), std::string::npos);
   EXPECT_NE(svg.find("Shear strain"), std::string::npos);
-  EXPECT_NE(slurp(fx.root / "out/lateral_stress.svg").find("K5e5-F0.2-100-D-M (sphere)"), std::string::npos);
+  EXPECT_NE(slurp(fx.root / "out/lateral_stress.svg").find("K5e5-F0.2-100-D-M (sphere)"),
+            std::string::npos);
 
   // The page: every PNG embedded once, the paper's Table 2 values beside the matching cases
   // (e_c 0.614 for 100 kPa, 0.610 for 200 kPa) and Table 1's lab tests.
@@ -127,7 +130,8 @@ TEST(Report, OneRunDefaultsToItsFiguresFolder) {
   EXPECT_EQ(fs::path(r.out_dir), fx.root / "run100/figures");
   EXPECT_TRUE(fs::exists(fx.root / "run100/figures/report.html"));
   EXPECT_TRUE(fs::exists(fx.root / "run100/figures/rose_K5e5-F0.2-100-D-M.svg"));
-  EXPECT_TRUE(fs::exists(fx.root / "run100/figures/forcechains_K5e5-F0.2-100-D-M_gamma_0.00pct.png"));
+  EXPECT_TRUE(
+      fs::exists(fx.root / "run100/figures/forcechains_K5e5-F0.2-100-D-M_gamma_0.00pct.png"));
   EXPECT_TRUE(fs::exists(fx.root / "run100/figures/gnuplot/figures.gp")) << "kept for restyling";
 }
 
@@ -141,18 +145,25 @@ TEST(ReportCommand, BadInputExitsWithCode2AndWritesNothing) {
   Fixture fx;
   const fs::path err = fx.root / "stderr.txt";
   fs::create_directories(fx.root / "empty");
-  EXPECT_EQ(run_cli("report " + (fx.root / "empty").string() + " --out " + (fx.root / "o1").string(), err), 2);
+  EXPECT_EQ(
+      run_cli("report " + (fx.root / "empty").string() + " --out " + (fx.root / "o1").string(),
+              err),
+      2);
   EXPECT_NE(slurp(err).find("history.csv"), std::string::npos) << slurp(err);
   EXPECT_FALSE(fs::exists(fx.root / "o1"));
 
   std::ofstream(fx.root / "bad_lab.csv") << "# test_id = X\n";
-  EXPECT_EQ(run_cli("report " + (fx.root / "run100").string() + " --lab " + (fx.root / "bad_lab.csv").string() +
-                        " --out " + (fx.root / "o2").string(), err), 2);
+  EXPECT_EQ(run_cli("report " + (fx.root / "run100").string() + " --lab " +
+                        (fx.root / "bad_lab.csv").string() + " --out " + (fx.root / "o2").string(),
+                    err),
+            2);
   EXPECT_NE(slurp(err).find("bad_lab.csv"), std::string::npos) << slurp(err);
   EXPECT_FALSE(fs::exists(fx.root / "o2"));
 
   EXPECT_EQ(run_cli("report " + (fx.root / "run100").string() + " --slab-mm -1 --out " +
-                        (fx.root / "o3").string(), err), 2);
+                        (fx.root / "o3").string(),
+                    err),
+            2);
   EXPECT_NE(slurp(err).find("--slab-mm"), std::string::npos) << slurp(err);
 }
 
@@ -161,8 +172,11 @@ TEST(ReportCommand, GoodRunExitsWithCode0AndSaysWhereThePageIs) {
   const fs::path err = fx.root / "stderr.txt";
   // --lab takes one file, so the folder after it is still a DIR.
   const std::string lab = std::string(DSSDEM_SOURCE_DIR) + "/cases/lab/GLS-2mm-150-D-M.csv";
-  EXPECT_EQ(run_cli("report --lab " + lab + " " + (fx.root / "run100").string() + " --slab-mm 3 --out " +
-                        (fx.root / "o").string(), err), 0) << slurp(err);
+  EXPECT_EQ(run_cli("report --lab " + lab + " " + (fx.root / "run100").string() +
+                        " --slab-mm 3 --out " + (fx.root / "o").string(),
+                    err),
+            0)
+      << slurp(err);
   EXPECT_NE(slurp(err).find((fx.root / "o/report.html").string()), std::string::npos) << slurp(err);
   // A 3 mm slab: the caption says so; the lab file given first was read as a lab file.
   const std::string html = slurp(fx.root / "o/report.html");

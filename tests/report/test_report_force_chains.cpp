@@ -11,8 +11,8 @@
 #include "io/force_chains.hpp"
 #include "io/input_error.hpp"
 #include "report/fabric.hpp"
-#include "sim_fixture.hpp"
 #include "scratch.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
 
@@ -47,7 +47,8 @@ TEST(ForceChains, FileFromASimulationReadsBackContactForContact) {
     const double fs = dem::norm(v.force_on_i_N + v.normal * fn);
     EXPECT_NEAR(rows[k].fs_N, fs, 1e-8 * fs + 1e-15);
     // The contact point lies on the line of centres, r - overlap/2 from the first centre.
-    EXPECT_NEAR(dem::norm(rows[k].point_m - rows[k].first_m), p.radius_m[v.i] - 0.5 * v.overlap_m, 1e-10);
+    EXPECT_NEAR(dem::norm(rows[k].point_m - rows[k].first_m), p.radius_m[v.i] - 0.5 * v.overlap_m,
+                1e-10);
   }
   double fs_sum = 0.0;
   for (const io::ForceChainContact& r : rows) fs_sum += r.fs_N;
@@ -69,7 +70,8 @@ TEST(ForceChains, ReaderNamesTheLineAndColumnOfADefect) {
   const std::string path = test_fixture::scratch_path("chains_bad.csv").string();
   std::ofstream(path) << "x1,y1\n";
   EXPECT_THROW(io::read_force_chains(path), io::InputError);
-  std::ofstream(path) << io::kForceChainHeader << "\n0,0,0,1,0,0,0.5,0,0,3,0\n0,0,0,1,0,0,0.5,0,0,x,0\n";
+  std::ofstream(path) << io::kForceChainHeader
+                      << "\n0,0,0,1,0,0,0.5,0,0,3,0\n0,0,0,1,0,0,0.5,0,0,x,0\n";
   try {
     io::read_force_chains(path);
     FAIL() << "expected an error";
@@ -80,7 +82,8 @@ TEST(ForceChains, ReaderNamesTheLineAndColumnOfADefect) {
 
 TEST(Fabric, OrientationIsFoldedToAHalfCircleFromX) {
   EXPECT_NEAR(report::xz_orientation_deg(branch(1, 1, 1)), 45.0, 1e-12);
-  EXPECT_NEAR(report::xz_orientation_deg(branch(-1, -1, 1)), 45.0, 1e-12);  // same line, other sense
+  EXPECT_NEAR(report::xz_orientation_deg(branch(-1, -1, 1)), 45.0,
+              1e-12);  // same line, other sense
   EXPECT_NEAR(report::xz_orientation_deg(branch(0, 1, 1)), 90.0, 1e-12);
   EXPECT_NEAR(report::xz_orientation_deg(branch(0, -1, 1)), 90.0, 1e-12);
   EXPECT_NEAR(report::xz_orientation_deg(branch(-1, 1, 1)), 135.0, 1e-12);
@@ -121,7 +124,8 @@ TEST(Fabric, PrincipalDirectionOfTwoEqualFamiliesLiesBetweenThem) {
 
 TEST(Fabric, SlabKeepsContactsNearTheMidPlane) {
   const std::vector<io::ForceChainContact> c = {branch(2e-3, 0, 1, 0.0), branch(2e-3, 0, 1, 0.9e-3),
-                                                branch(2e-3, 0, 1, -1.1e-3), branch(2e-3, 0, 1, -0.5e-3)};
+                                                branch(2e-3, 0, 1, -1.1e-3),
+                                                branch(2e-3, 0, 1, -0.5e-3)};
   EXPECT_NEAR(report::mean_branch_length_m(c), 2e-3, 1e-15);
   EXPECT_NEAR(report::mean_contact_y_m(c), -0.175e-3, 1e-15);
   const std::vector<std::size_t> in = report::slab_contacts(c, 0.0, 1e-3);

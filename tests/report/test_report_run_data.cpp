@@ -86,17 +86,17 @@ TEST(RunData, BrokenFoldersAreInputErrorsNamingTheFile) {
   expect_input_error(dir.string(), (dir / "history.csv").string() + ": cannot open");
   std::ofstream(dir / "history.csv") << "stage,step,gamma_pct\nshear,1,0\n";
   expect_input_error(dir.string(), "history.csv:1: missing column \"tau_xz_kPa\"");
-  std::ofstream(dir / "history.csv")
-      << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n"
-      << "shear,1,0,0.1,5,100,0.05,0.01,0.6,0.7,0.7\n"
-      << "shear,2,0,0.2,six,100,0.05,0.01,0.6,0.7,0.7\n";
+  std::ofstream(dir / "history.csv") << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,"
+                                        "stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n"
+                                     << "shear,1,0,0.1,5,100,0.05,0.01,0.6,0.7,0.7\n"
+                                     << "shear,2,0,0.2,six,100,0.05,0.01,0.6,0.7,0.7\n";
   expect_input_error(dir.string(), "history.csv:3: column tau_xz_kPa: found \"six\"");
-  std::ofstream(dir / "history.csv")
-      << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n"
-      << "shear,1,0,0.1,5,100,0.05,0.01,0.6,0.7\n";
+  std::ofstream(dir / "history.csv") << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,"
+                                        "stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n"
+                                     << "shear,1,0,0.1,5,100,0.05,0.01,0.6,0.7\n";
   expect_input_error(dir.string(), "history.csv:2: 10 fields, expected 11");
-  std::ofstream(dir / "history.csv")
-      << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n";
+  std::ofstream(dir / "history.csv") << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,"
+                                        "stress_ratio,eps_v_pct,void_ratio,k_ms,k_wall\n";
   std::ofstream(dir / "summary.json") << "{\"case_id\": ";
   expect_input_error(dir.string(), "summary.json: not valid JSON");
 }

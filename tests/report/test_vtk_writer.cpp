@@ -12,8 +12,8 @@
 
 #include "dem/contacts.hpp"
 #include "io/vtk_writer.hpp"
-#include "sim_fixture.hpp"
 #include "scratch.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
 
@@ -129,8 +129,10 @@ TEST(VtkWriter, PvdSeriesListsEveryPartAndIsRewrittenWhole) {
   };
   EXPECT_EQ(count(one, "<DataSet"), 3u);
   EXPECT_EQ(count(two, "<DataSet"), 6u);
-  EXPECT_NE(two.find("timestep=\"1\" group=\"\" part=\"2\" file=\"gamma_4.00pct_walls.vtp\""), std::string::npos);
-  EXPECT_EQ(count(two, "</VTKFile>"), 1u) << "the second write replaces the file, it does not append";
+  EXPECT_NE(two.find("timestep=\"1\" group=\"\" part=\"2\" file=\"gamma_4.00pct_walls.vtp\""),
+            std::string::npos);
+  EXPECT_EQ(count(two, "</VTKFile>"), 1u)
+      << "the second write replaces the file, it does not append";
   EXPECT_FALSE(fs::exists(dir / "dss.pvd.tmp"));
 }
 
@@ -147,9 +149,12 @@ TEST(VtkWriter, PvdSeriesReadsBackWhatItWroteSoAResumedRunExtendsIt) {
   resumed.add_snapshot(0.5, "gamma_4.00pct");
   resumed.write();
   const std::string text = slurp(dir / "dss.pvd");
-  EXPECT_NE(text.find("timestep=\"0.125\" group=\"\" part=\"0\" file=\"gamma_0.00pct_balls.vtp\""), std::string::npos);
-  EXPECT_NE(text.find("part=\"7\" file=\"odd &amp; &quot;quoted&quot;.vtp\""), std::string::npos) << text;
-  EXPECT_NE(text.find("timestep=\"0.5\" group=\"\" part=\"2\" file=\"gamma_4.00pct_walls.vtp\""), std::string::npos);
+  EXPECT_NE(text.find("timestep=\"0.125\" group=\"\" part=\"0\" file=\"gamma_0.00pct_balls.vtp\""),
+            std::string::npos);
+  EXPECT_NE(text.find("part=\"7\" file=\"odd &amp; &quot;quoted&quot;.vtp\""), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("timestep=\"0.5\" group=\"\" part=\"2\" file=\"gamma_4.00pct_walls.vtp\""),
+            std::string::npos);
   EXPECT_EQ(resumed.size(), 7u);
 }
 

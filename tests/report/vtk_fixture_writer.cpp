@@ -37,20 +37,26 @@ int main(int argc, char** argv) {
     ++coordination[c.j];
     const double fn = c.normal_stiffness_N_per_m * c.overlap_m;
     const dem::Vec3 fs = c.force_on_i_N + c.normal * fn;
-    contacts.push_back({{"id1", p.id[c.i]}, {"id2", p.id[c.j]}, {"fn", fn}, {"fs", {fs.x, fs.y, fs.z}}});
+    contacts.push_back(
+        {{"id1", p.id[c.i]}, {"id2", p.id[c.j]}, {"fn", fn}, {"fs", {fs.x, fs.y, fs.z}}});
   });
   dem::for_each_wall_contact(sim, [&](const dem::WallContactView& c) { ++wall_contacts[c.ball]; });
   for (std::size_t i = 0; i < p.size(); ++i) {
     const dem::Vec3 &x = p.position_m[i], &v = p.velocity_m_s[i], &f = p.force_N[i];
-    balls.push_back({{"id", p.id[i]}, {"x", {x.x, x.y, x.z}}, {"r", p.radius_m[i]}, {"v", {v.x, v.y, v.z}},
-                     {"f", {f.x, f.y, f.z}}, {"coordination", coordination[i]},
+    balls.push_back({{"id", p.id[i]},
+                     {"x", {x.x, x.y, x.z}},
+                     {"r", p.radius_m[i]},
+                     {"v", {v.x, v.y, v.z}},
+                     {"f", {f.x, f.y, f.z}},
+                     {"coordination", coordination[i]},
                      {"wall_contacts", wall_contacts[i]}});
   }
   expected["balls"] = balls;
   expected["contacts"] = contacts;
   nlohmann::json walls = nlohmann::json::array();
   for (const dem::Wall& w : sim.walls()) {
-    nlohmann::json j = {{"name", w.name}, {"force", {w.load.force_N.x, w.load.force_N.y, w.load.force_N.z}}};
+    nlohmann::json j = {{"name", w.name},
+                        {"force", {w.load.force_N.x, w.load.force_N.y, w.load.force_N.z}}};
     if (const auto* pl = std::get_if<dem::PlaneWall>(&w.shape)) {
       j["type"] = "plane";
       j["point"] = {pl->point_m.x, pl->point_m.y, pl->point_m.z};

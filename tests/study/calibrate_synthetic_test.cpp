@@ -53,48 +53,68 @@ TEST(CalibrateSynthetic, RecoversFrictionAloneAndStiffnessWithFriction) {
   // The synthetic lab tests, both at once through a local sweep.
   test_files::write_text(dir + "/syn-100.toml", case_at(100.0, "SYN-100"));
   test_files::write_text(dir + "/syn-200.toml", case_at(200.0, "SYN-200"));
-  ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir + "/syn-200.toml --scale 0.35 --gamma-max 4 --out " +
-                dir + "/truth", dir + "/truth.log"), 0) << test_files::read_text(dir + "/truth.log");
+  ASSERT_EQ(run("sweep " + dir + "/syn-100.toml " + dir +
+                    "/syn-200.toml --scale 0.35 --gamma-max 4 --out " + dir + "/truth",
+                dir + "/truth.log"),
+            0)
+      << test_files::read_text(dir + "/truth.log");
   // Their shear stages as lab files: a reading every 0.025 % of strain, e_c the whole specimen's.
   for (const std::string id : {"SYN-100", "SYN-200"}) {
-    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.025 --out " + dir + "/" + id + ".csv",
-                  dir + "/lab.log"), 0) << test_files::read_text(dir + "/lab.log");
+    ASSERT_EQ(run("lab-from-run " + dir + "/truth/" + id + " --every-pct 0.025 --out " + dir + "/" +
+                      id + ".csv",
+                  dir + "/lab.log"),
+              0)
+        << test_files::read_text(dir + "/lab.log");
   }
 
   // F alone with K known, then K and F together.
-  const std::string common = "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\n"
-      "scale = 0.35\ngamma_max_pct = 4.0\nseeds = [1]\n\n"
-      "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n";
-  const std::string friction = "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = 0.45\n\n";
-  const std::string stiffness = "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
+  const std::string common = "[calibration]\nbase_case = \"" + kSource +
+                             "/tests/study/synthetic-base.toml\"\n"
+                             "scale = 0.35\ngamma_max_pct = 4.0\nseeds = [1]\n\n"
+                             "[[lab]]\nfile = \"SYN-100.csv\"\n[[lab]]\nfile = \"SYN-200.csv\"\n\n";
+  const std::string friction =
+      "[[parameter]]\nname = \"F\"\nkeys = [\"contact.friction\"]\nmin = 0.1\nmax = 0.6\nstart = "
+      "0.45\n\n";
+  const std::string stiffness =
+      "[[parameter]]\nname = \"K_N_per_m\"\nkeys = [\"contact.stiffness_N_per_m\"]\n"
       "min = 8.0e4\nmax = 5.0e5\nstart = 4.0e5\nscale = \"log\"\n\n";
-  test_files::write_text(dir + "/fit-F.toml", common + friction +
-        "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 10\ninitial_step = 0.25\nx_tolerance = 0.005\n");
-  test_files::write_text(dir + "/fit-KF.toml", common + stiffness + friction +
-        "[optimiser]\nalgorithm = \"LN_BOBYQA\"\nmax_evaluations = 20\ninitial_design_points = 6\nx_tolerance = 0.005\n");
+  test_files::write_text(dir + "/fit-F.toml",
+                         common + friction +
+                             "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = "
+                             "10\ninitial_step = 0.25\nx_tolerance = 0.005\n");
+  test_files::write_text(dir + "/fit-KF.toml",
+                         common + stiffness + friction +
+                             "[optimiser]\nalgorithm = \"LN_BOBYQA\"\nmax_evaluations = "
+                             "20\ninitial_design_points = 6\nx_tolerance = 0.005\n");
   for (const auto& [name, budget] : {std::pair<std::string, int>{"fit-F", 10}, {"fit-KF", 20}}) {
     const std::string out = dir + "/" + name;
-    ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0) << test_files::read_text(out + ".log");
-    const nlohmann::json c = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
+    ASSERT_EQ(run("calibrate " + dir + "/" + name + ".toml --jobs 2 --out " + out, out + ".log"), 0)
+        << test_files::read_text(out + ".log");
+    const nlohmann::json c =
+        nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
     const double F = c["best_parameters"]["F"].get<double>();
-    EXPECT_NEAR(F, kTrueF, 0.02) << name << ": F found " << F << "; log:\n" << test_files::read_text(out + ".log");
+    EXPECT_NEAR(F, kTrueF, 0.02) << name << ": F found " << F << "; log:\n"
+                                 << test_files::read_text(out + ".log");
     if (name == "fit-KF") {
       const double K = c["best_parameters"]["K_N_per_m"].get<double>();
-      EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n" << test_files::read_text(out + ".log");
+      EXPECT_NEAR(K / kTrueK_N_per_m, 1.0, 0.10) << "K found " << K << " N/m; log:\n"
+                                                 << test_files::read_text(out + ".log");
     }
     EXPECT_LE(c["evaluations_in_table"].get<int>(), budget);
     EXPECT_TRUE(std::filesystem::exists(out + "/best.toml"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/report.html"));
     EXPECT_TRUE(std::filesystem::exists(out + "/report/calibration_progress.png"));
     // best.toml is a valid case.
-    EXPECT_EQ(run("check " + out + "/best.toml", out + "-check.log"), 0) << test_files::read_text(out + "-check.log");
+    EXPECT_EQ(run("check " + out + "/best.toml", out + "-check.log"), 0)
+        << test_files::read_text(out + "-check.log");
   }
 
   // A rerun resumes from the table: the optimiser replays the same points and runs nothing.
   const std::string out = dir + "/fit-F";
   const nlohmann::json c = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
   const std::string table = test_files::read_text(out + "/evaluations.csv");
-  ASSERT_EQ(run("calibrate " + dir + "/fit-F.toml --jobs 2 --out " + out, dir + "/resume.log"), 0) << test_files::read_text(dir + "/resume.log");
+  ASSERT_EQ(run("calibrate " + dir + "/fit-F.toml --jobs 2 --out " + out, dir + "/resume.log"), 0)
+      << test_files::read_text(dir + "/resume.log");
   const nlohmann::json r = nlohmann::json::parse(test_files::read_text(out + "/calibration.json"));
   EXPECT_EQ(r["evaluations_run_this_time"].get<int>(), 0);
   EXPECT_EQ(r["evaluations_asked_this_time"], c["evaluations_asked_this_time"]);

@@ -9,14 +9,14 @@
 #include <sstream>
 #include <string>
 
-#include "io/input_error.hpp"
+#include "../support/process_temp_dir.hpp"
+#include "../unit/scratch_files.hpp"
 #include "io/case_config.hpp"
+#include "io/input_error.hpp"
 #include "study/calibration_spec.hpp"
 #include "study/case_variant.hpp"
 #include "study/evaluation_table.hpp"
 #include "study/misfit.hpp"
-#include "../support/process_temp_dir.hpp"
-#include "../unit/scratch_files.hpp"
 
 namespace {
 
@@ -37,10 +37,11 @@ TEST(Misfit, InterpolatesTheRunAtTheLabStrainsAndWeighsEachTerm) {
   io::LabTest lab;
   lab.e_c = 0.60;
   lab.sigma_zz_c_kPa = 100.0;
-  lab.points = {{0.5, 10.0, 100.0, -0.1},   // ratio 0.10 vs run 0.05 -> -0.05; eps_v equal
-                {1.5, 10.0, kNaN, 0.0},     // ratio 10/100 (sigma_c) = 0.10 vs 0.15 -> +0.05; eps_v 0 vs -0.3
-                {5.0, 10.0, 100.0, 0.0}};   // beyond the run: left out
-  study::MisfitSpec m;  // scales 0.05, 0.5 %, 0.02; weights 1
+  lab.points = {
+      {0.5, 10.0, 100.0, -0.1},  // ratio 0.10 vs run 0.05 -> -0.05; eps_v equal
+      {1.5, 10.0, kNaN, 0.0},    // ratio 10/100 (sigma_c) = 0.10 vs 0.15 -> +0.05; eps_v 0 vs -0.3
+      {5.0, 10.0, 100.0, 0.0}};  // beyond the run: left out
+  study::MisfitSpec m;           // scales 0.05, 0.5 %, 0.02; weights 1
   const study::RunMisfit r = study::run_misfit(lab, run, 0.64, m);
   EXPECT_EQ(r.stress_ratio_points, 2u);
   EXPECT_EQ(r.eps_v_points, 2u);
@@ -58,13 +59,15 @@ TEST(Misfit, InterpolatesTheRunAtTheLabStrainsAndWeighsEachTerm) {
 TEST(Misfit, TheModulusTermComparesTheSecantModulusAtTheFirstReading) {
   // Run: stress ratio 2 gamma up to 0.05 %, then flatter; lab: 1.8 gamma at its first reading.
   std::vector<report::ShearSample> run;
-  for (double g : {0.0, 0.05, 1.0}) run.push_back({g, 0.0, 100.0, g <= 0.05 ? 2.0 * g : 0.1, 0.0, kNaN, kNaN});
+  for (double g : {0.0, 0.05, 1.0})
+    run.push_back({g, 0.0, 100.0, g <= 0.05 ? 2.0 * g : 0.1, 0.0, kNaN, kNaN});
   io::LabTest lab;
   lab.e_c = 0.60;
   lab.sigma_zz_c_kPa = 100.0;
-  lab.points = {{0.0, 0.0, 100.0, 0.0},     // zero strain: not the first reading
-                {1.0, 10.0, 100.0, 0.0},    // ratio 0.1, equal to the run's
-                {0.025, 4.5, 100.0, 0.0}};  // the first reading (out of order): 0.045 vs the run's 0.05
+  lab.points = {
+      {0.0, 0.0, 100.0, 0.0},     // zero strain: not the first reading
+      {1.0, 10.0, 100.0, 0.0},    // ratio 0.1, equal to the run's
+      {0.025, 4.5, 100.0, 0.0}};  // the first reading (out of order): 0.045 vs the run's 0.05
   study::MisfitSpec m;
   m.e_c_weight = 0.0;
   const study::RunMisfit r = study::run_misfit(lab, run, 0.60, m);
@@ -97,8 +100,17 @@ TEST(EvaluationTable, ReadsBackEveryValueBitForBit) {
   const std::string path = scratch("table.csv");
   std::filesystem::remove(path);
   const study::EvaluationTable t(path, {"K_N_per_m", "F"}, {"LAB-1"});
-  study::EvaluationRecord a{1, "design", "ok", 0.1 + 0.2, {1.0 / 3.0, std::exp(1.0) * 1e5}, {1e-17, 0.1, 0.2, 0.7, -0.03125}, 12.5, "evaluations/e0001"};
-  study::EvaluationRecord b{2, "LN_BOBYQA", "failed", kNaN, {0.25, 7e5}, {kNaN, kNaN, kNaN, kNaN, kNaN}, 3.0, "evaluations/e0002"};
+  study::EvaluationRecord a{1,
+                            "design",
+                            "ok",
+                            0.1 + 0.2,
+                            {1.0 / 3.0, std::exp(1.0) * 1e5},
+                            {1e-17, 0.1, 0.2, 0.7, -0.03125},
+                            12.5,
+                            "evaluations/e0001"};
+  study::EvaluationRecord b{2,    "LN_BOBYQA",        "failed",
+                            kNaN, {0.25, 7e5},        {kNaN, kNaN, kNaN, kNaN, kNaN},
+                            3.0,  "evaluations/e0002"};
   t.append(a);
   t.append(b);
   const auto rows = t.load();
@@ -118,8 +130,11 @@ TEST(EvaluationTable, ReadsBackEveryValueBitForBit) {
 TEST(CaseVariant, SetsKeysAndTheResultIsAValidCase) {
   const std::string base = test_files::read_text(kSource + "/tests/study/synthetic-base.toml");
   const std::string text = study::edit_case(base, "base.toml",
-      {{"contact.friction", 0.123}, {"walls.stiffness_N_per_m", 7.5e5}, {"id", std::string("X-1")},
-       {"specimen.seed", std::int64_t{7}}, {"measurement.sphere_radius_mm", 2.5}});
+                                            {{"contact.friction", 0.123},
+                                             {"walls.stiffness_N_per_m", 7.5e5},
+                                             {"id", std::string("X-1")},
+                                             {"specimen.seed", std::int64_t{7}},
+                                             {"measurement.sphere_radius_mm", 2.5}});
   const std::string path = scratch("variant.toml");
   test_files::write_text(path, text);
   const dss::CaseSpec c = io::read_case(path);
@@ -140,9 +155,13 @@ int run(const std::string& args, std::string& output) {
 }
 
 std::string spec_with(const std::string& parameter, const std::string& extra = "") {
-  return "[calibration]\nbase_case = \"" + kSource + "/tests/study/synthetic-base.toml\"\nscale = 0.35\n"
-         "[[lab]]\nfile = \"" + kSource + "/cases/lab/GLS-2mm-100-D-M.csv\"\n"
-         "[[parameter]]\n" + parameter + extra;
+  return "[calibration]\nbase_case = \"" + kSource +
+         "/tests/study/synthetic-base.toml\"\nscale = 0.35\n"
+         "[[lab]]\nfile = \"" +
+         kSource +
+         "/cases/lab/GLS-2mm-100-D-M.csv\"\n"
+         "[[parameter]]\n" +
+         parameter + extra;
 }
 
 TEST(CalibrateSpec, BadInputIsRefusedWithFileLineAndKey) {
@@ -150,24 +169,31 @@ TEST(CalibrateSpec, BadInputIsRefusedWithFileLineAndKey) {
   const std::string spec = scratch("bad.toml");
   test_files::write_text(spec, spec_with("keys = \"contact.friction\"\nmin = 0.5\nmax = 0.2\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
-  EXPECT_NE(out.find("bad.toml:9: [parameter[0]] max: found 0.2, expected a number above min = 0.5"), std::string::npos) << out;
+  EXPECT_NE(
+      out.find("bad.toml:9: [parameter[0]] max: found 0.2, expected a number above min = 0.5"),
+      std::string::npos)
+      << out;
 
   test_files::write_text(spec, spec_with("keys = \"contact.frictoin\"\nmin = 0.1\nmax = 0.3\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("frictoin"), std::string::npos) << out;
   EXPECT_NE(out.find("is refused"), std::string::npos) << out;
 
-  test_files::write_text(spec, spec_with("keys = \"consolidation.sigma_zz_kPa\"\nmin = 50\nmax = 100\n"));
+  test_files::write_text(spec,
+                         spec_with("keys = \"consolidation.sigma_zz_kPa\"\nmin = 50\nmax = 100\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("calibrate sets itself"), std::string::npos) << out;
 
   // A stiffness bound at which the case's time step is above the critical one.
-  test_files::write_text(spec, spec_with("keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]\nmin = 1e5\nmax = 1e8\nscale = \"log\"\n"));
+  test_files::write_text(
+      spec, spec_with("keys = [\"contact.stiffness_N_per_m\", \"walls.stiffness_N_per_m\"]\nmin = "
+                      "1e5\nmax = 1e8\nscale = \"log\"\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("with contact.stiffness_N_per_m = "), std::string::npos) << out;
   EXPECT_NE(out.find("critical time step"), std::string::npos) << out;
 
-  test_files::write_text(spec, spec_with("keys = \"contact.friction\"\nmin = 0.1\nmax = 0.3\n", "[optimiser]\nalgorithm = \"LN_PRAXIS\"\n"));
+  test_files::write_text(spec, spec_with("keys = \"contact.friction\"\nmin = 0.1\nmax = 0.3\n",
+                                         "[optimiser]\nalgorithm = \"LN_PRAXIS\"\n"));
   EXPECT_EQ(run("calibrate " + spec + " --out " + scratch("bad-out"), out), 2);
   EXPECT_NE(out.find("LN_BOBYQA"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(scratch("bad-out"))) << "nothing is written for bad input";
@@ -183,11 +209,16 @@ TEST(CalibrateRun, DesignThenOptimiserThenAResumeThatRunsNothing) {
   const std::string base = kSource + "/tests/reliability/tiny_case.toml";
   std::string out;
   ASSERT_EQ(run("run " + base + " --threads 1 --quiet --out " + dir + "/truth", out), 0) << out;
-  ASSERT_EQ(run("lab-from-run " + dir + "/truth --every-pct 0.025 --out " + dir + "/lab.csv", out), 0) << out;
+  ASSERT_EQ(run("lab-from-run " + dir + "/truth --every-pct 0.025 --out " + dir + "/lab.csv", out),
+            0)
+      << out;
   test_files::write_text(dir + "/spec.toml",
-      "[calibration]\nbase_case = \"" + base + "\"\n[[lab]]\nfile = \"lab.csv\"\n"
-      "[[parameter]]\nname = \"F\"\nkeys = \"contact.friction\"\nmin = 0.1\nmax = 0.4\nstart = 0.3\n"
-      "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = 4\ninitial_design_points = 2\n");
+                         "[calibration]\nbase_case = \"" + base +
+                             "\"\n[[lab]]\nfile = \"lab.csv\"\n"
+                             "[[parameter]]\nname = \"F\"\nkeys = \"contact.friction\"\nmin = "
+                             "0.1\nmax = 0.4\nstart = 0.3\n"
+                             "[optimiser]\nalgorithm = \"LN_NELDERMEAD\"\nmax_evaluations = "
+                             "4\ninitial_design_points = 2\n");
   ASSERT_EQ(run("calibrate " + dir + "/spec.toml --jobs 2 --out " + dir + "/fit", out), 0) << out;
   const std::string table = test_files::read_text(dir + "/fit/evaluations.csv");
   std::size_t rows = 0, ok = 0;

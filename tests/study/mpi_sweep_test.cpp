@@ -34,8 +34,8 @@ int shell(const std::string& command, const std::string& log) {
 // wins, and the variable is ignored by a build without the sanitizers.)
 std::string mpirun(int ranks) {
   return "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" "
-         "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + kMpirun + " -np " +
-         std::to_string(ranks) + " --oversubscribe ";
+         "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+         kMpirun + " -np " + std::to_string(ranks) + " --oversubscribe ";
 }
 
 std::vector<std::vector<std::string>> read_csv(const std::string& path) {
@@ -79,8 +79,11 @@ TEST_F(MpiPath, SweepSpreadsCasesOverTwoRanksAndGathersThemOnRankZero) {
   test_files::write_text(dir + "/A.toml", tiny_case("TINY-A", 100.0));
   test_files::write_text(dir + "/B.toml", tiny_case("TINY-B", 150.0));
   const std::string args = " --scale 0.3 --gamma-max 0.2 ";
-  ASSERT_EQ(shell(mpirun(2) + kBin + " sweep " + dir + "/A.toml " + dir + "/B.toml" + args + "--jobs 1 --out " +
-                  dir + "/mpi", dir + "/mpi.log"), 0) << test_files::read_text(dir + "/mpi.log");
+  ASSERT_EQ(shell(mpirun(2) + kBin + " sweep " + dir + "/A.toml " + dir + "/B.toml" + args +
+                      "--jobs 1 --out " + dir + "/mpi",
+                  dir + "/mpi.log"),
+            0)
+      << test_files::read_text(dir + "/mpi.log");
   const auto rows = read_csv(dir + "/mpi/sweep.csv");
   ASSERT_EQ(rows.size(), 3u) << test_files::read_text(dir + "/mpi/sweep.csv");
   const auto& h = rows[0];
@@ -97,8 +100,11 @@ TEST_F(MpiPath, SweepSpreadsCasesOverTwoRanksAndGathersThemOnRankZero) {
   EXPECT_EQ(ranks, (std::set<std::string>{"0", "1"})) << "one case on each rank";
 
   // A case run by rank 1 gives, on rank 0, the same history as a plain local run of it.
-  ASSERT_EQ(shell(kBin + " run " + dir + "/B.toml" + args + "--threads 1 --quiet --out " + dir + "/local-B",
-                  dir + "/local.log"), 0) << test_files::read_text(dir + "/local.log");
+  ASSERT_EQ(shell(kBin + " run " + dir + "/B.toml" + args + "--threads 1 --quiet --out " + dir +
+                      "/local-B",
+                  dir + "/local.log"),
+            0)
+      << test_files::read_text(dir + "/local.log");
   const std::string local = test_files::read_text(dir + "/local-B/history.csv");
   EXPECT_GT(local.size(), 500u);
   EXPECT_EQ(test_files::read_text(dir + "/mpi/TINY-B/history.csv"), local);
@@ -110,22 +116,30 @@ TEST_F(MpiPath, CalibrateEvaluatesABatchOverTwoRanks) {
   std::filesystem::create_directories(dir);
   test_files::write_text(dir + "/base.toml", tiny_case("TINY", 100.0));
   const std::string args = " --scale 0.3 --gamma-max 0.2 ";
-  ASSERT_EQ(shell(kBin + " run " + dir + "/base.toml" + args + "--threads 1 --quiet --out " + dir + "/truth",
-                  dir + "/truth.log"), 0) << test_files::read_text(dir + "/truth.log");
+  ASSERT_EQ(shell(kBin + " run " + dir + "/base.toml" + args + "--threads 1 --quiet --out " + dir +
+                      "/truth",
+                  dir + "/truth.log"),
+            0)
+      << test_files::read_text(dir + "/truth.log");
   // A lab test with no readings: only its e_c counts, here the truth run's own.
-  const nlohmann::json s = nlohmann::json::parse(test_files::read_text(dir + "/truth/summary.json"));
+  const nlohmann::json s =
+      nlohmann::json::parse(test_files::read_text(dir + "/truth/summary.json"));
   std::ostringstream lab;
   lab.precision(17);
   lab << "# test_id = TINY-LAB\n# e_c = " << s["e_c_global"].get<double>()
       << "\n# sigma_zz_c_kPa = 100\ngamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n";
   test_files::write_text(dir + "/lab.csv", lab.str());
-  test_files::write_text(dir + "/spec.toml",
-        "[calibration]\nbase_case = \"base.toml\"\nscale = 0.3\ngamma_max_pct = 0.2\n"
-        "[[lab]]\nfile = \"lab.csv\"\n"
-        "[[parameter]]\nkeys = \"contact.friction\"\nmin = 0.1\nmax = 0.5\nstart = 0.3\n"
-        "[optimiser]\nmax_evaluations = 2\ninitial_design_points = 2\n");
-  ASSERT_EQ(shell(mpirun(2) + kBin + " calibrate " + dir + "/spec.toml --jobs 1 --out " + dir + "/fit",
-                  dir + "/fit.log"), 0) << test_files::read_text(dir + "/fit.log");
+  test_files::write_text(
+      dir + "/spec.toml",
+      "[calibration]\nbase_case = \"base.toml\"\nscale = 0.3\ngamma_max_pct = 0.2\n"
+      "[[lab]]\nfile = \"lab.csv\"\n"
+      "[[parameter]]\nkeys = \"contact.friction\"\nmin = 0.1\nmax = 0.5\nstart = 0.3\n"
+      "[optimiser]\nmax_evaluations = 2\ninitial_design_points = 2\n");
+  ASSERT_EQ(
+      shell(mpirun(2) + kBin + " calibrate " + dir + "/spec.toml --jobs 1 --out " + dir + "/fit",
+            dir + "/fit.log"),
+      0)
+      << test_files::read_text(dir + "/fit.log");
   const auto rows = read_csv(dir + "/fit/evaluations.csv");
   ASSERT_EQ(rows.size(), 3u) << test_files::read_text(dir + "/fit/evaluations.csv");
   // Columns: evaluation, phase, status, misfit, contact.friction, ...

@@ -156,7 +156,8 @@ TEST(SceneCommand, ParticleFilesReadBackExactly) {
       test_files::quoted(dir / "out") + " --threads 2 2> " + test_files::quoted(dir / "log.txt"));
   ASSERT_EQ(rc, 0) << test_files::read_text(dir / "log.txt");
 
-  const std::vector<std::string> lines = lines_of(test_files::read_text(dir / "out/particles_0.csv"));
+  const std::vector<std::string> lines =
+      lines_of(test_files::read_text(dir / "out/particles_0.csv"));
   ASSERT_EQ(lines.size(), expected.size() + 1);
   EXPECT_EQ(lines[0], "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s");
   // In the input's order (not by id, nor in the engine's memory order).
@@ -165,8 +166,8 @@ TEST(SceneCommand, ParticleFilesReadBackExactly) {
     const std::vector<std::string> cells = split(lines[k + 1]);
     ASSERT_EQ(cells.size(), 7u) << lines[k + 1];
     for (std::size_t c = 0; c < 7; ++c) {
-      ASSERT_EQ(std::stod(cells[c]), want[c]) << "line " << k + 2 << ", column " << c + 1 << ": "
-                                              << lines[k + 1];
+      ASSERT_EQ(std::stod(cells[c]), want[c])
+          << "line " << k + 2 << ", column " << c + 1 << ": " << lines[k + 1];
     }
   }
 }

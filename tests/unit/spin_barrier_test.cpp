@@ -40,7 +40,9 @@ void check_rounds(std::uint32_t threads, int rounds,
   EXPECT_EQ(wrong.load(), 0) << threads << " threads: a slot read after the barrier was stale";
 }
 
-TEST(SpinBarrier, TwoThreadsSeeEachOthersWrites) { check_rounds(2, 20000); }
+TEST(SpinBarrier, TwoThreadsSeeEachOthersWrites) {
+  check_rounds(2, 20000);
+}
 
 TEST(SpinBarrier, MoreThreadsThanCoresGetThrough) {
   const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
@@ -50,7 +52,9 @@ TEST(SpinBarrier, MoreThreadsThanCoresGetThrough) {
 
 // A team of one (every pass at 1 thread) returns at once, round after round; a wait that blocked
 // would hang the test until ctest's timeout fails it.
-TEST(SpinBarrier, OneThreadNeverWaits) { check_rounds(1, 1000); }
+TEST(SpinBarrier, OneThreadNeverWaits) {
+  check_rounds(1, 1000);
+}
 
 // A chain as the force pass makes it: thread t waits for thread t - 1's flag to reach the pass,
 // reads what t - 1 wrote for that pass, writes its own and raises its flag; the pass after, the

@@ -165,7 +165,6 @@ TEST(Wall, DisplacementBound) {
   EXPECT_NEAR(cyl.displacement_bound(0.1, {0.0, 0.03, 0.0}, 0.01), 0.0085, kTol);
 }
 
-
 // A stack of 4 rings of radius 35 mm over z in [-10, 10] mm: each ring 5 mm high.
 dem::RingStackWall four_rings(double shear) {
   dem::RingStackWall s;
@@ -207,7 +206,8 @@ TEST(RingStackWall, CornerOfAProtrudingRing) {
   // shear 0.4: ring 1 (z in [-5, 0] mm) is centred at x = -1 mm, ring 2 (z in [0, 5]) at +1 mm.
   // On the +x side ring 1's face (x = 34 mm) stands 2 mm inside ring 2's (36 mm). A ball of
   // radius 1 mm at x = 33.5 mm, z = 0.5 mm (in ring 2's band, 2.5 mm from its face) is 0.5 mm
-  // from ring 1's face radially and 0.5 mm above its top: the corner, sqrt(0.5) mm away, is nearest.
+  // from ring 1's face radially and 0.5 mm above its top: the corner, sqrt(0.5) mm away, is
+  // nearest.
   const dem::RingStackWall stack = four_rings(0.4);
   const dem::WallContact c = stack.contact({0.0335, 0.0, 0.0005}, 0.001);
   EXPECT_NEAR(c.gap_m, std::sqrt(2.0) * 0.0005 - 0.001, 1e-14);

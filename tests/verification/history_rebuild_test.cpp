@@ -122,8 +122,8 @@ TEST(HistoryAcrossRebuilds, AForcedRebuildChangesTheNextStepOnlyByRoundOff) {
     double shear = 0.0;
     for (const auto& [pair, value] : every.shear) {
       const auto other = trigger.shear.find(pair);
-      ASSERT_NE(other, trigger.shear.end()) << "step " << s << ": contact " << pair.first << "-"
-                                            << pair.second;
+      ASSERT_NE(other, trigger.shear.end())
+          << "step " << s << ": contact " << pair.first << "-" << pair.second;
       shear = std::max(shear, dem::norm(value - other->second));
     }
     ASSERT_LE(shear, tolerance * every.max_shear)

@@ -18,7 +18,8 @@ namespace {
 using dem::Vec3;
 
 dem::Simulation column(double margin_of_skin) {
-  dem::Simulation sim = verification::falling_column(21, 8, 4, 16.0e-3, dem::Damping{0.3, 0.2, 0.0});
+  dem::Simulation sim =
+      verification::falling_column(21, 8, 4, 16.0e-3, dem::Damping{0.3, 0.2, 0.0});
   sim.set_near_margin(margin_of_skin);
   return sim;
 }
@@ -45,10 +46,12 @@ TEST(NearPairs, SkippingTheFarPairsChangesNoBit) {
     for (dem::Simulation& sim : runs) sim.step();
     for (std::size_t r = 1; r < runs.size(); ++r) {
       ASSERT_EQ(verification::ball_difference(runs[0], runs[r]), "")
-          << "margins " << kMargins[0] << " and " << kMargins[r] << " of the skin part at step " << s;
+          << "margins " << kMargins[0] << " and " << kMargins[r] << " of the skin part at step "
+          << s;
     }
   }
-  EXPECT_GT(touching_pairs(runs[0]), runs[0].particles().size() / 2) << "the column should have settled";
+  EXPECT_GT(touching_pairs(runs[0]), runs[0].particles().size() / 2)
+      << "the column should have settled";
   EXPECT_GT(runs[0].neighbors().rebuild_count(), 2u) << "the run should rebuild the list";
   // The smallest margin sorts far more often than the list is rebuilt; the default, more than once
   // per build.
@@ -109,7 +112,8 @@ TEST(NearPairs, BallsMovedFromOutsideChangeNoBit) {
 // Sorting out three pairs by hand: overlapping, a gap below the margin, a gap above it.
 TEST(NearPairs, SortOutKeepsThePairsBelowTheMargin) {
   dem::Particles p;
-  for (double x : {0.0, 1.9e-3, 3.95e-3, 6.1e-3}) p.add(static_cast<std::int64_t>(p.size()), {x, 0.0, 0.0}, 1.0e-3, 2500.0, 0);
+  for (double x : {0.0, 1.9e-3, 3.95e-3, 6.1e-3})
+    p.add(static_cast<std::int64_t>(p.size()), {x, 0.0, 0.0}, 1.0e-3, 2500.0, 0);
   dem::NeighborList nl(0.2e-3);
   nl.rebuild(p, {});
   ASSERT_EQ(nl.partner.size(), 3u);  // 0-1 (overlap 0.1 mm), 1-2 (gap 0.05 mm), 2-3 (gap 0.15 mm)
@@ -124,7 +128,8 @@ TEST(NearPairs, SortOutKeepsThePairsBelowTheMargin) {
     const Vec3 d = p.position_m[nl.partner[k]] - p.position_m[nl.owner[k]];
     const double gap = dem::norm(d) - 2.0e-3;
     EXPECT_EQ(far, gap > 0.1e-3) << "pair " << k << " gap " << gap;
-    EXPECT_EQ(nl.shear_N[k].x, far ? 0.0 : 1.0) << "a far pair's history is cleared, a near one's kept";
+    EXPECT_EQ(nl.shear_N[k].x, far ? 0.0 : 1.0)
+        << "a far pair's history is cleared, a near one's kept";
     EXPECT_EQ(near.is_near[k], far ? 0 : 1);
   }
   ASSERT_EQ(near.block_first.size(), 2u);
@@ -154,8 +159,8 @@ TEST(NearPairs, SortOutFromRecordsFindsWhatTheParticleArraysGive) {
   }
   dem::NearPairs from_arrays, from_records;
   from_arrays.sort_out(p, nl, 2, 0.1e-3);
-  from_records.sort_out(dem::BallPositions{record.data(), 12, record.data() + 3, 12}, p.size(), nl, 2,
-                        0.1e-3);
+  from_records.sort_out(dem::BallPositions{record.data(), 12, record.data() + 3, 12}, p.size(), nl,
+                        2, 0.1e-3);
   EXPECT_EQ(from_records.pair, from_arrays.pair);
   EXPECT_EQ(from_records.pair.size(), 3u);  // overlaps of 0.1 and 0.05 mm, gaps of 0.05 and 0.15 mm
   EXPECT_EQ(from_records.partner, from_arrays.partner);

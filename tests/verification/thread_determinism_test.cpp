@@ -51,8 +51,9 @@ TEST_P(ThreadDeterminismInProcess, OneAndTwoThreadsBitwiseEqual) {
     }
     std::string diff = verification::ball_difference(one, two);
     for (std::size_t w = 0; diff.empty() && w < one.walls().size(); ++w) {
-      diff = verification::vec3_difference("load", "wall " + std::to_string(w),
-                                           one.walls()[w].load.force_N, two.walls()[w].load.force_N);
+      diff =
+          verification::vec3_difference("load", "wall " + std::to_string(w),
+                                        one.walls()[w].load.force_N, two.walls()[w].load.force_N);
     }
     // Exact equality: the design promises bitwise identical results at any thread count.
     ASSERT_EQ(diff, "") << "1 and 2 threads part at step " << s << " (" << one.particles().size()
@@ -222,7 +223,8 @@ TEST_P(ManyThreads, RunsOfStepsWithNoBarrierGiveTheSameBits) {
 TEST(ThreadDeterminism, KeptScansOfTheCrossingPairsSurviveChangesOfTheTeam) {
   // At rest under gravity, the vertical neighbours touching: few sorts of the near pairs, so that
   // the scans are kept.
-  dem::Simulation one = make_pressed_block(1.0e-7, 0.0, 0.0), many = make_pressed_block(1.0e-7, 0.0, 0.0);
+  dem::Simulation one = make_pressed_block(1.0e-7, 0.0, 0.0),
+                  many = make_pressed_block(1.0e-7, 0.0, 0.0);
   const std::vector<std::vector<double>> cycle = {
       {0.5, 0.25, 0.25}, {0.75, 0.25}, {0.5, 0.25, 0.25}, {1.0}, {0.25, 0.25, 0.25, 0.25}};
   for (std::int64_t s = 1; s <= 200; ++s) {
@@ -306,8 +308,8 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   int advanced = 0, finished = 0;
   const auto advance = [&] { ++advanced; };
   // The first pass sorts the near pairs out and copies the balls' state: a pass of its own.
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance,
-                                 [](double) {}), 0);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance, [](double) {}),
+            0);
   EXPECT_EQ(advanced, 0);
   nl.note_max_displacement(dem::compute_forces_and_integrate(p, mt, walls, nl, g, dt, scratch));
 
@@ -325,7 +327,8 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
     aheads.push_back(ahead_m);
     return advanced < 3;
   };
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, fewer_than_3, advance, note), 3);
+  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, fewer_than_3, advance, note),
+            3);
   EXPECT_EQ(advanced, 3);
   EXPECT_EQ(finished, 3);
   // Before pass 0; after pass 0 ahead; after passes 1 and 2 without (the check), then ahead; after
@@ -352,9 +355,9 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
                std::runtime_error);
   EXPECT_EQ(finished, 7);
   EXPECT_EQ(advanced, 7);
-  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10,
-                                    [](double) -> bool { throw std::runtime_error("check failed"); },
-                                    advance, note),
+  EXPECT_THROW(dem::integrate_steps(
+                   p, mt, walls, nl, g, dt, scratch, 10,
+                   [](double) -> bool { throw std::runtime_error("check failed"); }, advance, note),
                std::runtime_error);
   EXPECT_EQ(finished, 7);
   // And the state after all that is the state after as many steps one at a time (1 + 3 + 2 + 3).
@@ -370,7 +373,8 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
     const std::size_t j = std::find(a.tag.begin(), a.tag.end(), p.tag[i]) - a.tag.begin();
     ASSERT_LT(j, a.size());
     ASSERT_EQ(verification::vec3_difference("position", "ball " + std::to_string(i),
-                                            a.position_m[j], p.position_m[i]), "");
+                                            a.position_m[j], p.position_m[i]),
+              "");
   }
 }
 

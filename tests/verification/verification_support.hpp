@@ -131,8 +131,8 @@ inline std::string ball_difference(const dem::Simulation& a, const dem::Simulati
       {"spin", &dem::Particles::spin_rad_s}};
   for (const auto& [name, field] : fields) {
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const std::string d = vec3_difference(name, "tag " + std::to_string(p.tag[i]),
-                                            (p.*field)[i], (q.*field)[in_q[p.tag[i]]]);
+      const std::string d = vec3_difference(name, "tag " + std::to_string(p.tag[i]), (p.*field)[i],
+                                            (q.*field)[in_q[p.tag[i]]]);
       if (!d.empty()) return d;
     }
   }
