@@ -1,4 +1,5 @@
-# The layers as libraries: dem (engine) <- dss (the lab test); io serves both; cli is the program.
+# The layers as libraries: dem (the engine) <- dss (the lab test) <- results (its files) <- report,
+# study <- cli (the program); io (generic formats) serves dem's users and results.
 add_library(dssdem_dem
   dem/particles.cpp
   dem/material.cpp
@@ -34,22 +35,30 @@ add_library(dssdem_dss
 )
 target_link_libraries(dssdem_dss PUBLIC dssdem_dem fmt::fmt PRIVATE dssdem_warnings)
 
+# io/: generic file formats (TOML reader, ball CSV, binary encoding, VTK XML, results folders,
+# engine scenes); they know the engine, not the DSS test.
 add_library(dssdem_io
   io/toml_reader.cpp
   io/ball_csv.cpp
   io/scene_config.cpp
   io/output_dir.cpp
   io/vtk_writer.cpp
-  io/force_chains.cpp
-  io/lab_data.cpp
-  io/case_config.cpp
-  io/run_outputs.cpp
   io/binary_io.cpp
-  io/checkpoint_codec.cpp
-  io/checkpoint_store.cpp
-  io/mode_summary.cpp
 )
-target_link_libraries(dssdem_io PUBLIC dssdem_dss PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(dssdem_io PUBLIC dssdem_dem PkgConfig::TOMLPP fmt::fmt PRIVATE dssdem_warnings)
+
+# results/: the DSS test's files (case files, history, summary, log, checkpoints, force chains,
+# lab data), written and read with io's formats.
+add_library(dssdem_results
+  results/force_chains.cpp
+  results/lab_data.cpp
+  results/case_config.cpp
+  results/run_outputs.cpp
+  results/checkpoint_codec.cpp
+  results/checkpoint_store.cpp
+  results/mode_summary.cpp
+)
+target_link_libraries(dssdem_results PUBLIC dssdem_io dssdem_dss nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)
 
 # report/: the figures (through gnuplot) and the HTML page of `dssdem report`.
@@ -61,7 +70,7 @@ add_library(dssdem_report
   report/html.cpp
   report/report.cpp
 )
-target_link_libraries(dssdem_report PUBLIC dssdem_io PRIVATE dssdem_warnings)
+target_link_libraries(dssdem_report PUBLIC dssdem_results PRIVATE dssdem_warnings)
 target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
 
 # study/: studies of many runs (calibration against lab tests; the run pool of sweep and
@@ -95,7 +104,7 @@ add_library(dssdem_cli
   cli/calibrate_command.cpp
   cli/lab_from_run_command.cpp
 )
-target_link_libraries(dssdem_cli PUBLIC dssdem_io CLI11::CLI11 PRIVATE dssdem_warnings)
+target_link_libraries(dssdem_cli PUBLIC dssdem_results CLI11::CLI11 PRIVATE dssdem_warnings)
 target_link_libraries(dssdem_cli PUBLIC dssdem_report dssdem_study)
 target_compile_definitions(dssdem_cli PRIVATE DSSDEM_VERSION_STRING="${PROJECT_VERSION}")
 

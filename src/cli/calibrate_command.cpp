@@ -10,7 +10,7 @@
 #include "cli/run_command.hpp"
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
-#include "io/run_outputs.hpp"
+#include "results/run_outputs.hpp"
 #include "study/calibration.hpp"
 #include "study/calibration_spec.hpp"
 #include "study/mpi_session.hpp"

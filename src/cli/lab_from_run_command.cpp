@@ -9,8 +9,8 @@
 
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
-#include "io/run_outputs.hpp"
 #include "report/run_data.hpp"
+#include "results/run_outputs.hpp"
 
 namespace cli {
 

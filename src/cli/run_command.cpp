@@ -13,18 +13,18 @@
 #include "cli/verbs.hpp"
 #include "dss/dss_run.hpp"
 #include "dss/feasibility.hpp"
-#include "io/case_config.hpp"
-#include "io/checkpoint.hpp"
-#include "io/force_chains.hpp"
 #include "io/input_error.hpp"
-#include "io/run_outputs.hpp"
 #include "io/vtk_writer.hpp"
 #include "report/report.hpp"
+#include "results/case_config.hpp"
+#include "results/checkpoint.hpp"
+#include "results/force_chains.hpp"
+#include "results/run_outputs.hpp"
 
 namespace cli {
 
 dss::CaseSpec load_case(const RunOptions& o) {
-  dss::CaseSpec spec = io::read_case(o.case_file);
+  dss::CaseSpec spec = results::read_case(o.case_file);
   if (o.scale) {
     if (!(*o.scale > 0.0) || !std::isfinite(*o.scale)) {
       throw io::InputError(fmt::format("--scale: found {}, expected a number > 0", *o.scale));
@@ -51,7 +51,7 @@ dss::CaseSpec load_case(const RunOptions& o) {
     spec.shear.gamma_max = *o.gamma_max_pct / 100.0;
   }
   if (o.scale || o.gamma_max_pct)
-    io::check_case_physics(spec, o.case_file + " (with command-line overrides)");
+    results::check_case_physics(spec, o.case_file + " (with command-line overrides)");
   return spec;
 }
 
@@ -72,9 +72,10 @@ struct RunInterrupted {
   std::string checkpoint;
 };
 
-io::HistoryWriter open_history(const std::string& dir, const io::ResultsState* resumed) {
+results::HistoryWriter open_history(const std::string& dir, const results::ResultsState* resumed) {
   const std::string path = dir + "/history.csv";
-  return resumed ? io::HistoryWriter(path, resumed->history_bytes) : io::HistoryWriter(path);
+  return resumed ? results::HistoryWriter(path, resumed->history_bytes)
+                 : results::HistoryWriter(path);
 }
 
 // Writes what the run produces into the results folder, shows progress, and writes the
@@ -83,7 +84,7 @@ io::HistoryWriter open_history(const std::string& dir, const io::ResultsState* r
 class FolderObserver : public dss::RunObserver {
  public:
   FolderObserver(const std::string& dir, bool quiet, bool vtk, double checkpoint_every_s,
-                 const dss::CaseSpec& spec, const io::ResultsState* resumed = nullptr)
+                 const dss::CaseSpec& spec, const results::ResultsState* resumed = nullptr)
       : dir_(dir),
         history_(open_history(dir, resumed)),
         log_(dir + "/log.txt", resumed != nullptr),
@@ -118,14 +119,14 @@ class FolderObserver : public dss::RunObserver {
 
   // Writes a checkpoint of the run now; returns its path.
   std::string save(const dss::DssRun& run) {
-    io::ResultsState r;
+    results::ResultsState r;
     r.history_bytes = history_.bytes();
     r.vtk_series_entries = series_.size();
     r.wall_seconds = wall_seconds();
     r.sessions = sessions_;
-    const std::string path =
-        io::write_checkpoint(dir_, run.simulation().step_count(),
-                             io::encode_checkpoint(spec_, run.state(), run.simulation(), r));
+    const std::string path = results::write_checkpoint(
+        dir_, run.simulation().step_count(),
+        results::encode_checkpoint(spec_, run.state(), run.simulation(), r));
     last_checkpoint_ = std::chrono::steady_clock::now();
     log_.line(fmt::format("checkpoint: {} ({} stage, step {})", path,
                           stage_label(run.position().stage), run.simulation().step_count()));
@@ -140,7 +141,8 @@ class FolderObserver : public dss::RunObserver {
   void on_snapshot(const dem::Simulation& sim, double gamma) override {
     const std::string label = fmt::format("gamma_{:.2f}pct", 100.0 * gamma);
     std::filesystem::create_directories(dir_ + "/forcechains");
-    io::write_force_chains(sim, dir_ + "/forcechains/" + io::force_chain_file_name(100.0 * gamma));
+    results::write_force_chains(
+        sim, dir_ + "/forcechains/" + results::force_chain_file_name(100.0 * gamma));
     if (vtk_) {
       std::filesystem::create_directories(dir_ + "/vtk");
       io::write_vtk_snapshot(sim, dir_ + "/vtk", label,
@@ -149,7 +151,7 @@ class FolderObserver : public dss::RunObserver {
       series_.write();
     }
     on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/{}{}", 100.0 * gamma,
-                           io::force_chain_file_name(100.0 * gamma),
+                           results::force_chain_file_name(100.0 * gamma),
                            vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
   }
 
@@ -181,8 +183,8 @@ class FolderObserver : public dss::RunObserver {
 
  private:
   std::string dir_;
-  io::HistoryWriter history_;
-  io::LogWriter log_;
+  results::HistoryWriter history_;
+  results::LogWriter log_;
   bool quiet_;
   bool vtk_;
   io::PvdSeries series_;
@@ -201,7 +203,7 @@ class FolderObserver : public dss::RunObserver {
 // Runs (or goes on with) `run` to its end, an interrupt or a failure; writes summary.json and,
 // at the end, the figures. Returns the exit code.
 int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
-  io::RunStats stats;
+  results::RunStats stats;
   stats.threads = omp_get_max_threads();
   stats.version = DSSDEM_VERSION_STRING;
   int code = 0;
@@ -215,7 +217,7 @@ int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
       stopped = fmt::format(
           "the simulation failed: {}; the history so far is in {}/history.csv and "
           "the last checkpoint (if any) in {}",
-          e.what(), dir, io::checkpoint_dir(dir));
+          e.what(), dir, results::checkpoint_dir(dir));
       code = 3;
     } catch (const RunInterrupted& e) {
       stats.status =
@@ -255,16 +257,16 @@ int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
 int run_case(const RunOptions& o) {
   const dss::CaseSpec spec = load_case(o);
   const std::string dir = o.out_dir.empty() ? "results/" + spec.id : o.out_dir;
-  if (!o.force && std::filesystem::exists(io::checkpoint_dir(dir))) {
+  if (!o.force && std::filesystem::exists(results::checkpoint_dir(dir))) {
     throw io::InputError(fmt::format(
         "{}: the results folder holds a run's checkpoint; continue that run with `dssdem resume "
         "{}`, or pass --force to start again (the checkpoint is then removed)",
         dir, dir));
   }
   io::prepare_output_dir(dir, o.force);
-  io::remove_checkpoints(
+  results::remove_checkpoints(
       dir);  // a forced run starts afresh: no old checkpoint may be resumed into it
-  io::write_file_atomically(dir + "/case.toml", io::case_to_toml(spec));
+  io::write_file_atomically(dir + "/case.toml", results::case_to_toml(spec));
 
   FolderObserver observer(dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec);
   observer.on_message(
@@ -282,7 +284,7 @@ int resume_run(const ResumeOptions& o) {
   }
   std::string path;
   std::vector<std::string> skipped;
-  io::Checkpoint c = io::read_newest_checkpoint(o.dir, path, skipped);
+  results::Checkpoint c = results::read_newest_checkpoint(o.dir, path, skipped);
   const dss::CaseSpec spec = c.spec;
   FolderObserver observer(o.dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec, &c.results);
   for (const std::string& s : skipped) observer.on_message("resume: passed over " + s);

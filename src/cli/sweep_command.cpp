@@ -12,10 +12,10 @@
 
 #include "cli/run_command.hpp"
 #include "cli/verbs.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
-#include "io/run_outputs.hpp"
+#include "results/case_config.hpp"
+#include "results/run_outputs.hpp"
 #include "study/child_runs.hpp"
 #include "study/mpi_session.hpp"
 #include "study/run_pool.hpp"

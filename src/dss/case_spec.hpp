@@ -1,5 +1,5 @@
 // CaseSpec: everything a DSS run needs, in SI units, as typed plain data. The TOML keys, units,
-// defaults and bounds live in io/case_config.cpp; the physics code never parses text.
+// defaults and bounds live in results/case_config.cpp; the physics code never parses text.
 #pragma once
 
 #include <cstdint>

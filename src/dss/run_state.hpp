@@ -5,8 +5,8 @@
 // Adding state: a member of DssRun that changes during a run (a new stage's counter, a servo's
 // memory, a cyclic test's direction) must live in RunPosition or RunState, not in a local of a
 // stage loop; it is then saved by DssRun::state() and restored by DssRun's resuming constructor,
-// and encoded in io/checkpoint_codec.cpp (encode/decode of RunState, whose static_assert on the
-// struct sizes fails until the new field is added there; bump kCheckpointFormat too).
+// and encoded in results/checkpoint_codec.cpp (encode/decode of RunState, whose static_assert on
+// the struct sizes fails until the new field is added there; bump kCheckpointFormat too).
 #pragma once
 
 #include <cstdint>

@@ -26,5 +26,10 @@ struct FileCloser {
   }
 };
 std::FILE* open_for_writing(const std::string& path, const char* mode = "w");
+// Flushes `f` and throws OutputError naming `path` if the write failed (a full disk shows here).
+void check_written(std::FILE* f, const std::string& path);
+
+// Writes text to path via a temporary file and a rename, so a reader never sees half a file.
+void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace io

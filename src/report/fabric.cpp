@@ -7,21 +7,21 @@
 
 namespace report {
 
-double mean_branch_length_m(const std::vector<io::ForceChainContact>& contacts) {
+double mean_branch_length_m(const std::vector<results::ForceChainContact>& contacts) {
   if (contacts.empty()) return 0.0;
   double sum = 0.0;
-  for (const io::ForceChainContact& c : contacts) sum += dem::norm(c.second_m - c.first_m);
+  for (const results::ForceChainContact& c : contacts) sum += dem::norm(c.second_m - c.first_m);
   return sum / static_cast<double>(contacts.size());
 }
 
-double mean_contact_y_m(const std::vector<io::ForceChainContact>& contacts) {
+double mean_contact_y_m(const std::vector<results::ForceChainContact>& contacts) {
   if (contacts.empty()) return 0.0;
   double sum = 0.0;
-  for (const io::ForceChainContact& c : contacts) sum += c.point_m.y;
+  for (const results::ForceChainContact& c : contacts) sum += c.point_m.y;
   return sum / static_cast<double>(contacts.size());
 }
 
-std::vector<std::size_t> slab_contacts(const std::vector<io::ForceChainContact>& contacts,
+std::vector<std::size_t> slab_contacts(const std::vector<results::ForceChainContact>& contacts,
                                        double y_mid_m, double half_thickness_m) {
   std::vector<std::size_t> out;
   for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -30,7 +30,7 @@ std::vector<std::size_t> slab_contacts(const std::vector<io::ForceChainContact>&
   return out;
 }
 
-double xz_orientation_deg(const io::ForceChainContact& c) {
+double xz_orientation_deg(const results::ForceChainContact& c) {
   const double dx = c.second_m.x - c.first_m.x, dz = c.second_m.z - c.first_m.z;
   double deg = std::atan2(dz, dx) * 180.0 / std::numbers::pi;  // (-180, 180]
   if (deg < 0.0) deg += 180.0;
@@ -38,7 +38,7 @@ double xz_orientation_deg(const io::ForceChainContact& c) {
   return deg;
 }
 
-Rose strong_contact_rose(const std::vector<io::ForceChainContact>& contacts, double bin_deg) {
+Rose strong_contact_rose(const std::vector<results::ForceChainContact>& contacts, double bin_deg) {
   const double bins_real = 180.0 / bin_deg;
   const auto bins = static_cast<std::size_t>(std::lround(bins_real));
   if (bin_deg <= 0.0 || std::abs(bins_real - static_cast<double>(bins)) > 1e-9) {
@@ -48,11 +48,11 @@ Rose strong_contact_rose(const std::vector<io::ForceChainContact>& contacts, dou
   rose.bin_deg = bin_deg;
   rose.percent.assign(bins, 0.0);
   if (contacts.empty()) return rose;
-  for (const io::ForceChainContact& c : contacts) rose.mean_fn_N += c.fn_N;
+  for (const results::ForceChainContact& c : contacts) rose.mean_fn_N += c.fn_N;
   rose.mean_fn_N /= static_cast<double>(contacts.size());
 
   double fxx = 0.0, fxz = 0.0, fzz = 0.0;
-  for (const io::ForceChainContact& c : contacts) {
+  for (const results::ForceChainContact& c : contacts) {
     if (c.fn_N <= rose.mean_fn_N) continue;
     const double dx = c.second_m.x - c.first_m.x, dz = c.second_m.z - c.first_m.z;
     const double len = std::hypot(dx, dz);

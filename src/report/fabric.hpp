@@ -6,26 +6,26 @@
 #include <cstddef>
 #include <vector>
 
-#include "io/force_chains.hpp"
+#include "results/force_chains.hpp"
 
 namespace report {
 
 // Mean distance between the two centres of a contact, m (about one ball diameter); 0 if none.
-double mean_branch_length_m(const std::vector<io::ForceChainContact>& contacts);
+double mean_branch_length_m(const std::vector<results::ForceChainContact>& contacts);
 
 // Mean y of the contact points, m: the slab's mid-plane (the specimen centre, y = 0 in dssdem's
 // frame, but taken from the data so that any frame works).
-double mean_contact_y_m(const std::vector<io::ForceChainContact>& contacts);
+double mean_contact_y_m(const std::vector<results::ForceChainContact>& contacts);
 
 // Indices of the contacts whose contact point lies within half_thickness_m of the plane y = y_mid:
 // the central x-z cross-section of the paper's Fig. 9.
-std::vector<std::size_t> slab_contacts(const std::vector<io::ForceChainContact>& contacts,
+std::vector<std::size_t> slab_contacts(const std::vector<results::ForceChainContact>& contacts,
                                        double y_mid_m, double half_thickness_m);
 
 // Orientation of the branch vector (second - first) projected on the x-z plane, in degrees from
 // +x toward +z, folded to [0, 180): a contact has no sense, so 10 and 190 degrees are one
 // direction. Vertical is 90.
-double xz_orientation_deg(const io::ForceChainContact& c);
+double xz_orientation_deg(const results::ForceChainContact& c);
 
 // Rose of the strong contacts (fn above the mean fn of all contacts).
 struct Rose {
@@ -40,6 +40,7 @@ struct Rose {
 };
 
 // bin_deg must divide 180.
-Rose strong_contact_rose(const std::vector<io::ForceChainContact>& contacts, double bin_deg = 10.0);
+Rose strong_contact_rose(const std::vector<results::ForceChainContact>& contacts,
+                         double bin_deg = 10.0);
 
 }  // namespace report

@@ -206,7 +206,7 @@ void add_mode_figures(const std::vector<RunData>& runs, const fs::path& gp_dir,
 
 }  // namespace
 
-FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<io::LabTest>& labs,
+FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
                        const std::string& out_dir, const FigureOptions& options) {
   const fs::path gp_dir = fs::path(out_dir) / "gnuplot";
   std::error_code ec;
@@ -252,7 +252,7 @@ FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<io::L
     DataFile f(data_path(fmt::format("lab{}.dat", k)));
     f.line("# {}: {}", labs[k].test_id, labs[k].file);
     f.line("# gamma_pct tau_xz_kPa stress_ratio eps_v_pct");
-    for (const io::LabPoint& p : labs[k].points) {
+    for (const results::LabPoint& p : labs[k].points) {
       f.line("{} {} {} {}", fmt_value(p.gamma_pct), fmt_value(p.tau_xz_kPa),
              fmt_value(labs[k].stress_ratio(p)), fmt_value(p.eps_v_pct));
     }
@@ -355,7 +355,7 @@ FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<io::L
       f.line("# x1_mm z1_mm dx_mm dz_mm width_class fn_N");
       double x_lo = 1e300, x_hi = -1e300, z_lo = 1e300, z_hi = -1e300;
       for (std::size_t i : slabs[s]) {
-        const io::ForceChainContact& c = snap.contacts[i];
+        const results::ForceChainContact& c = snap.contacts[i];
         const int cls =
             fn_max > 0.0 ? std::clamp(static_cast<int>(std::ceil(kWidthClasses * c.fn_N / fn_max)),
                                       1, kWidthClasses)

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "io/lab_data.hpp"
 #include "report/fabric.hpp"
 #include "report/run_data.hpp"
+#include "results/lab_data.hpp"
 
 namespace report {
 
@@ -49,7 +49,7 @@ struct FigureOptions {
 
 // Writes the data files and script into `out_dir`/gnuplot/, runs gnuplot once and returns the
 // figures (PNG and SVG of each, in `out_dir`). Throws PlotError when gnuplot fails.
-FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<io::LabTest>& labs,
+FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
                        const std::string& out_dir, const FigureOptions& options);
 
 }  // namespace report

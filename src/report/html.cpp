@@ -225,14 +225,14 @@ std::string paper_table2() {
   return s + "</tbody></table></details>\n";
 }
 
-std::string lab_table(const std::vector<io::LabTest>& labs) {
+std::string lab_table(const std::vector<results::LabTest>& labs) {
   std::string s =
       "<table class=\"lab\">\n<thead><tr><th class=\"id\" rowspan=\"2\">Lab test ID</th>"
       "<th colspan=\"2\">paper Table 1</th><th colspan=\"3\">lab file given to the "
       "report</th></tr>\n"
       "<tr><th>e<sub>c</sub></th><th>σ'<sub>zzc</sub> (kPa)</th><th>e<sub>c</sub></th>"
       "<th>σ'<sub>zzc</sub> (kPa)</th><th>curve points</th></tr></thead>\n<tbody>\n";
-  auto file_cells = [](const io::LabTest* t) {
+  auto file_cells = [](const results::LabTest* t) {
     if (!t)
       return std::string(
           "<td class=\"na\">—</td><td class=\"na\">—</td><td class=\"na\">not given</td>");
@@ -240,8 +240,8 @@ std::string lab_table(const std::vector<io::LabTest>& labs) {
         "<td>{:.3f}</td><td>{:.1f}</td><td>{}</td>", t->e_c, t->sigma_zz_c_kPa,
         t->points.empty() ? std::string("none (header only)") : std::to_string(t->points.size()));
   };
-  auto find_lab = [&](std::string_view id) -> const io::LabTest* {
-    for (const io::LabTest& t : labs) {
+  auto find_lab = [&](std::string_view id) -> const results::LabTest* {
+    for (const results::LabTest& t : labs) {
       if (t.test_id == id) return &t;
     }
     return nullptr;
@@ -252,7 +252,7 @@ std::string lab_table(const std::vector<io::LabTest>& labs) {
         "class=\"paper\">{:.1f}</td>{}</tr>\n",
         html_escape(p.id), p.e_c, p.sigma_zz_c_kPa, file_cells(find_lab(p.id)));
   }
-  for (const io::LabTest& t : labs) {
+  for (const results::LabTest& t : labs) {
     if (find_paper_lab_test(t.test_id)) continue;
     s += fmt::format(
         "<tr><td class=\"id\">{}</td><td class=\"na\">—</td><td class=\"na\">—</td>{}</tr>\n",

@@ -6,15 +6,15 @@
 #include <string_view>
 #include <vector>
 
-#include "io/lab_data.hpp"
 #include "report/figures.hpp"
 #include "report/run_data.hpp"
+#include "results/lab_data.hpp"
 
 namespace report {
 
 struct PageInputs {
   std::vector<RunData> runs;
-  std::vector<io::LabTest> labs;
+  std::vector<results::LabTest> labs;
   FigureSet figures;
   std::string out_dir;    // where the figures are, and where the page goes
   std::string generated;  // date and time of the report, local

@@ -8,10 +8,10 @@
 #include <filesystem>
 
 #include "io/input_error.hpp"
-#include "io/lab_data.hpp"
 #include "report/figures.hpp"
 #include "report/html.hpp"
 #include "report/run_data.hpp"
+#include "results/lab_data.hpp"
 
 // Set by the build (src/CMakeLists.txt) from the project version.
 #ifndef DSSDEM_VERSION
@@ -38,7 +38,8 @@ ReportResult make_report(const ReportOptions& options) {
   PageInputs page;
   for (const std::string& dir : options.run_dirs) page.runs.push_back(read_run(dir));
   assign_labels(page.runs);
-  for (const std::string& file : options.lab_files) page.labs.push_back(io::read_lab_test(file));
+  for (const std::string& file : options.lab_files)
+    page.labs.push_back(results::read_lab_test(file));
 
   ReportResult result;
   result.out_dir = options.out_dir.empty() ? default_report_dir(options.run_dirs) : options.out_dir;

@@ -153,9 +153,10 @@ void read_force_chain_snapshots(RunData& run, const fs::path& folder) {
     return;
   }
   for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
-    const std::optional<double> g = io::force_chain_gamma_pct(e.path().filename().string());
+    const std::optional<double> g = results::force_chain_gamma_pct(e.path().filename().string());
     if (!g || !e.is_regular_file()) continue;
-    run.force_chains.push_back({*g, e.path().string(), io::read_force_chains(e.path().string())});
+    run.force_chains.push_back(
+        {*g, e.path().string(), results::read_force_chains(e.path().string())});
   }
   std::sort(run.force_chains.begin(), run.force_chains.end(),
             [](const ForceChainSnapshot& a, const ForceChainSnapshot& b) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "io/force_chains.hpp"
+#include "results/force_chains.hpp"
 
 namespace report {
 
@@ -26,7 +26,7 @@ struct ShearSample {
 struct ForceChainSnapshot {
   double gamma_pct;
   std::string file;
-  std::vector<io::ForceChainContact> contacts;
+  std::vector<results::ForceChainContact> contacts;
 };
 
 struct RunData {

@@ -13,8 +13,8 @@
 
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
-#include "io/run_outputs.hpp"
 #include "report/run_data.hpp"
+#include "results/run_outputs.hpp"
 #include "study/calibration_report.hpp"
 #include "study/case_variant.hpp"
 #include "study/child_runs.hpp"

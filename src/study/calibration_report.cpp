@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "io/run_outputs.hpp"
 #include "report/gnuplot.hpp"
 #include "report/report.hpp"
+#include "results/run_outputs.hpp"
 #include "study/case_variant.hpp"
 #include "study/evaluation_table.hpp"
 

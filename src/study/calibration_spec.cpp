@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <set>
 
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
 #include "io/toml_reader.hpp"
+#include "results/case_config.hpp"
 #include "study/child_runs.hpp"
 
 namespace study {
@@ -102,7 +102,7 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   cal.finish();
 
   // The base case must be valid on its own; its own errors name its file.
-  const dss::CaseSpec base = io::read_case(s.base_case_path);
+  const dss::CaseSpec base = results::read_case(s.base_case_path);
   s.base_id = base.id;
   s.base_case_text = read_text_file(s.base_case_path);
 
@@ -121,7 +121,7 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     e.weight = t.number("weight", 1.0, io::Bounds::positive());
     t.finish();
     try {
-      e.test = io::read_lab_test(e.path);
+      e.test = results::read_lab_test(e.path);
     } catch (const io::InputError& err) {
       throw io::InputError(
           fmt::format("{} (the lab file named at {})", err.what(), t.where("file")));
@@ -184,7 +184,7 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   // The runs' final strain: the lab readings' largest, so the whole measured curve is compared.
   double lab_gamma = 0.0;
   for (const LabEntry& e : s.labs) {
-    for (const io::LabPoint& p : e.test.points) lab_gamma = std::max(lab_gamma, p.gamma_pct);
+    for (const results::LabPoint& p : e.test.points) lab_gamma = std::max(lab_gamma, p.gamma_pct);
   }
   s.gamma_max_pct = gamma ? *gamma : (lab_gamma > 0.0 ? lab_gamma : 100.0 * base.shear.gamma_max);
   // A run ends within a sample interval of its final strain, so a reading that far beyond it is

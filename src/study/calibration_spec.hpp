@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/lab_data.hpp"
+#include "results/lab_data.hpp"
 
 namespace study {
 
@@ -24,7 +24,7 @@ struct LabEntry {
   std::string file;  // as given, relative to the spec's folder
   std::string path;  // resolved
   double weight = 1.0;
-  io::LabTest test;
+  results::LabTest test;
 };
 
 // Misfit of one run against one lab test (docs/CALIBRATION.md):

@@ -1,5 +1,5 @@
 // A case file with some keys set: how calibrate makes the case of each run from the base case
-// (the keys are the case file's own, "section.key"; the result is checked by io::read_case).
+// (the keys are the case file's own, "section.key"; the result is checked by results::read_case).
 #pragma once
 
 #include <cstdint>

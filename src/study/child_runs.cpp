@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/run_outputs.hpp"
+#include "results/run_outputs.hpp"
 
 extern char** environ;
 

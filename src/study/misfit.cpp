@@ -37,11 +37,11 @@ std::optional<double> at_strain(const std::vector<report::ShearSample>& shear, d
 
 }  // namespace
 
-RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSample>& shear,
+RunMisfit run_misfit(const results::LabTest& lab, const std::vector<report::ShearSample>& shear,
                      double e_c_run, const MisfitSpec& m) {
   RunMisfit r;
   double sum_r = 0.0, sum_v = 0.0;
-  for (const io::LabPoint& p : lab.points) {
+  for (const results::LabPoint& p : lab.points) {
     if (p.gamma_pct < m.gamma_min_pct) continue;
     if (const auto ratio = at_strain(shear, p.gamma_pct, &report::ShearSample::stress_ratio)) {
       const double d = *ratio - lab.stress_ratio(p);
@@ -60,8 +60,8 @@ RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSamp
   if (r.eps_v_points) r.eps_v_rms_pct = std::sqrt(sum_v / r.eps_v_points);
   r.e_c_run = e_c_run;
   // The first reading above zero strain, if it is small enough to stand for the initial slope.
-  const io::LabPoint* first = nullptr;
-  for (const io::LabPoint& p : lab.points) {
+  const results::LabPoint* first = nullptr;
+  for (const results::LabPoint& p : lab.points) {
     if (p.gamma_pct > 0.0 && (!first || p.gamma_pct < first->gamma_pct)) first = &p;
   }
   double eg = 0.0;

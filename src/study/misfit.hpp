@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "io/lab_data.hpp"
 #include "report/run_data.hpp"
+#include "results/lab_data.hpp"
 #include "study/calibration_spec.hpp"
 
 namespace study {
@@ -30,7 +30,7 @@ struct RunMisfit {
 // the spec says). Readings below misfit.gamma_min_pct, or beyond the run's last strain, are left
 // out of the RMS terms, as are readings whose value is not measured; the modulus term ignores
 // gamma_min_pct (it is about the smallest strains).
-RunMisfit run_misfit(const io::LabTest& lab, const std::vector<report::ShearSample>& shear,
+RunMisfit run_misfit(const results::LabTest& lab, const std::vector<report::ShearSample>& shear,
                      double e_c_run, const MisfitSpec& misfit);
 
 }  // namespace study

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "case_files.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
+#include "results/case_config.hpp"
 
 namespace {
 
@@ -18,7 +18,7 @@ using case_files::write_case;
 const std::string kMinimal = "id = \"T1\"\n[contact]\nshear_damping_ratio = 0.0\n";
 
 TEST(CaseConfigModes, Defaults) {
-  const dss::CaseSpec c = io::read_case(write_case("min.toml", kMinimal));
+  const dss::CaseSpec c = results::read_case(write_case("min.toml", kMinimal));
   EXPECT_EQ(c.shear.mode, dss::ShearMode::drained);
   EXPECT_EQ(c.specimen.lateral, dss::LateralBoundary::cylinder);
   EXPECT_FALSE(c.shear.cylinder_holds_volume);
@@ -39,7 +39,7 @@ TEST(CaseConfigModes, EveryKeyReadsBackTheSame) {
       "[cyclic]\ncontrol = \"strain\"\ndrainage = \"drained\"\ngamma_amplitude_pct = 0.25\n"
       "waveform = \"triangle\"\nfrequency_Hz = 20\ncycles = 7\nliquefaction_criterion = \"both\"\n"
       "stop_at_liquefaction = false\n";
-  const dss::CaseSpec a = io::read_case(write_case("all.toml", text));
+  const dss::CaseSpec a = results::read_case(write_case("all.toml", text));
   EXPECT_EQ(a.specimen.lateral, dss::LateralBoundary::rings);
   EXPECT_DOUBLE_EQ(a.specimen.ring_height_m, 0.0015);
   EXPECT_EQ(a.shear.mode, dss::ShearMode::cyclic);
@@ -51,16 +51,16 @@ TEST(CaseConfigModes, EveryKeyReadsBackTheSame) {
   EXPECT_EQ(a.shear.cyclic.cycles, 7);
   EXPECT_EQ(a.shear.cyclic.criterion, dss::LiquefactionCriterion::both);
   EXPECT_FALSE(a.shear.cyclic.stop_at_liquefaction);
-  const std::string resolved = io::case_to_toml(a);
-  const dss::CaseSpec b = io::read_case(write_case("resolved.toml", resolved));
-  EXPECT_EQ(io::case_to_toml(b), resolved);
+  const std::string resolved = results::case_to_toml(a);
+  const dss::CaseSpec b = results::read_case(write_case("resolved.toml", resolved));
+  EXPECT_EQ(results::case_to_toml(b), resolved);
 }
 
 TEST(CaseConfigModes, ShippedCasesAreValidAndNamedByTheirIds) {
   int count = 0;
   for (const auto& e :
        std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/modes")) {
-    const dss::CaseSpec c = io::read_case(e.path().string());
+    const dss::CaseSpec c = results::read_case(e.path().string());
     EXPECT_EQ(c.id + ".toml", e.path().filename().string());
     ++count;
   }

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "case_files.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
+#include "results/case_config.hpp"
 
 namespace {
 
@@ -19,7 +19,7 @@ using case_files::write_case;
 const char* kMinimal = "id = \"T1\"\n[contact]\nshear_damping_ratio = 0.0\n";
 
 TEST(CaseConfig, DefaultsAreThePapers) {
-  const dss::CaseSpec c = io::read_case(write_case("min.toml", kMinimal));
+  const dss::CaseSpec c = results::read_case(write_case("min.toml", kMinimal));
   EXPECT_EQ(c.id, "T1");
   EXPECT_DOUBLE_EQ(c.specimen.diameter_m, 0.070);
   EXPECT_DOUBLE_EQ(c.specimen.height_m, 0.020);
@@ -33,16 +33,16 @@ TEST(CaseConfig, DefaultsAreThePapers) {
 }
 
 TEST(CaseConfig, ResolvedCaseReadsBackTheSame) {
-  const dss::CaseSpec a = io::read_case(write_case("min.toml", kMinimal));
-  const std::string text = io::case_to_toml(a);
-  const dss::CaseSpec b = io::read_case(write_case("resolved.toml", text));
-  EXPECT_EQ(io::case_to_toml(b), text);
+  const dss::CaseSpec a = results::read_case(write_case("min.toml", kMinimal));
+  const std::string text = results::case_to_toml(a);
+  const dss::CaseSpec b = results::read_case(write_case("resolved.toml", text));
+  EXPECT_EQ(results::case_to_toml(b), text);
 }
 
 TEST(CaseConfig, PaperCasesAreValid) {
   for (const auto& e :
        std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/paper")) {
-    const dss::CaseSpec c = io::read_case(e.path().string());
+    const dss::CaseSpec c = results::read_case(e.path().string());
     EXPECT_EQ(c.id + ".toml", e.path().filename().string()) << "a paper case is named by its ID";
   }
 }

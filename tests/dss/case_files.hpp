@@ -7,8 +7,8 @@
 #include <string>
 
 #include "../support/process_temp_dir.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
+#include "results/case_config.hpp"
 
 namespace case_files {
 
@@ -24,7 +24,7 @@ inline std::string write_case(const std::string& name, const std::string& text) 
 // The message of the InputError read_case throws for `text` ("" when it does not throw).
 inline std::string error_of(const std::string& text) {
   try {
-    io::read_case(write_case("bad.toml", text));
+    results::read_case(write_case("bad.toml", text));
   } catch (const io::InputError& e) {
     return e.what();
   }

@@ -8,18 +8,18 @@
 #include <string>
 
 #include "io/ball_csv.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
 #include "io/scene_config.hpp"
+#include "results/case_config.hpp"
 
 namespace fuzz {
 
 // Returns true when the input was accepted, false when it was refused with an InputError.
 inline bool parse_case(const std::string& text) {
   try {
-    const dss::CaseSpec spec = io::read_case_text(text, "fuzz.toml");
+    const dss::CaseSpec spec = results::read_case_text(text, "fuzz.toml");
     // An accepted case writes its resolved form, which must read back.
-    io::read_case_text(io::case_to_toml(spec), "resolved.toml");
+    results::read_case_text(results::case_to_toml(spec), "resolved.toml");
     return true;
   } catch (const io::InputError&) {
     return false;

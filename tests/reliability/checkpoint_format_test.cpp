@@ -9,8 +9,8 @@
 
 #include "dem/simulation.hpp"
 #include "io/binary_io.hpp"
-#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
+#include "results/checkpoint.hpp"
 
 namespace {
 
@@ -82,14 +82,14 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
   spec.output.snapshot_gamma = {0.0, 0.01, 0.04};
   spec.scale = 0.5;
   const dss::RunState run = some_run_state();
-  io::ResultsState results{12345, 2, 67.5, 3};
-  const std::vector<char> bytes = io::encode_checkpoint(spec, run, *sim, results);
+  results::ResultsState results{12345, 2, 67.5, 3};
+  const std::vector<char> bytes = results::encode_checkpoint(spec, run, *sim, results);
 
   const fs::path dir = fresh_dir("round_trip");
-  io::write_checkpoint(dir.string(), sim->step_count(), bytes);
+  results::write_checkpoint(dir.string(), sim->step_count(), bytes);
   std::string path;
   std::vector<std::string> skipped;
-  io::Checkpoint back = io::read_newest_checkpoint(dir.string(), path, skipped);
+  results::Checkpoint back = results::read_newest_checkpoint(dir.string(), path, skipped);
   EXPECT_TRUE(skipped.empty());
   EXPECT_EQ(fs::path(path).filename(), "step-000000020000.ckpt");
   EXPECT_EQ(back.spec.id, "round-trip");
@@ -99,7 +99,7 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
   EXPECT_EQ(back.results.history_bytes, 12345u);
   EXPECT_EQ(back.results.sessions, 3u);
   // Every field: what was decoded encodes to the very same bytes.
-  EXPECT_EQ(io::encode_checkpoint(back.spec, back.run, *back.sim, back.results), bytes);
+  EXPECT_EQ(results::encode_checkpoint(back.spec, back.run, *back.sim, back.results), bytes);
 
   // The restored engine goes on exactly as the original.
   sim->run(5000);
@@ -115,7 +115,7 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
 // The reason read_checkpoint_payload gives for a file, "" if it reads.
 std::string refusal(const fs::path& file) {
   try {
-    io::read_checkpoint_payload(file.string());
+    results::read_checkpoint_payload(file.string());
   } catch (const io::CorruptData& e) {
     return e.what();
   }
@@ -125,9 +125,9 @@ std::string refusal(const fs::path& file) {
 TEST(CheckpointFormat, RefusesDamagedTruncatedAndForeignFiles) {
   auto sim = settled_column();
   const std::vector<char> bytes =
-      io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
+      results::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
   const fs::path dir = fresh_dir("refusals");
-  const fs::path good = io::write_checkpoint(dir.string(), 10, bytes);
+  const fs::path good = results::write_checkpoint(dir.string(), 10, bytes);
   EXPECT_EQ(refusal(good), "");
   const std::string original = [&] {
     std::ifstream in(good, std::ios::binary);
@@ -146,20 +146,20 @@ TEST(CheckpointFormat, RefusesDamagedTruncatedAndForeignFiles) {
   EXPECT_EQ(refusal(write("short", original.substr(0, 10))), "shorter than its header");
   EXPECT_EQ(refusal(write("foreign", std::string(64, 'x'))), "not a dssdem checkpoint");
   std::string other_version = original;
-  other_version[8] = static_cast<char>(io::kCheckpointFormat + 1);
+  other_version[8] = static_cast<char>(results::kCheckpointFormat + 1);
   EXPECT_NE(refusal(write("version", other_version)).find("this dssdem reads format"),
             std::string::npos);
   // A payload that passes its checksum but is cut short still fails to decode, not crash.
   std::vector<char> half(bytes.begin(), bytes.begin() + bytes.size() / 2);
-  EXPECT_THROW(io::decode_checkpoint(half), io::CorruptData);
+  EXPECT_THROW(results::decode_checkpoint(half), io::CorruptData);
 }
 
 TEST(CheckpointFormat, KeepsTheNewestTwoAndFallsBack) {
   auto sim = settled_column();
   const std::vector<char> bytes =
-      io::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
+      results::encode_checkpoint(dss::CaseSpec{}, some_run_state(), *sim, {});
   const fs::path dir = fresh_dir("keep");
-  for (int step : {5, 30, 20, 40}) io::write_checkpoint(dir.string(), step, bytes);
+  for (int step : {5, 30, 20, 40}) results::write_checkpoint(dir.string(), step, bytes);
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
     names.push_back(e.path().filename().string());
@@ -169,14 +169,14 @@ TEST(CheckpointFormat, KeepsTheNewestTwoAndFallsBack) {
   std::ofstream(dir / "checkpoint" / "step-000000000040.ckpt", std::ios::binary) << "garbage";
   std::string path;
   std::vector<std::string> skipped;
-  io::read_newest_checkpoint(dir.string(), path, skipped);
+  results::read_newest_checkpoint(dir.string(), path, skipped);
   EXPECT_EQ(fs::path(path).filename(), "step-000000000030.ckpt");
   ASSERT_EQ(skipped.size(), 1u);
   EXPECT_NE(skipped[0].find("step-000000000040.ckpt: shorter than its header"), std::string::npos);
   // None valid: bad input, naming the folder.
   std::ofstream(dir / "checkpoint" / "step-000000000030.ckpt", std::ios::binary) << "garbage";
   skipped.clear();
-  EXPECT_THROW(io::read_newest_checkpoint(dir.string(), path, skipped), io::InputError);
+  EXPECT_THROW(results::read_newest_checkpoint(dir.string(), path, skipped), io::InputError);
 }
 
 }  // namespace

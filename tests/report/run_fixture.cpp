@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "io/force_chains.hpp"
+#include "results/force_chains.hpp"
 
 namespace test_fixture {
 
@@ -36,7 +36,7 @@ double k_wall_at(double g) {
 
 void write_chains(const std::filesystem::path& file, double gamma_pct) {
   std::ofstream f = open(file);
-  f << io::kForceChainHeader << "\n";
+  f << results::kForceChainHeader << "\n";
   const double major = synthetic_chain_direction_deg(gamma_pct) * std::numbers::pi / 180.0;
   const double s = 2.0e-3;  // lattice spacing, m
   // The y = 0 plane links of a lattice: along x, along z and both diagonals of x-z, plus one
@@ -121,7 +121,7 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
         spec.case_id, spec.stiffness_N_per_m, spec.friction, spec.sigma_zz_kPa);
   }
   for (double g : spec.chain_strains_pct)
-    write_chains(root / "forcechains" / io::force_chain_file_name(g), g);
+    write_chains(root / "forcechains" / results::force_chain_file_name(g), g);
 }
 
 }  // namespace test_fixture

@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "io/input_error.hpp"
-#include "io/lab_data.hpp"
 #include "report/paper_tables.hpp"
+#include "results/lab_data.hpp"
 #include "scratch.hpp"
 
 namespace {
@@ -34,7 +34,7 @@ TEST(LabData, ReadsHeaderRowsAndUnmeasuredFields) {
                      "# a comment between rows\n"
                      "30.5, 1.0 ,,0.2\n"
                      "45,2.5,101,\n");
-  const io::LabTest t = io::read_lab_test(path);
+  const results::LabTest t = results::read_lab_test(path);
   EXPECT_EQ(t.test_id, "T-1");
   EXPECT_DOUBLE_EQ(t.e_c, 0.6);
   EXPECT_DOUBLE_EQ(t.sigma_zz_c_kPa, 100.7);
@@ -51,7 +51,7 @@ TEST(LabData, ReadsHeaderRowsAndUnmeasuredFields) {
 }
 
 TEST(LabData, AcceptsAFileWithNoRows) {
-  const io::LabTest t = io::read_lab_test(
+  const results::LabTest t = results::read_lab_test(
       write_temp("empty", kHeader + "gamma_pct,tau_xz_kPa,sigma_zz_kPa,eps_v_pct\n"));
   EXPECT_EQ(t.test_id, "T-1");
   EXPECT_TRUE(t.points.empty());
@@ -62,7 +62,7 @@ TEST(LabData, CasesLabHoldsThePapersTable1) {
   for (const report::PaperLabTest& p : report::kPaperTable1) {
     const std::string path =
         std::string(DSSDEM_SOURCE_DIR) + "/cases/lab/" + std::string(p.id) + ".csv";
-    const io::LabTest t = io::read_lab_test(path);
+    const results::LabTest t = results::read_lab_test(path);
     EXPECT_EQ(t.test_id, p.id);
     EXPECT_DOUBLE_EQ(t.e_c, p.e_c) << path;
     EXPECT_DOUBLE_EQ(t.sigma_zz_c_kPa, p.sigma_zz_c_kPa) << path;
@@ -119,7 +119,7 @@ TEST(LabData, EachDefectNamesFileLineAndWhatWasExpected) {
   for (const BadCase& c : cases) {
     const std::string path = write_temp(c.name, c.text);
     try {
-      io::read_lab_test(path);
+      results::read_lab_test(path);
       ADD_FAILURE() << c.name << ": accepted";
     } catch (const io::InputError& e) {
       const std::string msg = e.what();
@@ -133,7 +133,7 @@ TEST(LabData, EachDefectNamesFileLineAndWhatWasExpected) {
 }
 
 TEST(LabData, MissingFileIsAnInputError) {
-  EXPECT_THROW(io::read_lab_test("/nonexistent/dssdem/lab.csv"), io::InputError);
+  EXPECT_THROW(results::read_lab_test("/nonexistent/dssdem/lab.csv"), io::InputError);
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/force_chains.hpp"
 #include "report/report.hpp"
+#include "results/force_chains.hpp"
 #include "run_fixture.hpp"
 #include "scratch.hpp"
 
@@ -112,10 +112,10 @@ TEST(Report, TwoRunsAndLabDataGiveEveryFigureAndAPageThatEmbedsThem) {
 
   // The force-chain data drawn are exactly the contacts of the central plane y = 0 (the
   // fixture's other layers lie 4 mm off it, outside the one-diameter slab).
-  const std::vector<io::ForceChainContact> all =
-      io::read_force_chains((fx.root / "run100/forcechains/contacts_gamma_4.00pct.csv").string());
+  const std::vector<results::ForceChainContact> all = results::read_force_chains(
+      (fx.root / "run100/forcechains/contacts_gamma_4.00pct.csv").string());
   std::size_t central = 0;
-  for (const io::ForceChainContact& c : all) central += std::abs(c.point_m.y) < 1e-9;
+  for (const results::ForceChainContact& c : all) central += std::abs(c.point_m.y) < 1e-9;
   const std::string drawn = slurp(fx.root / "out/gnuplot/chains_0_1.dat");
   EXPECT_EQ(count(drawn, "\n") - 2, central);  // less the two comment lines
   EXPECT_GT(central, 0u);

@@ -8,9 +8,9 @@
 #include <fstream>
 
 #include "dem/contacts.hpp"
-#include "io/force_chains.hpp"
 #include "io/input_error.hpp"
 #include "report/fabric.hpp"
+#include "results/force_chains.hpp"
 #include "scratch.hpp"
 #include "sim_fixture.hpp"
 
@@ -18,8 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-io::ForceChainContact branch(double dx, double dz, double fn, double cy = 0.0) {
-  io::ForceChainContact c;
+results::ForceChainContact branch(double dx, double dz, double fn, double cy = 0.0) {
+  results::ForceChainContact c;
   c.first_m = {0.0, cy, 0.0};
   c.second_m = {dx, cy, dz};
   c.point_m = {0.5 * dx, cy, 0.5 * dz};
@@ -33,8 +33,8 @@ TEST(ForceChains, FileFromASimulationReadsBackContactForContact) {
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) { views.push_back(c); });
   ASSERT_FALSE(views.empty());
   const std::string path = test_fixture::scratch_path("chains.csv").string();
-  io::write_force_chains(sim, path);
-  const std::vector<io::ForceChainContact> rows = io::read_force_chains(path);
+  results::write_force_chains(sim, path);
+  const std::vector<results::ForceChainContact> rows = results::read_force_chains(path);
   ASSERT_EQ(rows.size(), views.size());
   const dem::Particles& p = sim.particles();
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -51,29 +51,29 @@ TEST(ForceChains, FileFromASimulationReadsBackContactForContact) {
                 1e-10);
   }
   double fs_sum = 0.0;
-  for (const io::ForceChainContact& r : rows) fs_sum += r.fs_N;
+  for (const results::ForceChainContact& r : rows) fs_sum += r.fs_N;
   EXPECT_GT(fs_sum, 0.0) << "the fixture's sliding contacts load their shear springs";
 }
 
 TEST(ForceChains, FileNameCarriesTheStrainWithTwoDecimals) {
-  EXPECT_EQ(io::force_chain_file_name(0.0), "contacts_gamma_0.00pct.csv");
-  EXPECT_EQ(io::force_chain_file_name(-1e-4), "contacts_gamma_0.00pct.csv");
-  EXPECT_EQ(io::force_chain_file_name(4.0), "contacts_gamma_4.00pct.csv");
-  EXPECT_EQ(io::force_chain_gamma_pct("contacts_gamma_4.00pct.csv").value_or(-1), 4.0);
-  EXPECT_EQ(io::force_chain_gamma_pct("contacts_gamma_12.50pct.csv").value_or(-1), 12.5);
-  EXPECT_FALSE(io::force_chain_gamma_pct("contacts_gamma_pct.csv"));
-  EXPECT_FALSE(io::force_chain_gamma_pct("contacts_gamma_4.00pct.csv.bak"));
-  EXPECT_FALSE(io::force_chain_gamma_pct("history.csv"));
+  EXPECT_EQ(results::force_chain_file_name(0.0), "contacts_gamma_0.00pct.csv");
+  EXPECT_EQ(results::force_chain_file_name(-1e-4), "contacts_gamma_0.00pct.csv");
+  EXPECT_EQ(results::force_chain_file_name(4.0), "contacts_gamma_4.00pct.csv");
+  EXPECT_EQ(results::force_chain_gamma_pct("contacts_gamma_4.00pct.csv").value_or(-1), 4.0);
+  EXPECT_EQ(results::force_chain_gamma_pct("contacts_gamma_12.50pct.csv").value_or(-1), 12.5);
+  EXPECT_FALSE(results::force_chain_gamma_pct("contacts_gamma_pct.csv"));
+  EXPECT_FALSE(results::force_chain_gamma_pct("contacts_gamma_4.00pct.csv.bak"));
+  EXPECT_FALSE(results::force_chain_gamma_pct("history.csv"));
 }
 
 TEST(ForceChains, ReaderNamesTheLineAndColumnOfADefect) {
   const std::string path = test_fixture::scratch_path("chains_bad.csv").string();
   std::ofstream(path) << "x1,y1\n";
-  EXPECT_THROW(io::read_force_chains(path), io::InputError);
-  std::ofstream(path) << io::kForceChainHeader
+  EXPECT_THROW(results::read_force_chains(path), io::InputError);
+  std::ofstream(path) << results::kForceChainHeader
                       << "\n0,0,0,1,0,0,0.5,0,0,3,0\n0,0,0,1,0,0,0.5,0,0,x,0\n";
   try {
-    io::read_force_chains(path);
+    results::read_force_chains(path);
     FAIL() << "expected an error";
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path + ":3: column 10"), std::string::npos) << e.what();
@@ -91,7 +91,7 @@ TEST(Fabric, OrientationIsFoldedToAHalfCircleFromX) {
 }
 
 TEST(Fabric, RoseOfVerticalStrongChainsPointsUpAndIsFullyAnisotropic) {
-  std::vector<io::ForceChainContact> c;
+  std::vector<results::ForceChainContact> c;
   for (int k = 0; k < 10; ++k) c.push_back(branch(0.0, 2e-3, 10.0));  // strong, vertical
   for (int k = 0; k < 10; ++k) c.push_back(branch(2e-3, 0.0, 1.0));   // weak, horizontal
   const report::Rose rose = report::strong_contact_rose(c, 10.0);
@@ -105,7 +105,7 @@ TEST(Fabric, RoseOfVerticalStrongChainsPointsUpAndIsFullyAnisotropic) {
 
 TEST(Fabric, PrincipalDirectionOfTwoEqualFamiliesLiesBetweenThem) {
   // Strong chains at 95 and 145 degrees in equal numbers: the fabric's major axis bisects them.
-  std::vector<io::ForceChainContact> c;
+  std::vector<results::ForceChainContact> c;
   for (double deg : {95.0, 145.0}) {
     const double a = deg * M_PI / 180.0;
     for (int k = 0; k < 6; ++k) c.push_back(branch(1e-3 * std::cos(a), 1e-3 * std::sin(a), 5.0));
@@ -123,9 +123,9 @@ TEST(Fabric, PrincipalDirectionOfTwoEqualFamiliesLiesBetweenThem) {
 }
 
 TEST(Fabric, SlabKeepsContactsNearTheMidPlane) {
-  const std::vector<io::ForceChainContact> c = {branch(2e-3, 0, 1, 0.0), branch(2e-3, 0, 1, 0.9e-3),
-                                                branch(2e-3, 0, 1, -1.1e-3),
-                                                branch(2e-3, 0, 1, -0.5e-3)};
+  const std::vector<results::ForceChainContact> c = {
+      branch(2e-3, 0, 1, 0.0), branch(2e-3, 0, 1, 0.9e-3), branch(2e-3, 0, 1, -1.1e-3),
+      branch(2e-3, 0, 1, -0.5e-3)};
   EXPECT_NEAR(report::mean_branch_length_m(c), 2e-3, 1e-15);
   EXPECT_NEAR(report::mean_contact_y_m(c), -0.175e-3, 1e-15);
   const std::vector<std::size_t> in = report::slab_contacts(c, 0.0, 1e-3);

@@ -11,8 +11,8 @@
 
 #include "../support/process_temp_dir.hpp"
 #include "../unit/scratch_files.hpp"
-#include "io/case_config.hpp"
 #include "io/input_error.hpp"
+#include "results/case_config.hpp"
 #include "study/calibration_spec.hpp"
 #include "study/case_variant.hpp"
 #include "study/evaluation_table.hpp"
@@ -34,7 +34,7 @@ TEST(Misfit, InterpolatesTheRunAtTheLabStrainsAndWeighsEachTerm) {
   // Run: stress ratio 0.1 gamma (gamma in %), eps_v = -0.2 gamma; samples at 0, 1, 2 %.
   std::vector<report::ShearSample> run;
   for (double g : {0.0, 1.0, 2.0}) run.push_back({g, 0.0, 100.0, 0.1 * g, -0.2 * g, kNaN, kNaN});
-  io::LabTest lab;
+  results::LabTest lab;
   lab.e_c = 0.60;
   lab.sigma_zz_c_kPa = 100.0;
   lab.points = {
@@ -61,7 +61,7 @@ TEST(Misfit, TheModulusTermComparesTheSecantModulusAtTheFirstReading) {
   std::vector<report::ShearSample> run;
   for (double g : {0.0, 0.05, 1.0})
     run.push_back({g, 0.0, 100.0, g <= 0.05 ? 2.0 * g : 0.1, 0.0, kNaN, kNaN});
-  io::LabTest lab;
+  results::LabTest lab;
   lab.e_c = 0.60;
   lab.sigma_zz_c_kPa = 100.0;
   lab.points = {
@@ -89,7 +89,7 @@ TEST(Misfit, TheModulusTermComparesTheSecantModulusAtTheFirstReading) {
 
 TEST(Misfit, ALabTestWithoutReadingsCountsOnlyItsVoidRatio) {
   std::vector<report::ShearSample> run = {{0.0, 0.0, 100.0, 0.0, 0.0, kNaN, kNaN}};
-  io::LabTest lab;
+  results::LabTest lab;
   lab.e_c = 0.6;
   const study::RunMisfit r = study::run_misfit(lab, run, 0.61, {});
   EXPECT_EQ(r.stress_ratio_points, 0u);
@@ -137,7 +137,7 @@ TEST(CaseVariant, SetsKeysAndTheResultIsAValidCase) {
                                              {"measurement.sphere_radius_mm", 2.5}});
   const std::string path = scratch("variant.toml");
   test_files::write_text(path, text);
-  const dss::CaseSpec c = io::read_case(path);
+  const dss::CaseSpec c = results::read_case(path);
   EXPECT_EQ(c.id, "X-1");
   EXPECT_EQ(c.contact.friction, 0.123);
   EXPECT_EQ(c.walls.normal_stiffness_N_per_m, 7.5e5);

@@ -1,4 +1,4 @@
-#include "io/force_chains.hpp"
+#include "results/force_chains.hpp"
 
 #include <fmt/format.h>
 
@@ -14,11 +14,11 @@
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 
-namespace io {
+namespace results {
 
 void write_force_chains(const dem::Simulation& sim, const std::string& path) {
   const dem::Particles& p = sim.particles();
-  std::unique_ptr<std::FILE, FileCloser> f(open_for_writing(path));
+  std::unique_ptr<std::FILE, io::FileCloser> f(io::open_for_writing(path));
   fmt::print(f.get(), "{}\n", kForceChainHeader);
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
     const dem::Vec3 &a = p.position_m[c.i], &b = p.position_m[c.j], &x = c.point_m;
@@ -56,15 +56,15 @@ std::optional<double> force_chain_gamma_pct(const std::string& file_name) {
 
 std::vector<ForceChainContact> read_force_chains(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the force-chain file", path));
+  if (!in) throw io::InputError(fmt::format("{}: cannot open the force-chain file", path));
   std::string line;
   if (!std::getline(in, line)) {
-    throw InputError(
+    throw io::InputError(
         fmt::format("{}:1: empty file, expected the header {}", path, kForceChainHeader));
   }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != kForceChainHeader) {
-    throw InputError(
+    throw io::InputError(
         fmt::format("{}:1: found the header \"{}\", expected {}", path, line, kForceChainHeader));
   }
   std::vector<ForceChainContact> out;
@@ -79,7 +79,7 @@ std::vector<ForceChainContact> read_force_chains(const std::string& path) {
       const bool last = k == 10;
       if (r.ec != std::errc() || !std::isfinite(v[k]) ||
           (last ? r.ptr != end : (r.ptr == end || *r.ptr != ','))) {
-        throw InputError(fmt::format(
+        throw io::InputError(fmt::format(
             "{}:{}: column {}: expected a finite number and {} ({} "
             "fields: {})",
             path, line_no, k + 1, last ? "the end of the line" : "a comma", 11, kForceChainHeader));
@@ -91,4 +91,4 @@ std::vector<ForceChainContact> read_force_chains(const std::string& path) {
   return out;
 }
 
-}  // namespace io
+}  // namespace results

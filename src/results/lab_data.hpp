@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace io {
+namespace results {
 
 // One reading of a drained DSS test. sigma_zz_kPa and eps_v_pct are NaN where the file leaves
 // them empty (not measured). Signs as everywhere in dssdem: compression and contraction positive.
@@ -37,4 +37,4 @@ LabTest read_lab_test(const std::string& path);
 // The keys a lab file's header may hold, required ones first.
 const std::vector<std::string>& lab_header_keys();
 
-}  // namespace io
+}  // namespace results

@@ -12,11 +12,11 @@
 #include <fstream>
 
 #include "io/binary_io.hpp"
-#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
+#include "results/checkpoint.hpp"
 
-namespace io {
+namespace results {
 
 namespace {
 namespace fs = std::filesystem;
@@ -54,7 +54,7 @@ std::vector<fs::path> checkpoint_files(const std::string& run_dir) {
 // rename cannot leave a renamed but empty file.
 void sync_file(std::FILE* f, const std::string& path) {
   if (std::fflush(f) != 0 || std::ferror(f) || ::fsync(::fileno(f)) != 0) {
-    throw OutputError(
+    throw io::OutputError(
         fmt::format("{}: cannot write the checkpoint: {}", path, std::strerror(errno)));
   }
 }
@@ -77,7 +77,7 @@ std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
   const std::string dir = checkpoint_dir(run_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
+  if (ec) throw io::OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
   const std::string path = dir + "/" + file_name(step);
   const std::string tmp = path + ".tmp";
   Header h{};
@@ -85,23 +85,23 @@ std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
   h.format = kCheckpointFormat;
   h.byte_order = kByteOrder;
   h.double_size = sizeof(double);
-  h.crc = crc32(payload.data(), payload.size());
+  h.crc = io::crc32(payload.data(), payload.size());
   h.payload_size = payload.size();
   {
-    std::unique_ptr<std::FILE, FileCloser> f(open_for_writing(tmp, "wb"));
+    std::unique_ptr<std::FILE, io::FileCloser> f(io::open_for_writing(tmp, "wb"));
     if (std::fwrite(&h, sizeof h, 1, f.get()) != 1 ||
         std::fwrite(payload.data(), 1, payload.size(), f.get()) != payload.size()) {
       const int err = errno;
       f.reset();
       fs::remove(tmp, ec);
-      throw OutputError(
+      throw io::OutputError(
           fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(err)));
     }
     sync_file(f.get(), tmp);
   }
   fs::rename(tmp, path, ec);
   if (ec)
-    throw OutputError(
+    throw io::OutputError(
         fmt::format("{}: cannot rename the checkpoint into place: {}", path, ec.message()));
   sync_dir(dir);
   // Keep the newest few; older ones (and temporary files a crash left) go.
@@ -115,29 +115,30 @@ std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
 
 std::vector<char> read_checkpoint_payload(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CorruptData("cannot be opened");
+  if (!in) throw io::CorruptData("cannot be opened");
   Header h{};
-  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) throw CorruptData("shorter than its header");
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h))
+    throw io::CorruptData("shorter than its header");
   if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
-    throw CorruptData("not a dssdem checkpoint");
+    throw io::CorruptData("not a dssdem checkpoint");
   if (h.byte_order != kByteOrder || h.double_size != sizeof(double)) {
-    throw CorruptData("written on a machine of another byte order or number size");
+    throw io::CorruptData("written on a machine of another byte order or number size");
   }
   if (h.format != kCheckpointFormat) {
-    throw CorruptData(
+    throw io::CorruptData(
         fmt::format("format {}, this dssdem reads format {}", h.format, kCheckpointFormat));
   }
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec || size != sizeof h + h.payload_size) {
-    throw CorruptData(
+    throw io::CorruptData(
         fmt::format("{} bytes, its header says {} (truncated?)", size, sizeof h + h.payload_size));
   }
   std::vector<char> payload(h.payload_size);
   if (!in.read(payload.data(), static_cast<std::streamsize>(payload.size())))
-    throw CorruptData("truncated");
-  if (crc32(payload.data(), payload.size()) != h.crc)
-    throw CorruptData("checksum mismatch (damaged)");
+    throw io::CorruptData("truncated");
+  if (io::crc32(payload.data(), payload.size()) != h.crc)
+    throw io::CorruptData("checksum mismatch (damaged)");
   return payload;
 }
 
@@ -149,14 +150,14 @@ Checkpoint read_newest_checkpoint(const std::string& run_dir, std::string& path,
       Checkpoint c = decode_checkpoint(read_checkpoint_payload(f.string()));
       path = f.string();
       return c;
-    } catch (const CorruptData& e) {
+    } catch (const io::CorruptData& e) {
       skipped.push_back(fmt::format("{}: {}", f.string(), e.what()));
     }
   }
   std::string detail =
       files.empty() ? "there is none" : fmt::format("none of its {} files is valid", files.size());
   for (const std::string& s : skipped) detail += "; " + s;
-  throw InputError(
+  throw io::InputError(
       fmt::format("{}: no checkpoint to resume from ({}); expected the folder of a "
                   "`dssdem run` that wrote one",
                   checkpoint_dir(run_dir), detail));
@@ -167,4 +168,4 @@ void remove_checkpoints(const std::string& run_dir) {
   fs::remove_all(checkpoint_dir(run_dir), ec);
 }
 
-}  // namespace io
+}  // namespace results

@@ -1,4 +1,4 @@
-#include "io/run_outputs.hpp"
+#include "results/run_outputs.hpp"
 
 #include <fmt/format.h>
 
@@ -10,22 +10,15 @@
 
 #include "dss/summary.hpp"
 #include "io/input_error.hpp"
-#include "io/mode_summary.hpp"
+#include "results/mode_summary.hpp"
 
-namespace io {
+namespace results {
 
-namespace {
-void check_written(std::FILE* f, const std::string& path) {
-  if (std::fflush(f) != 0 || std::ferror(f)) {
-    throw OutputError(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
-  }
-}
-}  // namespace
-
-HistoryWriter::HistoryWriter(const std::string& path) : path_(path), file_(open_for_writing(path)) {
+HistoryWriter::HistoryWriter(const std::string& path)
+    : path_(path), file_(io::open_for_writing(path)) {
   const std::string header = dss::history_header();
   std::fputs(header.c_str(), file_.get());
-  check_written(file_.get(), path_);
+  io::check_written(file_.get(), path_);
   bytes_ = header.size();
 }
 
@@ -33,7 +26,7 @@ HistoryWriter::HistoryWriter(const std::string& path, std::uint64_t keep_bytes) 
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size < keep_bytes) {
-    throw InputError(
+    throw io::InputError(
         fmt::format("{}: {} bytes, expected at least the {} the checkpoint recorded "
                     "(the file was changed or cut after the run)",
                     path, ec ? 0 : size, keep_bytes));
@@ -41,26 +34,26 @@ HistoryWriter::HistoryWriter(const std::string& path, std::uint64_t keep_bytes) 
   // The rows written after the checkpoint are cut: the resumed run writes them again.
   std::filesystem::resize_file(path, keep_bytes, ec);
   if (ec)
-    throw OutputError(
+    throw io::OutputError(
         fmt::format("{}: cannot cut to {} bytes: {}", path, keep_bytes, ec.message()));
-  file_.reset(open_for_writing(path, "a"));
+  file_.reset(io::open_for_writing(path, "a"));
   bytes_ = keep_bytes;
 }
 
 void HistoryWriter::write(const dss::Sample& s) {
   const std::string row = dss::history_row(s);
   std::fputs(row.c_str(), file_.get());
-  check_written(file_.get(), path_);
+  io::check_written(file_.get(), path_);
   bytes_ += row.size();
 }
 
 LogWriter::LogWriter(const std::string& path, bool append)
-    : path_(path), file_(open_for_writing(path, append ? "a" : "w")) {}
+    : path_(path), file_(io::open_for_writing(path, append ? "a" : "w")) {}
 
 void LogWriter::line(const std::string& text) {
   std::fputs(text.c_str(), file_.get());
   std::fputc('\n', file_.get());
-  check_written(file_.get(), path_);
+  io::check_written(file_.get(), path_);
 }
 
 nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
@@ -104,16 +97,4 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   return j;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::unique_ptr<std::FILE, FileCloser> f(open_for_writing(tmp));
-    std::fputs(text.c_str(), f.get());
-    check_written(f.get(), tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
-}
-
-}  // namespace io
+}  // namespace results

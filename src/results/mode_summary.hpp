@@ -7,8 +7,8 @@
 
 #include "dss/dss_run.hpp"
 
-namespace io {
+namespace results {
 
 void add_mode_keys(const dss::DssRun& run, nlohmann::json& summary);
 
-}  // namespace io
+}  // namespace results

@@ -1,4 +1,4 @@
-#include "io/case_config.hpp"
+#include "results/case_config.hpp"
 
 #include <fmt/format.h>
 
@@ -9,93 +9,95 @@
 #include "io/scene_config.hpp"
 #include "io/toml_reader.hpp"
 
-namespace io {
+namespace results {
 
 namespace {
 constexpr double mm = 1.0e-3, kPa = 1.0e3, pct = 1.0e-2, msec = 1.0e-3;
 
-void read_specimen(TableReader t, dss::SpecimenSpec& s) {
-  s.diameter_m = mm * t.number("diameter_mm", 70.0, Bounds::positive());
-  s.height_m = mm * t.number("height_mm", 20.0, Bounds::positive());
-  s.ball_diameter_m = mm * t.number("ball_diameter_mm", 2.0, Bounds::positive());
+void read_specimen(io::TableReader t, dss::SpecimenSpec& s) {
+  s.diameter_m = mm * t.number("diameter_mm", 70.0, io::Bounds::positive());
+  s.height_m = mm * t.number("height_mm", 20.0, io::Bounds::positive());
+  s.ball_diameter_m = mm * t.number("ball_diameter_mm", 2.0, io::Bounds::positive());
   s.n_balls = t.integer("n_balls", 10000, 1, 50'000'000);
-  s.specific_gravity = t.number("specific_gravity", 2.67, Bounds::positive());
+  s.specific_gravity = t.number("specific_gravity", 2.67, io::Bounds::positive());
   s.seed = static_cast<std::uint64_t>(t.integer("seed", 1, 0, INT64_MAX));
   s.lateral = t.string("lateral", "cylinder", {"cylinder", "rings"}) == "rings"
                   ? dss::LateralBoundary::rings
                   : dss::LateralBoundary::cylinder;
-  s.ring_height_m = mm * t.number("ring_height_mm", 2.0, Bounds::positive());
+  s.ring_height_m = mm * t.number("ring_height_mm", 2.0, io::Bounds::positive());
   t.finish();
 }
 
-void read_generation(TableReader t, dss::GenerationSpec& g) {
-  g.radius_multiplier = t.number("radius_multiplier", 0.0, Bounds::non_negative());
+void read_generation(io::TableReader t, dss::GenerationSpec& g) {
+  g.radius_multiplier = t.number("radius_multiplier", 0.0, io::Bounds::non_negative());
   if (g.radius_multiplier != 0.0 && g.radius_multiplier < 1.0) {
-    throw InputError(
+    throw io::InputError(
         t.where("radius_multiplier") +
         fmt::format(": found {}, expected 0 (automatic) or a number >= 1", g.radius_multiplier));
   }
-  g.friction = t.number("friction", 0.0, Bounds::non_negative());
-  g.stiffness_N_per_m = t.number("stiffness_N_per_m", 0.0, Bounds::non_negative());
+  g.friction = t.number("friction", 0.0, io::Bounds::non_negative());
+  g.stiffness_N_per_m = t.number("stiffness_N_per_m", 0.0, io::Bounds::non_negative());
   g.growth_steps = t.integer("growth_steps", 40000, 1, INT64_MAX);
-  g.settle_speed_m_s = mm * t.number("settle_speed_mm_per_s", 0.1, Bounds::positive());
+  g.settle_speed_m_s = mm * t.number("settle_speed_mm_per_s", 0.1, io::Bounds::positive());
   g.settle_max_steps = t.integer("settle_max_steps", 100000, 0, INT64_MAX);
-  g.dt_s = t.number("dt_s", 0.5e-6, Bounds::positive());
+  g.dt_s = t.number("dt_s", 0.5e-6, io::Bounds::positive());
   g.sample_every_steps = t.integer("sample_every_steps", 2000, 1, INT64_MAX);
   t.finish();
 }
 
-void read_contact(TableReader t, dss::ContactSpec& c) {
-  c.normal_stiffness_N_per_m = t.number("stiffness_N_per_m", 5.0e5, Bounds::positive());
+void read_contact(io::TableReader t, dss::ContactSpec& c) {
+  c.normal_stiffness_N_per_m = t.number("stiffness_N_per_m", 5.0e5, io::Bounds::positive());
   c.shear_stiffness_N_per_m =
-      t.number("shear_stiffness_N_per_m", c.normal_stiffness_N_per_m, Bounds::positive());
-  c.friction = t.number("friction", 0.2, Bounds::non_negative());
-  c.damping = read_damping(t);
+      t.number("shear_stiffness_N_per_m", c.normal_stiffness_N_per_m, io::Bounds::positive());
+  c.friction = t.number("friction", 0.2, io::Bounds::non_negative());
+  c.damping = io::read_damping(t);
   t.finish();
 }
 
-void read_walls(TableReader t, dss::WallSpec& w) {
-  w.normal_stiffness_N_per_m = t.number("stiffness_N_per_m", 5.0e5, Bounds::positive());
+void read_walls(io::TableReader t, dss::WallSpec& w) {
+  w.normal_stiffness_N_per_m = t.number("stiffness_N_per_m", 5.0e5, io::Bounds::positive());
   w.shear_stiffness_N_per_m =
-      t.number("shear_stiffness_N_per_m", w.normal_stiffness_N_per_m, Bounds::positive());
+      t.number("shear_stiffness_N_per_m", w.normal_stiffness_N_per_m, io::Bounds::positive());
   t.finish();
 }
 
-void read_consolidation(TableReader t, dss::ConsolidationSpec& c) {
-  c.sigma_zz_Pa = kPa * t.number("sigma_zz_kPa", 100.0, Bounds::positive());
-  c.platen_speed_m_s = mm * t.number("platen_speed_mm_per_s", 2.0, Bounds::positive());
-  c.dt_s = t.number("dt_s", 1.0e-6, Bounds::positive());
-  c.wall_friction = t.number("wall_friction", 0.0, Bounds::non_negative());
+void read_consolidation(io::TableReader t, dss::ConsolidationSpec& c) {
+  c.sigma_zz_Pa = kPa * t.number("sigma_zz_kPa", 100.0, io::Bounds::positive());
+  c.platen_speed_m_s = mm * t.number("platen_speed_mm_per_s", 2.0, io::Bounds::positive());
+  c.dt_s = t.number("dt_s", 1.0e-6, io::Bounds::positive());
+  c.wall_friction = t.number("wall_friction", 0.0, io::Bounds::non_negative());
   c.servo_alpha = t.number("servo_alpha", 0.5, {0.0, 1.0, true, false});
   c.servo_max_speed_m_s =
-      mm * t.number("servo_max_speed_mm_per_s", c.platen_speed_m_s / mm, Bounds::positive());
-  c.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
-  c.unbalanced_ratio_tolerance = t.number("unbalanced_ratio_tolerance", 1.0e-3, Bounds::positive());
+      mm * t.number("servo_max_speed_mm_per_s", c.platen_speed_m_s / mm, io::Bounds::positive());
+  c.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, io::Bounds::positive());
+  c.unbalanced_ratio_tolerance =
+      t.number("unbalanced_ratio_tolerance", 1.0e-3, io::Bounds::positive());
   c.equilibrium_max_steps = t.integer("equilibrium_max_steps", 200000, 1, INT64_MAX);
   c.sample_every_steps = t.integer("sample_every_steps", 2000, 1, INT64_MAX);
   t.finish();
 }
 
-void read_shear(TableReader t, dss::ShearSpec& s) {
+void read_shear(io::TableReader t, dss::ShearSpec& s) {
   const std::string mode = t.string("mode", "drained", {"drained", "constant_volume", "cyclic"});
   s.mode = mode == "cyclic"            ? dss::ShearMode::cyclic
            : mode == "constant_volume" ? dss::ShearMode::constant_volume
                                        : dss::ShearMode::drained;
-  s.rate_per_s = t.number("rate_per_s", 2.5, Bounds::positive());
-  s.dt_s = t.number("dt_s", 0.5e-6, Bounds::positive());
+  s.rate_per_s = t.number("rate_per_s", 2.5, io::Bounds::positive());
+  s.dt_s = t.number("dt_s", 0.5e-6, io::Bounds::positive());
   s.gamma_max = pct * t.number("gamma_max_pct", 10.0, {0.0, 100.0, false, false});
-  s.cap_friction = t.number("cap_friction", 10.0, Bounds::non_negative());
-  s.lateral_friction = t.number("lateral_friction", 0.0, Bounds::non_negative());
-  s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, Bounds::positive());
-  s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, Bounds::positive());
-  s.servo_integral_time_s = msec * t.number("servo_integral_time_ms", 0.3, Bounds::non_negative());
+  s.cap_friction = t.number("cap_friction", 10.0, io::Bounds::non_negative());
+  s.lateral_friction = t.number("lateral_friction", 0.0, io::Bounds::non_negative());
+  s.sigma_tolerance_Pa = kPa * t.number("sigma_tolerance_kPa", 0.5, io::Bounds::positive());
+  s.servo_max_speed_m_s = mm * t.number("servo_max_speed_mm_per_s", 50.0, io::Bounds::positive());
+  s.servo_integral_time_s =
+      msec * t.number("servo_integral_time_ms", 0.3, io::Bounds::non_negative());
   s.sample_every_gamma = pct * t.number("sample_every_gamma_pct", 0.025, {0.0, 0.05, true, false});
   s.cylinder_holds_volume =
       t.string("constant_volume_caps", "fixed", {"fixed", "hold_volume"}) == "hold_volume";
   t.finish();
 }
 
-void read_cyclic(TableReader t, dss::CyclicSpec& c) {
+void read_cyclic(io::TableReader t, dss::CyclicSpec& c) {
   c.control = t.string("control", "stress", {"stress", "strain"}) == "strain"
                   ? dss::CyclicControl::strain
                   : dss::CyclicControl::stress;
@@ -106,10 +108,11 @@ void read_cyclic(TableReader t, dss::CyclicSpec& c) {
   c.waveform = t.string("waveform", "sine", {"sine", "triangle"}) == "triangle"
                    ? dss::Waveform::triangle
                    : dss::Waveform::sine;
-  c.frequency_Hz = t.number("frequency_Hz", 50.0, Bounds::positive());
+  c.frequency_Hz = t.number("frequency_Hz", 50.0, io::Bounds::positive());
   c.cycles = t.integer("cycles", 20, 1, 1'000'000);
   c.samples_per_cycle = t.integer("samples_per_cycle", 100, 8, 100'000);
-  c.liquefaction_gamma_sa = pct * t.number("liquefaction_gamma_sa_pct", 3.75, Bounds::positive());
+  c.liquefaction_gamma_sa =
+      pct * t.number("liquefaction_gamma_sa_pct", 3.75, io::Bounds::positive());
   c.liquefaction_r_u = t.number("liquefaction_r_u", 0.95, {0.0, 1.0, true, false});
   const std::string criterion =
       t.string("liquefaction_criterion", "either", {"either", "both", "gamma", "r_u"});
@@ -119,7 +122,7 @@ void read_cyclic(TableReader t, dss::CyclicSpec& c) {
                                        : dss::LiquefactionCriterion::either;
   c.stop_at_liquefaction = t.boolean("stop_at_liquefaction", true);
   c.controller_alpha = t.number("controller_alpha", 0.5, {0.0, 1.0, true, false});
-  c.max_rate_per_s = t.number("max_rate_per_s", 10.0, Bounds::positive());
+  c.max_rate_per_s = t.number("max_rate_per_s", 10.0, io::Bounds::positive());
   t.finish();
 }
 
@@ -153,14 +156,14 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
   const dss::SpecimenSpec& sp = spec.specimen;
   const double r = 0.5 * sp.ball_diameter_m;
   if (sp.ball_diameter_m >= sp.height_m || sp.ball_diameter_m >= sp.diameter_m) {
-    throw InputError(fmt::format(
+    throw io::InputError(fmt::format(
         "{}: found {} mm, expected less than the specimen's height ({} mm) and diameter ({} mm)",
         at("specimen", "ball_diameter_mm"), sp.ball_diameter_m / mm, sp.height_m / mm,
         sp.diameter_m / mm));
   }
   const double fill = dss::fill_fraction(sp);
   if (fill > dss::kMaxFillFraction) {
-    throw InputError(fmt::format(
+    throw io::InputError(fmt::format(
         "{}: found {}, which would fill {:.3f} of the specimen; expected at most {:.2f} (about {} "
         "balls of {} mm) since radius expansion cannot reach a denser packing",
         at("specimen", "n_balls"), sp.n_balls, fill, dss::kMaxFillFraction, dss::max_balls(sp),
@@ -171,7 +174,7 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
   const double m = dss::radius_multiplier(spec);
   const double placement_fill = fill / (m * m * m);
   if (placement_fill > dss::kMaxPlacementFillFraction) {
-    throw InputError(fmt::format(
+    throw io::InputError(fmt::format(
         "{}: found {}, with which the balls would be placed at a fill fraction of {:.3f}; expected "
         "at least {:.3f} (or 0, automatic) so that they can be placed at random without overlap "
         "(at most {:.2f})",
@@ -180,7 +183,7 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
   }
   const double ms = spec.measurement.sphere_radius_m;
   if (ms > 0.5 * sp.height_m - r || ms > 0.5 * sp.diameter_m - r) {
-    throw InputError(fmt::format(
+    throw io::InputError(fmt::format(
         "{}: found {} mm, expected at most {} mm so that the sphere stays a ball radius inside "
         "the specimen (half height {} mm)",
         at("measurement", "sphere_radius_mm"), ms / mm,
@@ -190,14 +193,14 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
     const dss::CyclicSpec& c = spec.shear.cyclic;
     const double steps_per_cycle = 1.0 / (c.frequency_Hz * spec.shear.dt_s);
     if (steps_per_cycle < static_cast<double>(c.samples_per_cycle)) {
-      throw InputError(fmt::format(
+      throw io::InputError(fmt::format(
           "{}: found {}, expected at most the {:.0f} steps of a cycle (1 / (frequency_Hz {} x "
           "[shear] dt_s {:.4g})); use fewer samples or a lower frequency",
           at("cyclic", "samples_per_cycle"), c.samples_per_cycle, std::floor(steps_per_cycle),
           c.frequency_Hz, spec.shear.dt_s));
     }
     if (c.control == dss::CyclicControl::strain && c.gamma_amplitude >= spec.shear.gamma_max) {
-      throw InputError(fmt::format(
+      throw io::InputError(fmt::format(
           "{}: found {}, expected less than [shear] gamma_max_pct {} (a cyclic run stops when "
           "|gamma| reaches gamma_max_pct)",
           at("cyclic", "gamma_amplitude_pct"), c.gamma_amplitude / pct,
@@ -219,7 +222,7 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
         s.section == std::string("generation") ? dss::generation_stage_spec(spec) : spec,
         s.ball_radius_m);
     if (s.dt > crit.dt_s) {
-      throw InputError(fmt::format(
+      throw io::InputError(fmt::format(
           "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
           "mode with these stiffnesses and damping ratios); use a smaller dt_s or smaller damping "
           "ratios",
@@ -234,22 +237,22 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path);
 }  // namespace
 
 dss::CaseSpec read_case(const std::string& path) {
-  return read_case_table(parse_toml_file(path), path);
+  return read_case_table(io::parse_toml_file(path), path);
 }
 
 dss::CaseSpec read_case_text(const std::string& text, const std::string& name) {
-  return read_case_table(parse_toml_text(text, name), name);
+  return read_case_table(io::parse_toml_text(text, name), name);
 }
 
 namespace {
 dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) {
-  TableReader top(root, path, "");
+  io::TableReader top(root, path, "");
   dss::CaseSpec spec;
   spec.id = top.required_string("id");
   if (spec.id.empty() || spec.id.find_first_of("/\\ \t") != std::string::npos) {
-    throw InputError(top.where("id") + fmt::format(": found \"{}\", expected a non-empty name "
-                                                   "without spaces or slashes",
-                                                   spec.id));
+    throw io::InputError(top.where("id") + fmt::format(": found \"{}\", expected a non-empty name "
+                                                       "without spaces or slashes",
+                                                       spec.id));
   }
   read_specimen(top.table("specimen"), spec.specimen);
   read_generation(top.table("generation"), spec.generation);
@@ -259,12 +262,13 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) 
   read_shear(top.table("shear"), spec.shear);
   read_cyclic(top.table("cyclic"), spec.shear.cyclic);
   {
-    TableReader t = top.table("measurement");
-    spec.measurement.sphere_radius_m = mm * t.number("sphere_radius_mm", 8.0, Bounds::positive());
+    io::TableReader t = top.table("measurement");
+    spec.measurement.sphere_radius_m =
+        mm * t.number("sphere_radius_mm", 8.0, io::Bounds::positive());
     t.finish();
   }
   {
-    TableReader t = top.table("output");
+    io::TableReader t = top.table("output");
     spec.output.snapshot_gamma.clear();
     for (double g : t.numbers("snapshot_gamma_pct", {0.0, 4.0}, {0.0, 100.0})) {
       spec.output.snapshot_gamma.push_back(pct * g);
@@ -362,4 +366,4 @@ std::string case_to_toml(const dss::CaseSpec& c) {
   return out;
 }
 
-}  // namespace io
+}  // namespace results

@@ -1,4 +1,4 @@
-#include "io/mode_summary.hpp"
+#include "results/mode_summary.hpp"
 
 #include <algorithm>
 #include <variant>
@@ -7,7 +7,7 @@
 #include "dss/cycle_table.hpp"
 #include "dss/summary.hpp"
 
-namespace io {
+namespace results {
 
 void add_mode_keys(const dss::DssRun& run, nlohmann::json& j) {
   const dss::ShearSpec& sh = run.spec().shear;
@@ -92,4 +92,4 @@ void add_mode_keys(const dss::DssRun& run, nlohmann::json& j) {
   j["cycle_table"] = table;
 }
 
-}  // namespace io
+}  // namespace results

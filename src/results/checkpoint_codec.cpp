@@ -8,9 +8,9 @@
 #include <variant>
 
 #include "io/binary_io.hpp"
-#include "io/checkpoint.hpp"
+#include "results/checkpoint.hpp"
 
-namespace io {
+namespace results {
 
 namespace {
 
@@ -18,12 +18,12 @@ namespace {
 constexpr std::uint32_t kSpecMark = 0x53504543, kSimMark = 0x53494D55, kRunMark = 0x52554E53,
                         kResultsMark = 0x52455355, kEndMark = 0x454E4421;
 
-void mark(ByteWriter& w, std::uint32_t m) {
+void mark(io::ByteWriter& w, std::uint32_t m) {
   w.value(m);
 }
-void expect_mark(ByteReader& r, std::uint32_t m, const char* what) {
+void expect_mark(io::ByteReader& r, std::uint32_t m, const char* what) {
   if (r.value<std::uint32_t>() != m)
-    throw CorruptData(fmt::format("the {} section is damaged", what));
+    throw io::CorruptData(fmt::format("the {} section is damaged", what));
 }
 
 // --- the case -------------------------------------------------------------------------------
@@ -35,7 +35,7 @@ static_assert(sizeof(dss::SpecimenSpec) == 64 && sizeof(dss::GenerationSpec) == 
 
 template <class Stream, class Spec>
 void spec_fields(Stream& s, Spec& c) {
-  // One list for both directions: Stream is ByteWriter (Spec const) or ByteReader.
+  // One list for both directions: Stream is io::ByteWriter (Spec const) or io::ByteReader.
   auto& sp = c.specimen;
   s.value(sp.diameter_m), s.value(sp.height_m), s.value(sp.ball_diameter_m), s.value(sp.n_balls);
   s.value(sp.specific_gravity), s.value(sp.seed), s.value(sp.lateral), s.value(sp.ring_height_m);
@@ -87,7 +87,7 @@ void ring_fields(Stream& s, W& x) {
   s.value(x.z_bottom_velocity_m_s), s.value(x.z_top_velocity_m_s);
 }
 
-void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
+void encode_sim(io::ByteWriter& w, const dem::Simulation& sim) {
   const dem::Particles& p = sim.particles();
   w.values(p.id), w.values(p.tag), w.values(p.position_m), w.values(p.velocity_m_s);
   w.values(p.spin_rad_s), w.values(p.force_N), w.values(p.torque_N_m), w.values(p.radius_m);
@@ -132,7 +132,7 @@ void encode_sim(ByteWriter& w, const dem::Simulation& sim) {
   w.value(nl.bounds_centre_m), w.value(nl.bounds_radius_m);
 }
 
-std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
+std::unique_ptr<dem::Simulation> decode_sim(io::ByteReader& r) {
   dem::Particles p;
   r.values(p.id), r.values(p.tag), r.values(p.position_m), r.values(p.velocity_m_s);
   r.values(p.spin_rad_s), r.values(p.force_N), r.values(p.torque_N_m), r.values(p.radius_m);
@@ -143,18 +143,18 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
        {p.tag.size(), p.position_m.size(), p.velocity_m_s.size(), p.spin_rad_s.size(),
         p.force_N.size(), p.torque_N_m.size(), p.radius_m.size(), p.mass_kg.size(),
         p.inv_mass_per_kg.size(), p.inv_inertia_per_kg_m2.size(), p.material.size()}) {
-    if (size != n) throw CorruptData("the ball arrays differ in length");
+    if (size != n) throw io::CorruptData("the ball arrays differ in length");
   }
   std::vector<dem::Material> materials;
   r.values(materials);
-  if (materials.empty()) throw CorruptData("no material");
+  if (materials.empty()) throw io::CorruptData("no material");
   for (std::uint16_t m : p.material) {
-    if (m >= materials.size()) throw CorruptData("a ball names a material that is not there");
+    if (m >= materials.size()) throw io::CorruptData("a ball names a material that is not there");
   }
   const auto damping = r.value<dem::Damping>();
 
   const std::uint64_t n_walls = r.value<std::uint64_t>();
-  if (n_walls > 1000) throw CorruptData("too many walls");
+  if (n_walls > 1000) throw io::CorruptData("too many walls");
   std::vector<dem::Wall> walls(n_walls);
   for (dem::Wall& wall : walls) {
     wall.name = r.text();
@@ -167,11 +167,11 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
       dem::RingStackWall rings;
       ring_fields(r, rings);
       if (rings.count < 1 || rings.count > 100000 || !(rings.z_top_m > rings.z_bottom_m)) {
-        throw CorruptData("a ring stack without rings");
+        throw io::CorruptData("a ring stack without rings");
       }
       wall.shape = rings;
     } else {
-      throw CorruptData("a wall of unknown shape");
+      throw io::CorruptData("a wall of unknown shape");
     }
     r.value(wall.normal_stiffness_N_per_m), r.value(wall.shear_stiffness_N_per_m),
         r.value(wall.friction);
@@ -187,7 +187,7 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
       r.value(counters.wall_displacement_m);
   r.value(counters.radius_growth_m), r.value(counters.rebuilds);
   if (!(skin_m > 0.0) || skin_m != settings.skin_m)
-    throw CorruptData("the neighbour skin is damaged");
+    throw io::CorruptData("the neighbour skin is damaged");
 
   auto sim = std::make_unique<dem::Simulation>(
       std::move(p), dem::MaterialTable(std::move(materials), damping), std::move(walls), settings);
@@ -195,14 +195,14 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
   r.values(nl.offset), r.values(nl.partner), r.values(nl.owner), r.values(nl.shear_N);
   r.values(nl.reverse_offset), r.values(nl.reverse_pair);
   const std::uint64_t n_candidates = r.value<std::uint64_t>();
-  if (n_candidates > 1000) throw CorruptData("too many wall candidate lists");
+  if (n_candidates > 1000) throw io::CorruptData("too many wall candidate lists");
   nl.walls.resize(n_candidates);
   for (dem::WallCandidates& c : nl.walls) {
     r.values(c.ball), r.values(c.shear_N);
     if (c.ball.size() != c.shear_N.size())
-      throw CorruptData("a wall's candidate arrays differ in length");
+      throw io::CorruptData("a wall's candidate arrays differ in length");
     for (std::uint32_t b : c.ball)
-      if (b >= n) throw CorruptData("a wall candidate is not a ball");
+      if (b >= n) throw io::CorruptData("a wall candidate is not a ball");
   }
   r.values(nl.wall_slot_offset), r.values(nl.wall_slot), r.values(nl.wall_first_slot);
   r.values(nl.position_at_build_m);
@@ -214,22 +214,22 @@ std::unique_ptr<dem::Simulation> decode_sim(ByteReader& r) {
         nl.owner.size() != nl.partner.size() || nl.shear_N.size() != nl.partner.size() ||
         nl.reverse_offset.size() != n + 1 || nl.reverse_pair.size() != nl.partner.size() ||
         nl.position_at_build_m.size() != n || nl.walls.size() != sim->walls().size()) {
-      throw CorruptData("the neighbour list's arrays do not fit the balls");
+      throw io::CorruptData("the neighbour list's arrays do not fit the balls");
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (nl.offset[i] > nl.offset[i + 1])
-        throw CorruptData("the neighbour list's offsets are damaged");
+        throw io::CorruptData("the neighbour list's offsets are damaged");
     }
     for (std::uint32_t j : nl.partner)
-      if (j >= n) throw CorruptData("a neighbour pair names no ball");
+      if (j >= n) throw io::CorruptData("a neighbour pair names no ball");
     for (std::uint32_t i : nl.owner)
-      if (i >= n) throw CorruptData("a neighbour pair names no ball");
+      if (i >= n) throw io::CorruptData("a neighbour pair names no ball");
     for (std::uint32_t k : nl.reverse_pair)
-      if (k >= nl.partner.size()) throw CorruptData("a reverse pair is damaged");
+      if (k >= nl.partner.size()) throw io::CorruptData("a reverse pair is damaged");
   }
   std::vector<char> seen(n, 0);
   for (std::uint32_t t : sim->particles().tag) {
-    if (t >= n || seen[t]) throw CorruptData("the ball tags are not 0..N-1");
+    if (t >= n || seen[t]) throw io::CorruptData("the ball tags are not 0..N-1");
     seen[t] = 1;
   }
   sim->set_clock(time_s, step);
@@ -285,7 +285,7 @@ void run_fields(Stream& s, R& st) {
 
 std::vector<char> encode_checkpoint(const dss::CaseSpec& spec, const dss::RunState& run,
                                     const dem::Simulation& sim, const ResultsState& results) {
-  ByteWriter w;
+  io::ByteWriter w;
   mark(w, kSpecMark);
   w.text(spec.id);
   spec_fields(w, spec);
@@ -303,7 +303,7 @@ std::vector<char> encode_checkpoint(const dss::CaseSpec& spec, const dss::RunSta
 }
 
 Checkpoint decode_checkpoint(const std::vector<char>& payload) {
-  ByteReader r(payload.data(), payload.size());
+  io::ByteReader r(payload.data(), payload.size());
   Checkpoint c;
   expect_mark(r, kSpecMark, "case");
   c.spec.id = r.text();
@@ -313,15 +313,15 @@ Checkpoint decode_checkpoint(const std::vector<char>& payload) {
   expect_mark(r, kRunMark, "run");
   run_fields(r, c.run);
   const std::uint64_t n_samples = r.value<std::uint64_t>();
-  if (n_samples > payload.size()) throw CorruptData("the sample count is damaged");
+  if (n_samples > payload.size()) throw io::CorruptData("the sample count is damaged");
   c.run.samples.resize(n_samples);
   for (dss::Sample& x : c.run.samples) sample_fields(r, x);
   expect_mark(r, kResultsMark, "results");
   r.value(c.results.history_bytes), r.value(c.results.vtk_series_entries);
   r.value(c.results.wall_seconds), r.value(c.results.sessions);
   expect_mark(r, kEndMark, "final");
-  if (!r.at_end()) throw CorruptData("data after the end mark");
+  if (!r.at_end()) throw io::CorruptData("data after the end mark");
   return c;
 }
 
-}  // namespace io
+}  // namespace results

@@ -1,4 +1,4 @@
-#include "io/lab_data.hpp"
+#include "results/lab_data.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -16,7 +16,7 @@
 #include "io/input_error.hpp"
 #include "io/toml_reader.hpp"
 
-namespace io {
+namespace results {
 
 namespace {
 
@@ -65,7 +65,7 @@ std::string suggestion(const std::string& found, const std::vector<std::string>&
   std::string best;
   std::size_t best_d = 3;  // farther than two edits is no longer a typo
   for (const std::string& k : known) {
-    const std::size_t d = edit_distance(found, k);
+    const std::size_t d = io::edit_distance(found, k);
     if (d < best_d) {
       best_d = d;
       best = k;
@@ -90,7 +90,7 @@ double LabTest::stress_ratio(const LabPoint& p) const {
 LabTest read_lab_test(const std::string& path) {
   std::ifstream in(path);
   if (!in)
-    throw InputError(fmt::format("{}: cannot open the lab data file (does it exist?)", path));
+    throw io::InputError(fmt::format("{}: cannot open the lab data file (does it exist?)", path));
   LabTest t;
   t.file = path;
   std::map<std::string, std::size_t> key_line;  // header keys seen, with their line
@@ -103,13 +103,13 @@ LabTest read_lab_test(const std::string& path) {
   auto header_value = [&](const std::string& key, const std::string& value) {
     const std::string where = fmt::format("{}:{}: header key {}", path, line_no, key);
     if (key == "test_id") {
-      if (value.empty()) throw InputError(where + ": empty, expected the lab test's ID");
+      if (value.empty()) throw io::InputError(where + ": empty, expected the lab test's ID");
       t.test_id = value;
     } else if (key == "e_c" || key == "sigma_zz_c_kPa") {
       const std::optional<double> v = parse_number(value);
       if (!v || *v <= 0.0) {
-        throw InputError(fmt::format("{}: found \"{}\", expected a number > 0{}", where, value,
-                                     key == "e_c" ? " (void ratio)" : " (kPa)"));
+        throw io::InputError(fmt::format("{}: found \"{}\", expected a number > 0{}", where, value,
+                                         key == "e_c" ? " (void ratio)" : " (kPa)"));
       }
       (key == "e_c" ? t.e_c : t.sigma_zz_c_kPa) = *v;
     } else if (key == "material") {
@@ -134,12 +134,13 @@ LabTest read_lab_test(const std::string& path) {
       const std::string value = trim(body.substr(eq + 1));
       const std::vector<std::string>& known = lab_header_keys();
       if (std::find(known.begin(), known.end(), key) == known.end()) {
-        throw InputError(fmt::format("{}:{}: unknown header key \"{}\"{}, expected one of {}", path,
-                                     line_no, key, suggestion(key, known), fmt::join(known, ", ")));
+        throw io::InputError(fmt::format("{}:{}: unknown header key \"{}\"{}, expected one of {}",
+                                         path, line_no, key, suggestion(key, known),
+                                         fmt::join(known, ", ")));
       }
       if (const auto it = key_line.find(key); it != key_line.end()) {
-        throw InputError(fmt::format("{}:{}: header key {} given twice (first on line {})", path,
-                                     line_no, key, it->second));
+        throw io::InputError(fmt::format("{}:{}: header key {} given twice (first on line {})",
+                                         path, line_no, key, it->second));
       }
       key_line[key] = line_no;
       header_value(key, value);
@@ -151,22 +152,22 @@ LabTest read_lab_test(const std::string& path) {
       for (std::size_t c = 0; c < names.size(); ++c) {
         const auto it = std::find(known.begin(), known.end(), names[c]);
         if (it == known.end()) {
-          throw InputError(fmt::format(
+          throw io::InputError(fmt::format(
               "{}:{}: column {}: unknown name \"{}\"{}, expected the "
               "columns {}",
               path, line_no, c + 1, names[c], suggestion(names[c], known), kColumnList));
         }
         const std::size_t k = static_cast<std::size_t>(it - known.begin());
         if (column[k] >= 0) {
-          throw InputError(fmt::format("{}:{}: column {}: \"{}\" appears twice", path, line_no,
-                                       c + 1, names[c]));
+          throw io::InputError(fmt::format("{}:{}: column {}: \"{}\" appears twice", path, line_no,
+                                           c + 1, names[c]));
         }
         column[k] = static_cast<int>(c);
       }
       for (std::size_t k = 0; k < kColumns.size(); ++k) {
         if (column[k] < 0) {
-          throw InputError(fmt::format("{}:{}: missing column \"{}\", expected the columns {}",
-                                       path, line_no, kColumns[k], kColumnList));
+          throw io::InputError(fmt::format("{}:{}: missing column \"{}\", expected the columns {}",
+                                           path, line_no, kColumns[k], kColumnList));
         }
       }
       field_count = names.size();
@@ -175,8 +176,8 @@ LabTest read_lab_test(const std::string& path) {
     }
     const std::vector<std::string> fields = split_fields(text);
     if (fields.size() != field_count) {
-      throw InputError(fmt::format("{}:{}: {} fields, expected {} ({})", path, line_no,
-                                   fields.size(), field_count, kColumnList));
+      throw io::InputError(fmt::format("{}:{}: {} fields, expected {} ({})", path, line_no,
+                                       fields.size(), field_count, kColumnList));
     }
     double value[4];
     for (std::size_t k = 0; k < kColumns.size(); ++k) {
@@ -188,7 +189,7 @@ LabTest read_lab_test(const std::string& path) {
       }
       const std::optional<double> v = parse_number(s);
       if (!v) {
-        throw InputError(
+        throw io::InputError(
             fmt::format("{}:{}: column {} ({}): found \"{}\", expected a finite "
                         "number{}",
                         path, line_no, column[k] + 1, kColumns[k], s,
@@ -201,14 +202,14 @@ LabTest read_lab_test(const std::string& path) {
 
   for (const char* key : {"test_id", "e_c", "sigma_zz_c_kPa"}) {
     if (!key_line.count(key)) {
-      throw InputError(
+      throw io::InputError(
           fmt::format("{}: missing header line \"# {} = ...\", expected the keys "
                       "test_id, e_c and sigma_zz_c_kPa before the column header",
                       path, key));
     }
   }
   if (!have_columns) {
-    throw InputError(
+    throw io::InputError(
         fmt::format("{}: no column header, expected a line {} after the '#' header "
                     "(rows may follow or not)",
                     path, kColumnList));
@@ -216,4 +217,4 @@ LabTest read_lab_test(const std::string& path) {
   return t;
 }
 
-}  // namespace io
+}  // namespace results

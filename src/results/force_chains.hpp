@@ -9,7 +9,7 @@
 
 #include "dem/simulation.hpp"
 
-namespace io {
+namespace results {
 
 // The header of a force-chain file; one row per touching ball pair follows.
 // x1..z1: centre of the pair's owner ball, x2..z2: its partner, cx..cz: the contact point (m);
@@ -38,4 +38,4 @@ std::string force_chain_file_name(double gamma_pct);
 // The strain in such a name ("contacts_gamma_4.00pct.csv" -> 4.0); nullopt for other names.
 std::optional<double> force_chain_gamma_pct(const std::string& file_name);
 
-}  // namespace io
+}  // namespace results

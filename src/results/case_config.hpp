@@ -6,9 +6,9 @@
 
 #include "dss/case_spec.hpp"
 
-namespace io {
+namespace results {
 
-// Reads and checks a case (throws InputError naming file, line, key, found and expected),
+// Reads and checks a case (throws io::InputError naming file, line, key, found and expected),
 // including the physical checks: the balls fit, the measurement sphere fits, each stage's fixed
 // time step is below the critical one.
 dss::CaseSpec read_case(const std::string& path);
@@ -21,4 +21,4 @@ void check_case_physics(const dss::CaseSpec& spec, const std::string& path);
 // The fully resolved case as TOML (every key, with its value in the file's units).
 std::string case_to_toml(const dss::CaseSpec& spec);
 
-}  // namespace io
+}  // namespace results

@@ -21,7 +21,7 @@
 #include "dss/case_spec.hpp"
 #include "dss/run_state.hpp"
 
-namespace io {
+namespace results {
 
 // Bumped whenever the payload's layout changes; a reader refuses other versions.
 inline constexpr std::uint32_t kCheckpointFormat = 2;
@@ -43,24 +43,24 @@ struct Checkpoint {
   ResultsState results;
 };
 
-// Payload <-> state (checkpoint_codec.cpp). decode throws CorruptData (binary_io.hpp).
+// Payload <-> state (checkpoint_codec.cpp). decode throws io::CorruptData (binary_io.hpp).
 std::vector<char> encode_checkpoint(const dss::CaseSpec& spec, const dss::RunState& run,
                                     const dem::Simulation& sim, const ResultsState& results);
 Checkpoint decode_checkpoint(const std::vector<char>& payload);
 
 // Files (checkpoint_store.cpp). write_checkpoint returns the file's path; it throws
-// OutputError (output_dir.hpp) when the file cannot be written.
+// io::OutputError (output_dir.hpp) when the file cannot be written.
 std::string checkpoint_dir(const std::string& run_dir);
 std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
                              const std::vector<char>& payload);
 // The newest checkpoint of DIR that reads back whole; the files passed over (damaged,
-// truncated, another format) are named in `skipped`, with the reason. Throws InputError when
+// truncated, another format) are named in `skipped`, with the reason. Throws io::InputError when
 // there is none.
 Checkpoint read_newest_checkpoint(const std::string& run_dir, std::string& path,
                                   std::vector<std::string>& skipped);
 // Framing alone, for tests and for read_newest_checkpoint: the payload of one file (throws
-// CorruptData naming what is wrong).
+// io::CorruptData naming what is wrong).
 std::vector<char> read_checkpoint_payload(const std::string& file);
 void remove_checkpoints(const std::string& run_dir);
 
-}  // namespace io
+}  // namespace results

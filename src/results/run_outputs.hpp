@@ -12,7 +12,7 @@
 #include "dss/dss_run.hpp"
 #include "io/output_dir.hpp"
 
-namespace io {
+namespace results {
 
 // history.csv, one row per sample, flushed per row.
 class HistoryWriter {
@@ -20,14 +20,14 @@ class HistoryWriter {
   // A new file with its header.
   explicit HistoryWriter(const std::string& path);
   // A resumed run's: the existing file cut to `keep_bytes` (its length at the checkpoint), then
-  // appended to. Throws InputError when the file is shorter than that.
+  // appended to. Throws io::InputError when the file is shorter than that.
   HistoryWriter(const std::string& path, std::uint64_t keep_bytes);
   void write(const dss::Sample& s);
   std::uint64_t bytes() const { return bytes_; }  // the file's length so far
 
  private:
   std::string path_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::unique_ptr<std::FILE, io::FileCloser> file_;
   std::uint64_t bytes_ = 0;
 };
 
@@ -39,7 +39,7 @@ class LogWriter {
 
  private:
   std::string path_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::unique_ptr<std::FILE, io::FileCloser> file_;
 };
 
 struct RunStats {
@@ -51,7 +51,4 @@ struct RunStats {
 
 nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats);
 
-// Writes text to path via a temporary file and a rename, so a reader never sees half a file.
-void write_file_atomically(const std::string& path, const std::string& text);
-
-}  // namespace io
+}  // namespace results
