@@ -53,6 +53,8 @@ add_library(dssdem_results
   results/force_chains.cpp
   results/lab_data.cpp
   results/case_config.cpp
+  results/case_keys.cpp
+  results/case_table.cpp
   results/run_outputs.cpp
   results/checkpoint_codec.cpp
   results/checkpoint_store.cpp

@@ -1,5 +1,7 @@
 // DSS case files (`dssdem run` / `check`): TOML <-> dss::CaseSpec. Keys carry their unit in
-// their name; every key but `id` has a default; each is documented in docs/CASE-FILES.md.
+// their name; every key but `id` has a default. The keys are listed once, in
+// results/case_table.cpp, from which the reader, the writer and docs/CASE-FILES.md's key table
+// are produced; the checks that span keys (check_case_physics) are here.
 #pragma once
 
 #include <string>

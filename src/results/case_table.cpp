@@ -1,0 +1,280 @@
+// The case file's keys, one table per section, in file order (see case_keys.hpp). Checks that
+// span keys or sections (the balls fit, the time steps are stable) are in case_config.cpp.
+#include <fmt/format.h>
+
+#include <cstdint>
+
+#include "dss/feasibility.hpp"
+#include "io/scene_config.hpp"
+#include "results/case_keys.hpp"
+
+namespace results {
+
+namespace {
+
+using dss::CaseSpec;
+using io::Bounds;
+
+constexpr std::int64_t kNoMax = INT64_MAX;
+constexpr Bounds kPositive = {0.0, 1e308, true, false}, kNonNegative = {0.0, 1e308, false, false};
+constexpr Bounds kUpToOne = {0.0, 1.0, true, false};  // (0, 1]
+
+std::vector<Key<CaseSpec>> top_keys() {
+  Key<CaseSpec> id{
+      [](io::TableReader& t, CaseSpec& c) {
+        c.id = t.required_string("id");
+        if (c.id.empty() || c.id.find_first_of("/\\ \t") != std::string::npos) {
+          throw io::InputError(t.where("id") + fmt::format(": found \"{}\", expected a non-empty "
+                                                           "name without spaces or slashes",
+                                                           c.id));
+        }
+      },
+      [](const CaseSpec& c) { return fmt::format("id = \"{}\"\n", c.id); },
+      {"id", "", "required", "",
+       "name without spaces or slashes; the paper's IDs, e.g. `K5e5-F0.2-100-D-M`"}};
+  return {id};
+}
+
+std::vector<Key<dss::SpecimenSpec>> specimen_keys() {
+  using S = dss::SpecimenSpec;
+  using dss::LateralBoundary;
+  return {
+      number(&S::diameter_m, "diameter_mm", kMm, 70.0, kPositive),
+      number(&S::height_m, "height_mm", kMm, 20.0, kPositive,
+             "the height the balls are generated in"),
+      number(&S::ball_diameter_m, "ball_diameter_mm", kMm, 2.0, kPositive,
+             "less than the height and diameter"),
+      integer(&S::n_balls, "n_balls", 10000, 1, 50'000'000,
+              fmt::format("refused if the balls would fill more than {:.2f} of the specimen",
+                          dss::kMaxFillFraction)),
+      number(&S::specific_gravity, "specific_gravity", kNoUnit, 2.67, kPositive,
+             "density 1000 × this, kg/m³"),
+      integer(&S::seed, "seed", 1, 0, kNoMax, "same seed, same specimen"),
+      choice(&S::lateral, "lateral",
+             {{"cylinder", LateralBoundary::cylinder}, {"rings", LateralBoundary::rings}},
+             "cylinder",
+             "lateral boundary while shearing: the paper's rigid cylinder, tilting about y, or a "
+             "stack of rigid horizontal rings, each translating in x with its height; both are the "
+             "same smooth cylinder until shearing starts ([MODES.md](MODES.md))"),
+      number(&S::ring_height_m, "ring_height_mm", kMm, 2.0, kPositive,
+             "`\"rings\"`: the consolidated height is split into round(h_c / this) equal rings"),
+  };
+}
+
+void check_radius_multiplier(const io::TableReader& t, const std::string& key, double v) {
+  if (v != 0.0 && v < 1.0) {
+    throw io::InputError(t.where(key) +
+                         fmt::format(": found {}, expected 0 (automatic) or a number >= 1", v));
+  }
+}
+
+std::vector<Key<dss::GenerationSpec>> generation_keys() {
+  using S = dss::GenerationSpec;
+  return {
+      shown_default(number(&S::radius_multiplier, "radius_multiplier", kNoUnit, 0.0, kNonNegative,
+                           "0 (automatic) or ≥ 1; placement at radius r / m; automatic fills "
+                           "0.25 of the volume",
+                           check_radius_multiplier),
+                    "0 (auto)"),
+      number(&S::friction, "friction", kNoUnit, 0.0, kNonNegative,
+             "ball–ball friction while growing and settling"),
+      shown_default(number(&S::stiffness_N_per_m, "stiffness_N_per_m", kNPerM, 0.0, kNonNegative,
+                           "ball stiffness (normal and shear) while growing and settling; a "
+                           "fixed value keeps the specimen the same whatever `[contact]` "
+                           "stiffness follows (see CALIBRATION.md)"),
+                    "0 (= `[contact]`'s)"),
+      integer(&S::growth_steps, "growth_steps", 40000, 1, kNoMax),
+      number(&S::settle_speed_m_s, "settle_speed_mm_per_s", kMmPerS, 0.1, kPositive,
+             "mean ball speed that ends settling"),
+      integer(&S::settle_max_steps, "settle_max_steps", 100000, 0, kNoMax),
+      number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive,
+             "below the assembly bound for the placement radius"),
+      integer(&S::sample_every_steps, "sample_every_steps", 2000, 1, kNoMax,
+              "history rows while generating"),
+  };
+}
+
+// Damping is three keys read together (io::read_damping, shared with scene files): the kind
+// decides what the ratios mean.
+Key<dss::ContactSpec> damping_key() {
+  return {
+      [](io::TableReader& t, dss::ContactSpec& c) { c.damping = io::read_damping(t); },
+      [](const dss::ContactSpec& c) {
+        if (c.damping.local_alpha > 0.0) {
+          return fmt::format("damping = \"local\"\ndamping_ratio = {}\n", c.damping.local_alpha);
+        }
+        if (c.damping.normal_ratio == 0.0 && c.damping.shear_ratio == 0.0) {
+          return fmt::format("damping = \"none\"\ndamping_ratio = {}\n", c.damping.normal_ratio);
+        }
+        return fmt::format("damping = \"viscous\"\ndamping_ratio = {}\nshear_damping_ratio = {}\n",
+                           c.damping.normal_ratio, c.damping.shear_ratio);
+      },
+      {"damping", "", "`\"viscous\"`", describe_choices({"viscous", "local", "none"}), ""}};
+}
+
+std::vector<Key<dss::ContactSpec>> contact_keys() {
+  using S = dss::ContactSpec;
+  return {
+      number(&S::normal_stiffness_N_per_m, "stiffness_N_per_m", kNPerM, 5.0e5, kPositive,
+             "ball property K (series rule per contact)"),
+      number_defaulting_to(&S::shear_stiffness_N_per_m, "shear_stiffness_N_per_m", kNPerM,
+                           &S::normal_stiffness_N_per_m, "`stiffness_N_per_m`", kPositive),
+      number(&S::friction, "friction", kNoUnit, 0.2, kNonNegative,
+             "ball–ball F (consolidation and shear)"),
+      damping_key(),
+      documented<S>("damping_ratio", "0.7", "[0, 1]", "β_n (viscous) or α (local)"),
+      documented<S>("shear_damping_ratio", "= `damping_ratio`", "[0, 1]",
+                    "viscous only (see PHYSICS.md: 0.7 is unstable at the paper's steps)"),
+  };
+}
+
+std::vector<Key<dss::WallSpec>> walls_keys() {
+  using S = dss::WallSpec;
+  return {
+      number(&S::normal_stiffness_N_per_m, "stiffness_N_per_m", kNPerM, 5.0e5, kPositive,
+             "wall property (in series with the ball's)"),
+      number_defaulting_to(&S::shear_stiffness_N_per_m, "shear_stiffness_N_per_m", kNPerM,
+                           &S::normal_stiffness_N_per_m, "`stiffness_N_per_m`", kPositive),
+  };
+}
+
+std::vector<Key<dss::ConsolidationSpec>> consolidation_keys() {
+  using S = dss::ConsolidationSpec;
+  return {
+      number(&S::sigma_zz_Pa, "sigma_zz_kPa", kKPa, 100.0, kPositive, "target vertical stress"),
+      number(&S::platen_speed_m_s, "platen_speed_mm_per_s", kMmPerS, 2.0, kPositive, "each cap"),
+      number(&S::dt_s, "dt_s", kSeconds, 1.0e-6, kPositive, "below the assembly bound"),
+      number(&S::wall_friction, "wall_friction", kNoUnit, 0.0, kNonNegative,
+             "caps and lateral wall"),
+      number(&S::servo_alpha, "servo_alpha", kNoUnit, 0.5, kUpToOne, "PFC servo relaxation factor"),
+      number_defaulting_to(&S::servo_max_speed_m_s, "servo_max_speed_mm_per_s", kMmPerS,
+                           &S::platen_speed_m_s, "`platen_speed_mm_per_s`", kPositive),
+      number(&S::sigma_tolerance_Pa, "sigma_tolerance_kPa", kKPa, 0.5, kPositive,
+             "both caps within it for equilibrium"),
+      number(&S::unbalanced_ratio_tolerance, "unbalanced_ratio_tolerance", kNoUnit, 1.0e-3,
+             kPositive),
+      integer(&S::equilibrium_max_steps, "equilibrium_max_steps", 200000, 1, kNoMax,
+              "the run goes on (and says so) if equilibrium is not reached"),
+      integer(&S::sample_every_steps, "sample_every_steps", 2000, 1, kNoMax,
+              "history rows while consolidating"),
+  };
+}
+
+std::vector<Key<dss::ShearSpec>> shear_keys() {
+  using S = dss::ShearSpec;
+  using dss::ShearMode;
+  return {
+      choice(&S::mode, "mode",
+             {{"drained", ShearMode::drained},
+              {"constant_volume", ShearMode::constant_volume},
+              {"cyclic", ShearMode::cyclic}},
+             "drained",
+             "drained: the servo holds σ_zz; constant_volume: caps fixed in z, monotonic to "
+             "`gamma_max_pct`; cyclic: see `[cyclic]` ([MODES.md](MODES.md))"),
+      number(&S::rate_per_s, "rate_per_s", kRadPerS, 2.5, kPositive,
+             "rotation rate of the lateral wall; not used by cyclic shearing"),
+      number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive, "below the assembly bound"),
+      number(&S::gamma_max, "gamma_max_pct", kPct, 10.0, {0.0, 100.0, false, false},
+             "final boundary shear strain; cyclic: the run stops if |γ| reaches it"),
+      number(&S::cap_friction, "cap_friction", kNoUnit, 10.0, kNonNegative),
+      number(&S::lateral_friction, "lateral_friction", kNoUnit, 0.0, kNonNegative),
+      number(&S::sigma_tolerance_Pa, "sigma_tolerance_kPa", kKPa, 0.5, kPositive,
+             "samples outside it are counted in `summary.json`"),
+      number(&S::servo_max_speed_m_s, "servo_max_speed_mm_per_s", kMmPerS, 50.0, kPositive,
+             "a loose specimen contracts faster than 2 mm/s while sheared"),
+      number(&S::servo_integral_time_s, "servo_integral_time_ms", kMs, 0.3, kNonNegative,
+             "integral time of the caps' servo while shearing (0: proportional only, as PFC), "
+             "see PHYSICS.md"),
+      number(&S::sample_every_gamma, "sample_every_gamma_pct", kPct, 0.025,
+             {0.0, 0.05, true, false}, "one history row per this much strain"),
+      choice(&S::cylinder_holds_volume, "constant_volume_caps",
+             {{"fixed", false}, {"hold_volume", true}}, "fixed",
+             "constant volume with the tilted cylinder: fixed, caps fixed in z (constant height, "
+             "ASTM D6528), or hold_volume, caps close to h_0 cos θ, holding the cylinder's volume "
+             "πR²h/cos θ; no effect with rings ([MODES.md](MODES.md))"),
+  };
+}
+
+std::vector<Key<dss::CyclicSpec>> cyclic_keys() {
+  using S = dss::CyclicSpec;
+  using dss::LiquefactionCriterion;
+  return {
+      choice(&S::control, "control",
+             {{"stress", dss::CyclicControl::stress}, {"strain", dss::CyclicControl::strain}},
+             "stress",
+             "stress: τ follows CSR σ'_zz0 w(f t), a controller on the caps' shear drives the "
+             "strain; strain: γ follows γ_a w(f t)"),
+      choice(&S::constant_volume, "drainage", {{"constant_volume", true}, {"drained", false}},
+             "constant_volume", "constant_volume: caps fixed in z; drained: the servo holds σ_zz"),
+      number(&S::csr, "csr", kNoUnit, 0.1, {0.0, 2.0, true, false},
+             "cyclic stress ratio τ_cyc / σ'_zz0 (stress control)"),
+      number(&S::gamma_amplitude, "gamma_amplitude_pct", kPct, 0.5, {0.0, 50.0, true, false},
+             "below `gamma_max_pct`; single amplitude (strain control)"),
+      choice(&S::waveform, "waveform",
+             {{"sine", dss::Waveform::sine}, {"triangle", dss::Waveform::triangle}}, "sine",
+             "both starting at 0 and rising"),
+      number(&S::frequency_Hz, "frequency_Hz", kHz, 50.0, kPositive,
+             "see MODES.md for why not the lab's 0.1–1 Hz"),
+      integer(&S::cycles, "cycles", 20, 1, 1'000'000, "cycles to apply at most"),
+      integer(&S::samples_per_cycle, "samples_per_cycle", 100, 8, 100'000,
+              "at most the steps of a cycle; history rows per cycle"),
+      number(&S::liquefaction_gamma_sa, "liquefaction_gamma_sa_pct", kPct, 3.75, kPositive,
+             "single-amplitude |γ| criterion"),
+      number(&S::liquefaction_r_u, "liquefaction_r_u", kNoUnit, 0.95, kUpToOne,
+             "excess pore pressure ratio criterion (never met drained)"),
+      choice(&S::criterion, "liquefaction_criterion",
+             {{"either", LiquefactionCriterion::either},
+              {"both", LiquefactionCriterion::both},
+              {"gamma", LiquefactionCriterion::gamma},
+              {"r_u", LiquefactionCriterion::r_u}},
+             "either", "what counts as liquefied"),
+      flag(&S::stop_at_liquefaction, "stop_at_liquefaction", true, "stop the run when liquefied"),
+      number(&S::controller_alpha, "controller_alpha", kNoUnit, 0.5, kUpToOne,
+             "share of the τ error the caps' contacts take up per step (stress control)"),
+      number(&S::max_rate_per_s, "max_rate_per_s", kPerS, 10.0, kPositive,
+             "largest |dγ/dt| the stress controller may command"),
+  };
+}
+
+std::vector<Key<dss::MeasurementSpec>> measurement_keys() {
+  return {number(&dss::MeasurementSpec::sphere_radius_m, "sphere_radius_mm", kMm, 8.0, kPositive,
+                 "at most half the height (or radius) minus a ball radius")};
+}
+
+std::vector<Key<dss::OutputSpec>> output_keys() {
+  using S = dss::OutputSpec;
+  return {
+      numbers(&S::snapshot_gamma, "snapshot_gamma_pct", kPct, {0.0, 4.0}, {0.0, 100.0},
+              "strains of the force-chain and VTK snapshots (0 = end of consolidation)"),
+      flag(&S::vtk, "vtk", true, "write VTK snapshots"),
+  };
+}
+
+}  // namespace
+
+std::vector<CaseSection> case_sections() {
+  return {
+      section(
+          "", [](auto& c) -> auto& { return c; }, top_keys()),
+      section(
+          "specimen", [](auto& c) -> auto& { return c.specimen; }, specimen_keys()),
+      section(
+          "generation", [](auto& c) -> auto& { return c.generation; }, generation_keys()),
+      section(
+          "contact", [](auto& c) -> auto& { return c.contact; }, contact_keys()),
+      section(
+          "walls", [](auto& c) -> auto& { return c.walls; }, walls_keys()),
+      section(
+          "consolidation", [](auto& c) -> auto& { return c.consolidation; }, consolidation_keys()),
+      section(
+          "shear", [](auto& c) -> auto& { return c.shear; }, shear_keys()),
+      section(
+          "cyclic", [](auto& c) -> auto& { return c.shear.cyclic; }, cyclic_keys()),
+      section(
+          "measurement", [](auto& c) -> auto& { return c.measurement; }, measurement_keys()),
+      section(
+          "output", [](auto& c) -> auto& { return c.output; }, output_keys()),
+  };
+}
+
+}  // namespace results
