@@ -17,6 +17,13 @@ const char* shear_mode_name(ShearMode m) {
   return "?";
 }
 
+std::optional<ShearMode> shear_mode_from_name(const std::string& name) {
+  for (ShearMode m : {ShearMode::drained, ShearMode::constant_volume, ShearMode::cyclic}) {
+    if (name == shear_mode_name(m)) return m;
+  }
+  return std::nullopt;
+}
+
 void apply_scale(CaseSpec& spec, double s) {
   spec.specimen.diameter_m *= s;
   spec.specimen.height_m *= s;

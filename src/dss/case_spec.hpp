@@ -1,8 +1,11 @@
 // CaseSpec: everything a DSS run needs, in SI units, as typed plain data. The TOML keys, units,
-// defaults and bounds live in results/case_config.cpp; the physics code never parses text.
+// defaults and bounds live in results/case_table.cpp (one line per key, the member it fills
+// named there); the physics code never parses text. The defaults here are those of the table
+// (tests/dss/case_keys_test.cpp holds them equal).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -147,6 +150,8 @@ struct CaseSpec {
 
 // "drained", "constant_volume" or "cyclic", as in case files.
 const char* shear_mode_name(ShearMode m);
+// The mode of such a name; nullopt for any other text.
+std::optional<ShearMode> shear_mode_from_name(const std::string& name);
 
 // Applies --scale S: diameter, height and measurement sphere radius times S, balls times S^3.
 void apply_scale(CaseSpec& spec, double scale);

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <iterator>
+#include <stdexcept>
+
 namespace dss {
 
 const char* stage_name(Stage s) {
@@ -16,24 +19,62 @@ const char* stage_name(Stage s) {
   return "?";
 }
 
+namespace {
+constexpr double kPct = 100.0, kKPa = 1e-3, kMm = 1e3;
+constexpr HistoryColumn kColumns[] = {
+    {"time_s", &Sample::time_s, 1.0, 9},
+    {"gamma_pct", &Sample::gamma, kPct, 6},
+    {"tau_xz_kPa", &Sample::tau_xz_Pa, kKPa, 6},
+    {"sigma_zz_kPa", &Sample::sigma_zz_Pa, kKPa, 6},
+    {"stress_ratio", &Sample::stress_ratio, 1.0, 6},
+    {"eps_v_pct", &Sample::eps_v, kPct, 6},
+    {"void_ratio", &Sample::void_ratio, 1.0, 6},
+    {"k_ms", &Sample::k_ms, 1.0, 6},
+    {"k_wall", &Sample::k_wall, 1.0, 6},
+    {"coordination", &Sample::coordination, 1.0, 5},
+    {"unbalanced_ratio", &Sample::unbalanced_ratio, 1.0, 5},
+    {"tau_xz_ms_kPa", &Sample::tau_xz_ms_Pa, kKPa, 6},
+    {"sigma_xx_ms_kPa", &Sample::sigma_xx_ms_Pa, kKPa, 6},
+    {"sigma_yy_ms_kPa", &Sample::sigma_yy_ms_Pa, kKPa, 6},
+    {"sigma_zz_ms_kPa", &Sample::sigma_zz_ms_Pa, kKPa, 6},
+    {"sigma_top_kPa", &Sample::sigma_top_Pa, kKPa, 6},
+    {"sigma_bottom_kPa", &Sample::sigma_bottom_Pa, kKPa, 6},
+    {"lateral_pressure_kPa", &Sample::lateral_pressure_Pa, kKPa, 6},
+    {"height_mm", &Sample::height_m, kMm, 8},
+    {"void_ratio_global", &Sample::void_ratio_global, 1.0, 6},
+    {"kinetic_energy_J", &Sample::kinetic_energy_J, 1.0, 5},
+    {"delta_u_kPa", &Sample::delta_u_Pa, kKPa, 6},
+    {"r_u", &Sample::r_u, 1.0, 6},
+    {"cycles", &Sample::cycles, 1.0, 6},
+    {"tau_target_kPa", &Sample::tau_target_Pa, kKPa, 6},
+};
+}  // namespace
+
+std::span<const HistoryColumn> history_columns() {
+  return kColumns;
+}
+
+const HistoryColumn& history_column(double Sample::*member) {
+  for (const HistoryColumn& c : kColumns) {
+    if (c.member == member) return c;
+  }
+  throw std::out_of_range("history_column: a Sample member without a history.csv column");
+}
+
 std::string history_header() {
-  return "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,"
-         "k_ms,k_wall,coordination,unbalanced_ratio,tau_xz_ms_kPa,sigma_xx_ms_kPa,"
-         "sigma_yy_ms_kPa,sigma_zz_ms_kPa,sigma_top_kPa,sigma_bottom_kPa,lateral_pressure_kPa,"
-         "height_mm,void_ratio_global,kinetic_energy_J,delta_u_kPa,r_u,cycles,tau_target_kPa\n";
+  std::string out = std::string(kStageColumn) + "," + kStepColumn;
+  for (const HistoryColumn& c : kColumns) out += std::string(",") + c.name;
+  return out + "\n";
 }
 
 std::string history_row(const Sample& s) {
-  return fmt::format(
-      "{},{},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.6g},"
-      "{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.8g},{:.6g},{:.5g},{:.6g},{:.6g},{:.6g},{:.6g}"
-      "\n",
-      stage_name(s.stage), s.step, s.time_s, 100.0 * s.gamma, 1e-3 * s.tau_xz_Pa,
-      1e-3 * s.sigma_zz_Pa, s.stress_ratio, 100.0 * s.eps_v, s.void_ratio, s.k_ms, s.k_wall,
-      s.coordination, s.unbalanced_ratio, 1e-3 * s.tau_xz_ms_Pa, 1e-3 * s.sigma_xx_ms_Pa,
-      1e-3 * s.sigma_yy_ms_Pa, 1e-3 * s.sigma_zz_ms_Pa, 1e-3 * s.sigma_top_Pa,
-      1e-3 * s.sigma_bottom_Pa, 1e-3 * s.lateral_pressure_Pa, 1e3 * s.height_m, s.void_ratio_global,
-      s.kinetic_energy_J, 1e-3 * s.delta_u_Pa, s.r_u, s.cycles, 1e-3 * s.tau_target_Pa);
+  fmt::memory_buffer row;
+  fmt::format_to(std::back_inserter(row), "{},{}", stage_name(s.stage), s.step);
+  for (const HistoryColumn& c : kColumns) {
+    fmt::format_to(std::back_inserter(row), ",{:.{}g}", c.scale * (s.*c.member), c.digits);
+  }
+  row.push_back('\n');
+  return fmt::to_string(row);
 }
 
 }  // namespace dss

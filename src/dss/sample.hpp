@@ -1,8 +1,9 @@
 // Sample: one row of a DSS run's record (history.csv), in SI units and fractions; the writer
-// converts to the contract's units (kPa, %).
+// converts to the columns' units (kPa, %), as the history schema below says.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 namespace dss {
@@ -42,7 +43,26 @@ struct Sample {
   double tau_target_Pa = 0.0;  // stress-controlled cyclic: the controller's target
 };
 
-// The CSV header and one row, units as in DESIGN.md's output contract.
+// history.csv's schema: the columns "stage" (stage_name) and "step", then one real-valued column
+// per entry of history_columns(), in that order. Each column's name carries its unit; its value
+// is `scale` times the Sample member, written with `digits` significant digits. The writer
+// (history_header, history_row), the report's reader and the tests all take the columns from
+// here (README.md lists the outputs).
+inline constexpr const char* kStageColumn = "stage";
+inline constexpr const char* kStepColumn = "step";
+
+struct HistoryColumn {
+  const char* name;
+  double Sample::*member;
+  double scale;  // column value = scale x member (SI or fraction -> the unit of the name)
+  int digits;
+};
+
+std::span<const HistoryColumn> history_columns();
+// The column of a Sample member (throws std::out_of_range for a member with no column).
+const HistoryColumn& history_column(double Sample::*member);
+
+// The CSV header and one row.
 std::string history_header();
 std::string history_row(const Sample& s);
 

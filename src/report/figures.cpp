@@ -118,9 +118,9 @@ void add_mode_figures(const std::vector<RunData>& runs, const fs::path& gp_dir,
   std::vector<std::size_t> undrained_monotonic, cyclic, with_path;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (runs[k].shear.empty()) continue;
-    if (runs[k].shear_mode == "cyclic") cyclic.push_back(k);
-    if (runs[k].shear_mode == "constant_volume") undrained_monotonic.push_back(k);
-    if (runs[k].shear_mode != "drained") with_path.push_back(k);
+    if (runs[k].shear_mode == dss::ShearMode::cyclic) cyclic.push_back(k);
+    if (runs[k].shear_mode == dss::ShearMode::constant_volume) undrained_monotonic.push_back(k);
+    if (runs[k].shear_mode != dss::ShearMode::drained) with_path.push_back(k);
   }
   if (with_path.empty()) return;
   for (std::size_t k : with_path) {
@@ -130,7 +130,7 @@ void add_mode_figures(const std::vector<RunData>& runs, const fs::path& gp_dir,
     f.line("# gamma_pct tau_xz_kPa sigma_zz_kPa r_u cycles");
     // Cyclic loops need every sample to close; monotonic curves are thinned as the others.
     const std::size_t stride =
-        runs[k].shear_mode == "cyclic"
+        runs[k].shear_mode == dss::ShearMode::cyclic
             ? 1
             : std::max<std::size_t>(
                   1, (s.size() + options.max_curve_points - 1) / options.max_curve_points);
@@ -224,7 +224,7 @@ FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<resul
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const std::vector<ShearSample>& s = runs[k].shear;
     // A cyclic run goes back and forth in strain: it has its own figures (below), not these.
-    if (s.empty() || runs[k].shear_mode == "cyclic") continue;
+    if (s.empty() || runs[k].shear_mode == dss::ShearMode::cyclic) continue;
     run_has_curves[k] = true;
     DataFile f(data_path(fmt::format("run{}.dat", k)));
     f.line("# {}: shear stage of {}/history.csv", runs[k].label, runs[k].dir);

@@ -142,10 +142,11 @@ std::string cases_table(const std::vector<RunData>& runs) {
       return field(*p);
     };
     s += fmt::format("<tr><td class=\"id\">{}</td>", html_escape(r.label));
-    s += cell(
-        r.stiffness_N_per_m ? std::optional<double>(*r.stiffness_N_per_m * 1e-3) : std::nullopt, 0);
+    s += cell(r.spec ? std::optional<double>(r.spec->contact.normal_stiffness_N_per_m * 1e-3)
+                     : std::nullopt,
+              0);
     s += cell(paper([](const PaperSimulation& q) { return q.stiffness_kN_per_m; }), 0, "paper");
-    s += cell(r.friction, 2);
+    s += cell(r.spec ? std::optional<double>(r.spec->contact.friction) : std::nullopt, 2);
     s += cell(paper([](const PaperSimulation& q) { return q.friction; }), 2, "paper");
     s += cell(r.summary_number("sigma_zz_c_kPa"), 1);
     s += cell(paper([](const PaperSimulation& q) { return q.sigma_zz_c_kPa; }), 1, "paper");
@@ -190,10 +191,10 @@ std::string modes_table(const std::vector<RunData>& runs) {
       "(%)</th></tr></thead>\n<tbody>\n";
   bool any = false;
   for (const RunData& r : runs) {
-    if (r.shear_mode == "drained") continue;
+    if (r.shear_mode == dss::ShearMode::drained) continue;
     any = true;
     s += fmt::format("<tr><td class=\"id\">{}</td><td class=\"id\">{}</td>", html_escape(r.label),
-                     html_escape(r.shear_mode));
+                     html_escape(dss::shear_mode_name(r.shear_mode)));
     s += cell(r.summary_number("sigma_zz_0_kPa"), 2);
     s += cell(r.summary_number("r_u_max"), 3);
     s += cell(r.summary_number("r_u_final"), 3);

@@ -1,7 +1,6 @@
 #include "report/run_data.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <array>
@@ -13,7 +12,9 @@
 #include <map>
 #include <sstream>
 
+#include "dss/sample.hpp"
 #include "io/input_error.hpp"
+#include "results/case_config.hpp"
 
 namespace report {
 
@@ -21,10 +22,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The history.csv columns a report plots (DESIGN.md names them; more may follow in the file).
-constexpr std::array<const char*, 8> kHistoryColumns = {
-    "stage",        "gamma_pct", "tau_xz_kPa", "sigma_zz_kPa",
-    "stress_ratio", "eps_v_pct", "k_ms",       "k_wall"};
+// The history.csv columns a report plots, by the Sample member the schema takes them from, and
+// where each goes in a ShearSample (in the column's unit).
+struct PlottedColumn {
+  double dss::Sample::*source;
+  double ShearSample::*target;
+};
+constexpr PlottedColumn kPlottedColumns[] = {
+    {&dss::Sample::gamma, &ShearSample::gamma_pct},
+    {&dss::Sample::tau_xz_Pa, &ShearSample::tau_xz_kPa},
+    {&dss::Sample::sigma_zz_Pa, &ShearSample::sigma_zz_kPa},
+    {&dss::Sample::stress_ratio, &ShearSample::stress_ratio},
+    {&dss::Sample::eps_v, &ShearSample::eps_v_pct},
+    {&dss::Sample::k_ms, &ShearSample::k_ms},
+    {&dss::Sample::k_wall, &ShearSample::k_wall},
+};
+// Columns of the constant-volume and cyclic modes, absent from older histories.
+constexpr PlottedColumn kModeColumns[] = {
+    {&dss::Sample::delta_u_Pa, &ShearSample::delta_u_kPa},
+    {&dss::Sample::r_u, &ShearSample::r_u},
+    {&dss::Sample::cycles, &ShearSample::cycles},
+};
+
+// Where each column is in the file (index into a row), -1 when absent.
+std::ptrdiff_t column_index(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : it - header.begin();
+}
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
@@ -65,23 +89,30 @@ void read_history(RunData& run, const std::string& path) {
   if (!std::getline(in, line))
     throw io::InputError(fmt::format("{}:1: empty file, expected a header", path));
   const std::vector<std::string> header = split_csv(line);
-  std::array<std::size_t, kHistoryColumns.size()> col{};
-  for (std::size_t k = 0; k < kHistoryColumns.size(); ++k) {
-    const auto it = std::find(header.begin(), header.end(), kHistoryColumns[k]);
-    if (it == header.end()) {
-      throw io::InputError(
-          fmt::format("{}:1: missing column \"{}\", expected the history.csv "
-                      "columns of DESIGN.md (stage,step,time_s,gamma_pct,...)",
-                      path, kHistoryColumns[k]));
-    }
-    col[k] = static_cast<std::size_t>(it - header.begin());
+  const std::ptrdiff_t stage_col = column_index(header, dss::kStageColumn);
+  struct Found {
+    const char* name;
+    std::ptrdiff_t index;
+    double ShearSample::*target;
+  };
+  std::vector<Found> found;
+  const auto missing = [&](const char* name) {
+    throw io::InputError(
+        fmt::format("{}:1: missing column \"{}\", expected the history.csv "
+                    "columns of dssdem run ({},{},{},{},...)",
+                    path, name, dss::kStageColumn, dss::kStepColumn, dss::history_columns()[0].name,
+                    dss::history_columns()[1].name));
+  };
+  if (stage_col < 0) missing(dss::kStageColumn);
+  for (const PlottedColumn& c : kPlottedColumns) {
+    const char* name = dss::history_column(c.source).name;
+    found.push_back({name, column_index(header, name), c.target});
+    if (found.back().index < 0) missing(name);
   }
-  // Columns of the constant-volume and cyclic modes, absent from older histories.
-  constexpr std::array<const char*, 3> kModeColumns = {"delta_u_kPa", "r_u", "cycles"};
-  std::array<std::ptrdiff_t, kModeColumns.size()> mode_col{};
-  for (std::size_t k = 0; k < kModeColumns.size(); ++k) {
-    const auto it = std::find(header.begin(), header.end(), kModeColumns[k]);
-    mode_col[k] = it == header.end() ? -1 : it - header.begin();
+  for (const PlottedColumn& c : kModeColumns) {
+    const char* name = dss::history_column(c.source).name;
+    const std::ptrdiff_t index = column_index(header, name);
+    if (index >= 0) found.push_back({name, index, c.target});
   }
   for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
     if (line.find_first_not_of(" \r") == std::string::npos) continue;
@@ -92,16 +123,11 @@ void read_history(RunData& run, const std::string& path) {
                                        line_no, cells.size(), header.size()));
     }
     ++run.history_rows;
-    if (cells[col[0]] != "shear") continue;
-    double v[7];
-    for (std::size_t k = 1; k < kHistoryColumns.size(); ++k) {
-      v[k - 1] = history_number(cells[col[k]], path, line_no, kHistoryColumns[k]);
-    }
-    ShearSample row{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
-    double* mode_value[] = {&row.delta_u_kPa, &row.r_u, &row.cycles};
-    for (std::size_t k = 0; k < kModeColumns.size(); ++k) {
-      if (mode_col[k] >= 0)
-        *mode_value[k] = history_number(cells[mode_col[k]], path, line_no, kModeColumns[k]);
+    if (cells[static_cast<std::size_t>(stage_col)] != dss::stage_name(dss::Stage::shear)) continue;
+    ShearSample row;
+    for (const Found& f : found) {
+      row.*f.target =
+          history_number(cells[static_cast<std::size_t>(f.index)], path, line_no, f.name);
     }
     run.shear.push_back(row);
   }
@@ -135,14 +161,11 @@ void read_case(RunData& run, const std::string& path) {
   text << in.rdbuf();
   run.case_toml = text.str();
   try {
-    const toml::table t = toml::parse(run.case_toml, path);
-    if (auto id = t["id"].value<std::string>()) run.case_id = *id;
-    run.stiffness_N_per_m = t["contact"]["stiffness_N_per_m"].value<double>();
-    run.friction = t["contact"]["friction"].value<double>();
-    if (auto mode = t["shear"]["mode"].value<std::string>()) run.shear_mode = *mode;
-  } catch (const toml::parse_error& e) {
-    run.notes.push_back(
-        fmt::format("case.toml could not be parsed ({}): K and F unknown", e.description()));
+    run.spec = results::read_case_text(run.case_toml, path);
+    run.case_id = run.spec->id;
+    run.shear_mode = run.spec->shear.mode;
+  } catch (const io::InputError& e) {
+    run.notes.push_back(fmt::format("case.toml could not be read ({}): K and F unknown", e.what()));
   }
 }
 
@@ -192,7 +215,12 @@ RunData read_run(const std::string& dir) {
   }
   if (run.summary && run.summary->contains("shear_mode") &&
       (*run.summary)["shear_mode"].is_string()) {
-    run.shear_mode = (*run.summary)["shear_mode"].get<std::string>();
+    const std::string mode = (*run.summary)["shear_mode"].get<std::string>();
+    if (const auto m = dss::shear_mode_from_name(mode)) {
+      run.shear_mode = *m;
+    } else {
+      run.notes.push_back(fmt::format("summary.json: unknown shear_mode \"{}\"", mode));
+    }
   }
   if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().filename().string();
   if (run.case_id.empty())

@@ -1,6 +1,7 @@
-// RunData: what `dssdem report` reads from one results folder of `dssdem run` (DESIGN.md output
-// contract): the shear-stage rows of history.csv, summary.json, case.toml and the force-chain
-// snapshots in forcechains/.
+// RunData: what `dssdem report` reads from one results folder of `dssdem run` (README.md lists
+// its files): the shear-stage rows of history.csv (columns as dss/sample.hpp's schema names
+// them), summary.json, case.toml (through results::read_case) and the force-chain snapshots in
+// forcechains/.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -10,13 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "dss/case_spec.hpp"
 #include "results/force_chains.hpp"
 
 namespace report {
 
 // One shear-stage row of history.csv; NaN where the file holds nan or inf.
 struct ShearSample {
-  double gamma_pct, tau_xz_kPa, sigma_zz_kPa, stress_ratio, eps_v_pct, k_ms, k_wall;
+  double gamma_pct = 0.0, tau_xz_kPa = 0.0, sigma_zz_kPa = 0.0, stress_ratio = 0.0, eps_v_pct = 0.0,
+         k_ms = 0.0, k_wall = 0.0;
   // Constant-volume and cyclic columns; NaN in a history written before they existed.
   double delta_u_kPa = std::numeric_limits<double>::quiet_NaN();
   double r_u = std::numeric_limits<double>::quiet_NaN();
@@ -34,13 +37,14 @@ struct RunData {
   std::string case_id;  // from summary.json, else case.toml's id, else the folder's name
   std::string label;    // legend text; unique within a report
   std::vector<ShearSample> shear;
-  std::string shear_mode = "drained";  // summary.json's shear_mode, else case.toml's [shear] mode
-  std::size_t history_rows = 0;        // all stages
+  // summary.json's shear_mode, else case.toml's [shear] mode.
+  dss::ShearMode shear_mode = dss::ShearMode::drained;
+  std::size_t history_rows = 0;  // all stages
   std::optional<nlohmann::json> summary;
-  std::string case_toml;  // the resolved case file's text, empty when absent
-  std::optional<double> stiffness_N_per_m, friction;  // [contact] of case.toml
-  std::vector<ForceChainSnapshot> force_chains;       // by increasing strain
-  std::vector<std::string> notes;                     // what was missing or odd, shown on the page
+  std::string case_toml;                         // the resolved case file's text, empty when absent
+  std::optional<dss::CaseSpec> spec;             // case.toml as results::read_case reads it
+  std::vector<ForceChainSnapshot> force_chains;  // by increasing strain
+  std::vector<std::string> notes;                // what was missing or odd, shown on the page
 
   // A number from summary.json, nullopt when absent or not a number.
   std::optional<double> summary_number(const std::string& key) const;

@@ -1,4 +1,4 @@
-// Files of a DSS results folder (DESIGN.md's output contract): case.toml, history.csv,
+// Files of a DSS results folder (README.md lists them): case.toml, history.csv,
 // summary.json, log.txt. Each writer flushes as it goes, so a stopped run keeps what it did.
 #pragma once
 

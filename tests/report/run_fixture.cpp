@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dss/sample.hpp"
 #include "results/force_chains.hpp"
 
 namespace test_fixture {
@@ -76,26 +77,54 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
   fs::create_directories(root / "forcechains");
   {
     std::ofstream f = open(root / "history.csv");
-    f << "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,"
-         "k_ms,k_wall,coordination,unbalanced_ratio,kinetic_energy_J\n";
+    // Written as a run writes it (dss/sample.hpp's schema), from SI values.
+    f << dss::history_header();
+    dss::Sample row;
     long step = 0;
+    row.stage = dss::Stage::generate;
     for (int i = 0; i < 3; ++i, step += 1000) {
-      fmt::print(f, "generate,{},{:.6g},0,nan,0,nan,0,0.9,nan,nan,{:.3g},0.5,1e-3\n", step,
-                 step * 1e-6, 2.0 + i);
+      row.step = step;
+      row.time_s = step * 1e-6;
+      row.void_ratio = 0.9;
+      row.coordination = 2.0 + i;
+      row.unbalanced_ratio = 0.5;
+      row.kinetic_energy_J = 1e-3;
+      f << dss::history_row(row);
     }
+    row.stage = dss::Stage::consolidate;
     for (int i = 1; i <= 5; ++i, step += 1000) {
-      const double s = spec.sigma_zz_kPa * i / 5.0;
-      fmt::print(f, "consolidate,{},{:.6g},0,0.1,{:.6g},0.001,{:.4g},0.62,0.7,0.72,5.2,1e-2,1e-4\n",
-                 step, step * 1e-6, s, 0.05 * i, 0.0);
+      row.step = step;
+      row.time_s = step * 1e-6;
+      row.tau_xz_Pa = 100.0;
+      row.sigma_zz_Pa = 1e3 * spec.sigma_zz_kPa * i / 5.0;
+      row.stress_ratio = 0.001;
+      row.eps_v = 5e-4 * i;
+      row.void_ratio = 0.62;
+      row.k_ms = 0.7;
+      row.k_wall = 0.72;
+      row.coordination = 5.2;
+      row.unbalanced_ratio = 1e-2;
+      row.kinetic_energy_J = 1e-4;
+      f << dss::history_row(row);
     }
+    row.stage = dss::Stage::shear;
     for (int i = 0; i < spec.shear_rows; ++i, step += 100) {
       const double g = 10.0 * i / (spec.shear_rows - 1);
       const double ratio = ratio_at(g), k = k_wall_at(g);
-      fmt::print(
-          f,
-          "shear,{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.5g},{:.5g},{:.5g},5.4,2e-3,1e-5\n",
-          step, step * 1e-6, g, ratio * spec.sigma_zz_kPa, spec.sigma_zz_kPa, ratio, eps_v_at(g),
-          0.614 - 0.01 * eps_v_at(g), k - 0.03, k);
+      row.step = step;
+      row.time_s = step * 1e-6;
+      row.gamma = g / 100.0;
+      row.tau_xz_Pa = 1e3 * ratio * spec.sigma_zz_kPa;
+      row.sigma_zz_Pa = 1e3 * spec.sigma_zz_kPa;
+      row.stress_ratio = ratio;
+      row.eps_v = eps_v_at(g) / 100.0;
+      row.void_ratio = 0.614 - 0.01 * eps_v_at(g);
+      row.k_ms = k - 0.03;
+      row.k_wall = k;
+      row.coordination = 5.4;
+      row.unbalanced_ratio = 2e-3;
+      row.kinetic_energy_J = 1e-5;
+      f << dss::history_row(row);
     }
   }
   if (spec.write_summary) {
@@ -117,7 +146,7 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
     fmt::print(
         f,
         "# synthetic fixture, not a real case\nid = \"{}\"\n[contact]\nstiffness_N_per_m = {:g}\n"
-        "friction = {:g}\n[consolidation]\nsigma_zz_kPa = {:g}\n",
+        "friction = {:g}\nshear_damping_ratio = 0\n[consolidation]\nsigma_zz_kPa = {:g}\n",
         spec.case_id, spec.stiffness_N_per_m, spec.friction, spec.sigma_zz_kPa);
   }
   for (double g : spec.chain_strains_pct)

@@ -1,6 +1,7 @@
-// A synthetic results folder in the shape of DESIGN.md's output contract (history.csv,
-// summary.json, case.toml, forcechains/*.csv) for the report tests. Every number is made up from
-// smooth formulas and the summary says version "synthetic-fixture": it is no simulation.
+// A synthetic results folder in the shape of a dssdem run's (history.csv, written through
+// dss/sample.hpp's schema, summary.json, case.toml, forcechains/*.csv) for the report tests. Every
+// number is made up from smooth formulas and the summary says version "synthetic-fixture": it is no
+// simulation.
 #pragma once
 
 #include <string>

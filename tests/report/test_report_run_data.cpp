@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "dss/sample.hpp"
 #include "io/input_error.hpp"
 #include "report/fabric.hpp"
 #include "report/gnuplot.hpp"
@@ -34,14 +35,81 @@ TEST(RunData, ReadsTheShearRowsSummaryCaseAndSnapshots) {
   EXPECT_DOUBLE_EQ(run.shear.back().gamma_pct, 10.0);
   EXPECT_NEAR(run.shear.back().tau_xz_kPa, 100.0 * run.shear.back().stress_ratio, 1e-3);
   EXPECT_EQ(run.case_id, "K5e5-F0.2-100-D-M");
-  EXPECT_DOUBLE_EQ(run.stiffness_N_per_m.value_or(0), 5.0e5);
-  EXPECT_DOUBLE_EQ(run.friction.value_or(0), 0.2);
+  ASSERT_TRUE(run.spec);
+  EXPECT_DOUBLE_EQ(run.spec->contact.normal_stiffness_N_per_m, 5.0e5);
+  EXPECT_DOUBLE_EQ(run.spec->contact.friction, 0.2);
   EXPECT_DOUBLE_EQ(run.summary_number("e_c").value_or(0), 0.618);
   EXPECT_FALSE(run.summary_number("version"));  // a string, not a number
   ASSERT_EQ(run.force_chains.size(), 2u);
   EXPECT_DOUBLE_EQ(run.force_chains[0].gamma_pct, 0.0);
   EXPECT_DOUBLE_EQ(run.force_chains[1].gamma_pct, 4.0);
   EXPECT_TRUE(run.notes.empty()) << run.notes.front();
+}
+
+TEST(RunData, ReadsTheColumnsARunWrites) {
+  // A history as dssdem run writes it (dss/sample.hpp's schema): every value the report takes
+  // comes back in its column's unit, and a constant-volume run's columns are read too.
+  const fs::path dir = fresh_dir("schema");
+  fs::create_directories(dir);
+  dss::Sample s;
+  s.stage = dss::Stage::shear;
+  s.step = 7;
+  s.gamma = 0.0125;
+  s.tau_xz_Pa = 21.5e3;
+  s.sigma_zz_Pa = 98.25e3;
+  s.stress_ratio = 0.21875;
+  s.eps_v = -0.0015;
+  s.k_ms = 0.625;
+  s.k_wall = 0.75;
+  s.delta_u_Pa = 4.5e3;
+  s.r_u = 0.045;
+  s.cycles = 1.5;
+  {
+    std::ofstream f(dir / "history.csv");
+    f << dss::history_header() << dss::history_row(s);
+    s.stage = dss::Stage::consolidate;
+    f << dss::history_row(s);
+  }
+  const report::RunData run = report::read_run(dir.string());
+  EXPECT_EQ(run.history_rows, 2u);
+  ASSERT_EQ(run.shear.size(), 1u);
+  const report::ShearSample& r = run.shear.front();
+  EXPECT_DOUBLE_EQ(r.gamma_pct, 1.25);
+  EXPECT_DOUBLE_EQ(r.tau_xz_kPa, 21.5);
+  EXPECT_DOUBLE_EQ(r.sigma_zz_kPa, 98.25);
+  EXPECT_DOUBLE_EQ(r.stress_ratio, 0.21875);
+  EXPECT_DOUBLE_EQ(r.eps_v_pct, -0.15);
+  EXPECT_DOUBLE_EQ(r.k_ms, 0.625);
+  EXPECT_DOUBLE_EQ(r.k_wall, 0.75);
+  EXPECT_DOUBLE_EQ(r.delta_u_kPa, 4.5);
+  EXPECT_DOUBLE_EQ(r.r_u, 0.045);
+  EXPECT_DOUBLE_EQ(r.cycles, 1.5);
+  EXPECT_EQ(run.shear_mode, dss::ShearMode::drained) << "no summary, no case.toml: the default";
+}
+
+TEST(RunData, ShearModeIsTyped) {
+  const fs::path dir = fresh_dir("mode");
+  test_fixture::write_synthetic_run(dir.string());
+  std::ofstream(dir / "case.toml", std::ios::app) << "[shear]\nmode = \"constant_volume\"\n";
+  fs::remove(dir / "summary.json");
+  const report::RunData from_case = report::read_run(dir.string());
+  ASSERT_TRUE(from_case.spec);
+  EXPECT_EQ(from_case.shear_mode, dss::ShearMode::constant_volume);
+  EXPECT_EQ(from_case.spec->consolidation.sigma_zz_Pa, 100.0e3);
+  std::ofstream(dir / "summary.json") << R"({"case_id": "X", "shear_mode": "cyclic"})";
+  EXPECT_EQ(report::read_run(dir.string()).shear_mode, dss::ShearMode::cyclic)
+      << "summary.json's mode wins";
+}
+
+TEST(RunData, ACaseFileTheReaderRefusesIsANote) {
+  const fs::path dir = fresh_dir("badcase");
+  test_fixture::write_synthetic_run(dir.string());
+  std::ofstream(dir / "case.toml") << "id = \"A\"\n[contact]\nfriction = -1\n";
+  const report::RunData run = report::read_run(dir.string());
+  EXPECT_FALSE(run.spec);
+  ASSERT_FALSE(run.notes.empty());
+  EXPECT_NE(run.notes.front().find("[contact] friction: found -1"), std::string::npos)
+      << run.notes.front();
 }
 
 TEST(RunData, FixtureChainsRotateAsTheRoseMustShow) {
