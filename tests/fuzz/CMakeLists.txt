@@ -6,7 +6,8 @@ if(DSSDEM_FUZZ)
   # are gcc's): what a user's file reaches before any simulation starts.
   set(src ${PROJECT_SOURCE_DIR}/src)
   add_library(dssdem_parsers_fuzz STATIC
-    ${src}/io/toml_reader.cpp ${src}/results/case_config.cpp ${src}/io/scene_config.cpp
+    ${src}/io/toml_reader.cpp ${src}/results/case_config.cpp ${src}/results/case_keys.cpp
+    ${src}/results/case_table.cpp ${src}/io/scene_config.cpp
     ${src}/io/ball_csv.cpp ${src}/dss/feasibility.cpp ${src}/dss/case_spec.cpp
     ${src}/dem/time_step.cpp ${src}/dem/particles.cpp ${src}/dem/material.cpp ${src}/dem/walls.cpp)
   target_include_directories(dssdem_parsers_fuzz PUBLIC ${src})
