@@ -65,7 +65,7 @@ TEST(CaseKeys, SpecDefaultsAreTheTablesDefaults) {
   const dss::CaseSpec from_table =
       results::read_case_text("id = \"x\"\n[contact]\nshear_damping_ratio = 0\n", "defaults.toml");
   dss::CaseSpec defaults;
-  defaults.id = "x";
+  defaults.id = from_table.id;
   EXPECT_EQ(results::case_to_toml(defaults), results::case_to_toml(from_table));
 }
 
