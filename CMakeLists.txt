@@ -12,7 +12,15 @@ endif()
 option(DSSDEM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(DSSDEM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DSSDEM_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
-option(DSSDEM_NATIVE "Tune the hot loops for this machine's CPU (-march=native)" ON)
+# -march=native: code for this machine's CPU only (the release preset turns it on). A binary built
+# with it may not run on another machine; leave it off for a portable one. It applies to every
+# target of the project, the program's libraries and the tests alike: the instruction set decides
+# the rounding (fused multiply-adds), and a test that recomputes the engine's arithmetic must
+# round as the engine does.
+option(DSSDEM_NATIVE "Build for this machine's CPU only (-march=native)" OFF)
+if(DSSDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -44,9 +52,6 @@ endif()
 
 add_library(dssdem_warnings INTERFACE)
 target_compile_options(dssdem_warnings INTERFACE -Wall -Wextra)
-if(DSSDEM_NATIVE)
-  target_compile_options(dssdem_warnings INTERFACE -march=native)
-endif()
 
 add_subdirectory(src)
 if(DSSDEM_BUILD_TESTS)
