@@ -1,3 +1,9 @@
+# The version as a header generated into the build folder (dssdem_version.hpp: dssdem::kVersion),
+# for the targets that print or record it.
+configure_file(dssdem_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dssdem_version.hpp @ONLY)
+add_library(dssdem_version INTERFACE)
+target_include_directories(dssdem_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 # The layers as libraries: dem (the engine) <- dss (the lab test) <- results (its files) <- report,
 # study <- cli (the program); io (generic formats) serves dem's users and results.
 add_library(dssdem_dem
@@ -71,7 +77,7 @@ add_library(dssdem_report
   report/report.cpp
 )
 target_link_libraries(dssdem_report PUBLIC dssdem_results PRIVATE dssdem_warnings)
-target_compile_definitions(dssdem_report PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dssdem_report PRIVATE dssdem_version)
 
 # study/: studies of many runs (calibration against lab tests; the run pool of sweep and
 # calibrate, local or over MPI ranks).
@@ -106,8 +112,8 @@ add_library(dssdem_cli
 )
 target_link_libraries(dssdem_cli PUBLIC dssdem_results CLI11::CLI11 PRIVATE dssdem_warnings)
 target_link_libraries(dssdem_cli PUBLIC dssdem_report dssdem_study)
-target_compile_definitions(dssdem_cli PRIVATE DSSDEM_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(dssdem_cli PRIVATE dssdem_version)
 
 add_executable(dssdem cli/main.cpp)
-target_compile_definitions(dssdem PRIVATE DSSDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dssdem PRIVATE dssdem_version)
 target_link_libraries(dssdem PRIVATE dssdem_cli dssdem_warnings)

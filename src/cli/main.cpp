@@ -7,13 +7,14 @@
 #include <vector>
 
 #include "cli/verbs.hpp"
+#include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dssdem: discrete element simulation of the direct simple shear test"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(DSSDEM_VERSION));
+  app.set_version_flag("--version", std::string(dssdem::kVersion));
 
   cli::CommonOptions common;
   const std::vector<cli::Verb> verbs = {

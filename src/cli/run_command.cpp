@@ -13,6 +13,7 @@
 #include "cli/verbs.hpp"
 #include "dss/dss_run.hpp"
 #include "dss/feasibility.hpp"
+#include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "io/vtk_writer.hpp"
 #include "report/report.hpp"
@@ -205,7 +206,7 @@ class FolderObserver : public dss::RunObserver {
 int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
   results::RunStats stats;
   stats.threads = omp_get_max_threads();
-  stats.version = DSSDEM_VERSION_STRING;
+  stats.version = dssdem::kVersion;
   int code = 0;
   std::string stopped;
   {
@@ -269,10 +270,9 @@ int run_case(const RunOptions& o) {
   io::write_file_atomically(dir + "/case.toml", results::case_to_toml(spec));
 
   FolderObserver observer(dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec);
-  observer.on_message(
-      fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
-                  DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls, spec.scale,
-                  omp_get_max_threads(), dir));
+  observer.on_message(fmt::format(
+      "dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}", dssdem::kVersion,
+      o.case_file, spec.id, spec.specimen.n_balls, spec.scale, omp_get_max_threads(), dir));
   dss::DssRun run(spec, observer);
   return drive(run, observer, dir);
 }
@@ -292,7 +292,7 @@ int resume_run(const ResumeOptions& o) {
   observer.on_message(fmt::format(
       "dssdem {} resume {}: case {} from {} ({} stage{}, step {}), {} threads; history.csv cut "
       "to its {} bytes at the checkpoint",
-      DSSDEM_VERSION_STRING, o.dir, spec.id, path, stage_label(pos.stage),
+      dssdem::kVersion, o.dir, spec.id, path, stage_label(pos.stage),
       pos.finished ? ", finished" : "", c.sim->step_count(), omp_get_max_threads(),
       c.results.history_bytes));
   dss::DssRun run(spec, observer, std::move(c.run), std::move(c.sim));

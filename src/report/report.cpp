@@ -7,16 +7,12 @@
 #include <ctime>
 #include <filesystem>
 
+#include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "report/figures.hpp"
 #include "report/html.hpp"
 #include "report/run_data.hpp"
 #include "results/lab_data.hpp"
-
-// Set by the build (src/CMakeLists.txt) from the project version.
-#ifndef DSSDEM_VERSION
-#define DSSDEM_VERSION "unknown"
-#endif
 
 namespace report {
 
@@ -57,7 +53,7 @@ ReportResult make_report(const ReportOptions& options) {
   fo.slab_thickness_mm = options.slab_thickness_mm;
   page.figures = draw_figures(page.runs, page.labs, result.out_dir, fo);
   page.out_dir = result.out_dir;
-  page.version = options.version.empty() ? std::string(DSSDEM_VERSION) : options.version;
+  page.version = options.version.empty() ? std::string(dssdem::kVersion) : options.version;
   const std::time_t now = std::time(nullptr);
   page.generated = fmt::format("{:%Y-%m-%d %H:%M}", fmt::localtime(now));
 
