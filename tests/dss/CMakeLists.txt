@@ -1,5 +1,6 @@
-# Tests of the DSS layer (src/dss) and its case files.
-dssdem_test(dss_measurement_sphere_test measurement_sphere_test.cpp)
+# Tests of the DSS layer (src/dss) and its case files. The measurement sphere's test reads the
+# forces of a pass over 24,000 balls, which the threads share: at 1 and 2 threads.
+dssdem_test(dss_measurement_sphere_test measurement_sphere_test.cpp THREADED)
 dssdem_test(dss_servo_test servo_test.cpp)
 dssdem_test(dss_case_config_test case_config_test.cpp)
 dssdem_test(dss_specimen_test specimen_test.cpp)

@@ -32,7 +32,8 @@ if(DSSDEM_GNUPLOT)
   target_compile_definitions(test_report_figures PRIVATE
     DSSDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DSSDEM_BINARY="$<TARGET_FILE:dssdem>")
   add_dependencies(test_report_figures dssdem)
-  gtest_discover_tests(test_report_figures PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_report_figures PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" LABELS report
+    DISCOVERY_TIMEOUT 60)
 else()
   message(STATUS "dssdem: gnuplot not found: the report figure tests are off (tools/bootstrap installs it)")
 endif()
@@ -55,7 +56,7 @@ if(DSSDEM_VTK_PYTHON)
   add_test(NAME vtk_roundtrip_python_vtk
            COMMAND ${DSSDEM_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py
                    $<TARGET_FILE:vtk_fixture_writer> ${report_work}/vtk)
-  set_tests_properties(vtk_roundtrip_python_vtk PROPERTIES TIMEOUT 120)
+  set_tests_properties(vtk_roundtrip_python_vtk PROPERTIES TIMEOUT 120 LABELS report)
 else()
   message(STATUS "dssdem: python3 with VTK not found: the VTK round-trip test is off "
                  "(tools/bootstrap --with-report installs python3-vtk9)")
@@ -72,7 +73,8 @@ if(DSSDEM_CHROMIUM AND DSSDEM_PYTHON3 AND DSSDEM_GNUPLOT)
                    --chromium ${DSSDEM_CHROMIUM}
                    --report $<TARGET_FILE:dssdem> $<TARGET_FILE:report_fixture_writer>
                             ${PROJECT_SOURCE_DIR}/cases/lab/GLS-2mm-100-D-M.csv ${report_work}/page)
-  set_tests_properties(report_page_checker_self_test report_page_in_chromium PROPERTIES TIMEOUT 120)
+  set_tests_properties(report_page_checker_self_test report_page_in_chromium PROPERTIES TIMEOUT 120
+    LABELS report)
 else()
   message(STATUS "dssdem: chromium (or python3, gnuplot) not found: the report page check is off "
                  "(tools/bootstrap --with-report installs chromium)")

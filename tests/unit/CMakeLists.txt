@@ -1,4 +1,4 @@
-# Unit tests: one file per topic (STYLE.md), explicit sources.
+# Unit tests: one file per topic, explicit sources.
 dssdem_test(unit_toml_reader toml_reader_test.cpp)
 dssdem_test(unit_ball_csv ball_csv_test.cpp)
 dssdem_test(unit_scene_config scene_config_test.cpp)
