@@ -12,7 +12,7 @@ FUZZ_SECONDS ?= 20
 # Repeats of each code and thread count in `make bench` (docs/PERFORMANCE.md's figures use 10).
 BENCH_REPEATS ?= 10
 
-.PHONY: all bootstrap build run test test-sanitize fuzz bench validate clean
+.PHONY: all bootstrap build run test test-sanitize fuzz bench validate check-format clean
 
 all: build
 
@@ -61,6 +61,10 @@ bench: build
 
 validate: build
 	tools/validate
+
+# Every tracked C++ file as clang-format-14 writes it (.clang-format); CI runs it first.
+check-format: bootstrap
+	tools/check-format
 
 clean:
 	rm -rf build
