@@ -5,16 +5,16 @@ add_library(dssdem_dem
   dem/material.cpp
   dem/walls.cpp
   dem/neighbor_list.cpp
-  dem/near_pairs.cpp
   dem/simulation.cpp
-  dem/forces.cpp
-  dem/pair_kernel.cpp
-  dem/wall_kernel.cpp
-  dem/ball_moves.cpp
-  dem/thread_balance.cpp
-  dem/integrator.cpp
   dem/time_step.cpp
   dem/diagnostics.cpp
+  # The force pass (dem/pass/force_pass.hpp is what simulation.cpp uses of it).
+  dem/pass/force_pass.cpp
+  dem/pass/near_pairs.cpp
+  dem/pass/pair_kernel.cpp
+  dem/pass/wall_kernel.cpp
+  dem/pass/ball_moves.cpp
+  dem/pass/thread_balance.cpp
 )
 target_include_directories(dssdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dssdem_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE dssdem_warnings)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dem/pass/force_pass.hpp"
+
 namespace dem {
 
 namespace {
@@ -22,21 +24,79 @@ Simulation::Simulation(Particles particles, MaterialTable materials, std::vector
       materials_(std::move(materials)),
       walls_(std::move(walls)),
       settings_(settings),
-      neighbors_(settings.skin_m > 0.0 ? settings.skin_m : default_skin(particles_)) {
+      neighbors_(settings.skin_m > 0.0 ? settings.skin_m : default_skin(particles_)),
+      pass_(std::make_unique<pass::PassState>()) {
   settings_.skin_m = neighbors_.skin_m();
+}
+
+Simulation::Simulation(const Simulation& other)
+    : particles_(other.particles_),
+      materials_(other.materials_),
+      walls_(other.walls_),
+      settings_(other.settings_),
+      neighbors_(other.neighbors_),
+      pass_(std::make_unique<pass::PassState>(*other.pass_)),
+      time_s_(other.time_s_),
+      step_(other.step_),
+      shared_region_steps_(other.shared_region_steps_),
+      profiling_(other.profiling_),
+      profile_(other.profile_) {}
+
+Simulation& Simulation::operator=(const Simulation& other) {
+  if (this != &other) *this = Simulation(other);
+  return *this;
+}
+
+Simulation::Simulation(Simulation&& other) noexcept = default;
+Simulation& Simulation::operator=(Simulation&& other) noexcept = default;
+Simulation::~Simulation() = default;
+
+pass::EngineState Simulation::engine_state() {
+  return pass::EngineState{
+      particles_, materials_, walls_, neighbors_, *pass_, settings_.gravity_m_s2, settings_.dt_s};
+}
+
+Particles& Simulation::particles() {
+  pass::sync_particles(particles_, *pass_);
+  pass_->state_current = false;
+  pass_->near.current = false;
+  return particles_;
+}
+
+const Particles& Simulation::particles() const {
+  pass::sync_particles(particles_, *pass_);  // logically const: the same state, written out
+  return particles_;
+}
+
+NeighborList& Simulation::neighbors() {
+  pass_->near.put_back(neighbors_);
+  pass_->near.current = false;
+  return neighbors_;
+}
+
+const NeighborList& Simulation::neighbors() const {
+  pass_->near.put_back(neighbors_);  // logically const: the histories are the same values
+  return neighbors_;
+}
+
+std::uint64_t Simulation::lookahead_misses() const {
+  return pass_->lookahead_misses;
+}
+std::uint64_t Simulation::near_pair_sorts() const {
+  return pass_->near.sorts;
 }
 
 void Simulation::rebuild_if_needed() {
   if (neighbors_.needs_rebuild() || neighbors_.walls.size() != walls_.size()) {
-    sync_particles(particles_, scratch_);  // the rebuild reads and reorders the arrays
-    scratch_.near.put_back(neighbors_);    // the rebuild carries every pair's history over
+    pass::sync_particles(particles_, *pass_);  // the rebuild reads and reorders the arrays
+    pass_->near.put_back(neighbors_);          // the rebuild carries every pair's history over
     neighbors_.rebuild(particles_, walls_);
   }
 }
 
 void Simulation::compute_forces() {
   rebuild_if_needed();
-  compute_contact_forces(particles_, materials_, walls_, neighbors_, settings_.dt_s, scratch_);
+  pass::compute_contact_forces(engine_state());
 }
 
 void Simulation::step() {
@@ -44,8 +104,7 @@ void Simulation::step() {
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
   rebuild_if_needed();
   const double t1 = profiling_ ? omp_get_wtime() : 0.0;
-  const double moved_m = compute_forces_and_integrate(
-      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, settings_.dt_s, scratch_);
+  const double moved_m = pass::compute_forces_and_integrate(engine_state());
   const double t2 = profiling_ ? omp_get_wtime() : 0.0;
   end_step(moved_m);
   if (profiling_) {
@@ -73,17 +132,16 @@ void Simulation::advance() {
 
 std::int64_t Simulation::run_in_one_region(std::int64_t steps) {
   const double t0 = profiling_ ? omp_get_wtime() : 0.0;
-  const std::int64_t done = integrate_steps(
-      particles_, materials_, walls_, neighbors_, settings_.gravity_m_s2, settings_.dt_s, scratch_,
-      steps,
-      [this](double ahead_m) {
-        return !neighbors_.needs_rebuild(ahead_m) && neighbors_.walls.size() == walls_.size();
-      },
-      [this] { advance(); },
-      [this](double moved_m) {
-        note_moved(moved_m);
-        ++shared_region_steps_;
-      });
+  const pass::StepHooks hooks{[this](double ahead_m) {
+                                return !neighbors_.needs_rebuild(ahead_m) &&
+                                       neighbors_.walls.size() == walls_.size();
+                              },
+                              [this] { advance(); },
+                              [this](double moved_m) {
+                                note_moved(moved_m);
+                                ++shared_region_steps_;
+                              }};
+  const std::int64_t done = pass::integrate_steps(engine_state(), steps, hooks);
   if (profiling_) {
     profile_.forces_s += omp_get_wtime() - t0;
     profile_.steps += done;
@@ -106,8 +164,8 @@ void Simulation::set_near_margin(double fraction_of_skin) {
     throw std::invalid_argument(
         "set_near_margin: the fraction of the skin must be positive and finite");
   }
-  scratch_.near_margin_of_skin = fraction_of_skin;
-  scratch_.near.current = false;
+  pass_->near_margin_of_skin = fraction_of_skin;
+  pass_->near.current = false;
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
@@ -119,13 +177,13 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
     total += s;
   }
   for (double& s : shares) s /= total;
-  scratch_.shares_fixed = !shares.empty();
-  scratch_.thread_share = std::move(shares);
+  pass_->shares_fixed = !shares.empty();
+  pass_->thread_share = std::move(shares);
 }
 
 void Simulation::scale_radii(double factor) {
-  sync_particles(particles_, scratch_);
-  scratch_.state_current = false;
+  pass::sync_particles(particles_, *pass_);
+  pass_->state_current = false;
   double growth = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const double r = particles_.radius_m[i];
@@ -134,17 +192,17 @@ void Simulation::scale_radii(double factor) {
     growth = std::max(growth, std::abs(r * factor - r));
   }
   neighbors_.note_radius_growth(growth);
-  scratch_.near.growth_m += growth;
+  pass_->near.growth_m += growth;
 }
 
 std::size_t Simulation::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(scratch_.ball_state) +
-         bytes(scratch_.ball_material) + bytes(scratch_.ball_sum) + bytes(scratch_.sweep_partner) +
-         bytes(scratch_.crossing_pair) + bytes(scratch_.reached_ball) + bytes(scratch_.reach_mark) +
-         bytes(scratch_.pair_pack) + bytes(scratch_.wall_share) + bytes(scratch_.wall_block_load) +
-         bytes(scratch_.wall_constants) + bytes(scratch_.wall_block_first) +
-         scratch_.near.memory_bytes();
+  const pass::PassState& s = *pass_;
+  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(s.ball_state) +
+         bytes(s.ball_material) + bytes(s.ball_sum) + bytes(s.sweep_partner) +
+         bytes(s.crossing_pair) + bytes(s.reached_ball) + bytes(s.reach_mark) + bytes(s.pair_pack) +
+         bytes(s.wall_share) + bytes(s.wall_block_load) + bytes(s.wall_constants) +
+         bytes(s.wall_block_first) + s.near.memory_bytes();
 }
 
 }  // namespace dem

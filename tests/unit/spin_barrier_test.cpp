@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "dem/spin_barrier.hpp"
+#include "dem/pass/spin_barrier.hpp"
 
 namespace {
 
@@ -19,8 +19,8 @@ namespace {
 // slots: each must hold this round's number (none may lag, none may have gone on to the next
 // round, which the second wait prevents).
 void check_rounds(std::uint32_t threads, int rounds,
-                  std::uint32_t spins = dem::SpinBarrier::kDefaultSpinsBeforeYield) {
-  dem::SpinBarrier barrier(spins);
+                  std::uint32_t spins = dem::pass::SpinBarrier::kDefaultSpinsBeforeYield) {
+  dem::pass::SpinBarrier barrier(spins);
   std::vector<int> slot(threads, -1);
   std::atomic<int> wrong{0};
   std::vector<std::thread> team;
@@ -60,9 +60,9 @@ TEST(SpinBarrier, OneThreadNeverWaits) {
 // reads what t - 1 wrote for that pass, writes its own and raises its flag; the pass after, the
 // chain starts again. Any value read stale counts as wrong. Run with more threads than cores too.
 void check_chain(std::uint32_t threads, std::uint64_t passes, std::uint32_t spins) {
-  dem::SpinFlags flags;
+  dem::pass::SpinFlags flags;
   flags.ensure(threads);
-  dem::SpinBarrier barrier(spins);
+  dem::pass::SpinBarrier barrier(spins);
   std::vector<std::uint64_t> value(threads, 0);
   std::atomic<int> wrong{0};
   std::vector<std::thread> team;
@@ -84,7 +84,7 @@ void check_chain(std::uint32_t threads, std::uint64_t passes, std::uint32_t spin
 }
 
 TEST(SpinFlags, EachThreadSeesThePreviousThreadsWrites) {
-  check_chain(2, 20000, dem::SpinBarrier::kDefaultSpinsBeforeYield);
+  check_chain(2, 20000, dem::pass::SpinBarrier::kDefaultSpinsBeforeYield);
   const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
   check_chain(2 * cores + 1, 500, 16);
 }
@@ -92,10 +92,10 @@ TEST(SpinFlags, EachThreadSeesThePreviousThreadsWrites) {
 // A copy holds no flags (they belong to the passes being run); made again, they start at zero, so
 // a wait for pass 0 returns at once and one for pass 1 waits for the raise.
 TEST(SpinFlags, ACopyStartsWithoutFlags) {
-  dem::SpinFlags flags;
+  dem::pass::SpinFlags flags;
   flags.ensure(2);
   flags.raise(0, 7);
-  dem::SpinFlags copy = flags;
+  dem::pass::SpinFlags copy = flags;
   copy.ensure(2);
   copy.wait(0, 0, 16);
   std::atomic<bool> released{false};

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/thread_balance.hpp"
+#include "dem/pass/thread_balance.hpp"
 
 namespace {
 
@@ -26,7 +26,7 @@ Pass pass_of(const std::vector<double>& share, const std::vector<double>& speed,
 }
 
 void rebalance(std::vector<double>& share, const Pass& p) {
-  dem::rebalance_shares(share, p.pairs, p.seconds);
+  dem::pass::rebalance_shares(share, p.pairs, p.seconds);
 }
 
 TEST(ThreadBalance, EqualSpeedsKeepEqualShares) {
@@ -74,11 +74,11 @@ TEST(ThreadBalance, NoMeasurementLeavesTheSharesAsTheyAre) {
   std::vector<double> share{0.6, 0.4};
   const std::vector<std::uint32_t> pairs{1000, 0};
   const std::vector<double> seconds{1e-4, 1e-4};
-  dem::rebalance_shares(share, pairs, seconds);  // thread 1 had no pairs
+  dem::pass::rebalance_shares(share, pairs, seconds);  // thread 1 had no pairs
   EXPECT_EQ(share, (std::vector<double>{0.6, 0.4}));
   const std::vector<std::uint32_t> some{1000, 1000};
   const std::vector<double> untimed{1e-4, 0.0};
-  dem::rebalance_shares(share, some, untimed);
+  dem::pass::rebalance_shares(share, some, untimed);
   EXPECT_EQ(share, (std::vector<double>{0.6, 0.4}));
 }
 

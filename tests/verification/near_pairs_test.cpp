@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/near_pairs.hpp"
+#include "dem/pass/near_pairs.hpp"
 #include "dem/simulation.hpp"
 #include "verification_support.hpp"
 
@@ -118,7 +118,7 @@ TEST(NearPairs, SortOutKeepsThePairsBelowTheMargin) {
   nl.rebuild(p, {});
   ASSERT_EQ(nl.partner.size(), 3u);  // 0-1 (overlap 0.1 mm), 1-2 (gap 0.05 mm), 2-3 (gap 0.15 mm)
   for (Vec3& s : nl.shear_N) s = {1.0, 2.0, 3.0};
-  dem::NearPairs near;
+  dem::pass::NearPairs near;
   near.sort_out(p, nl, 128, 0.1e-3);
   std::vector<std::uint32_t> kept;
   for (std::uint32_t k : near.pair) kept.push_back(k);
@@ -157,10 +157,10 @@ TEST(NearPairs, SortOutFromRecordsFindsWhatTheParticleArraysGive) {
     record[12 * i + 2] = p.position_m[i].z;
     record[12 * i + 3] = p.radius_m[i];
   }
-  dem::NearPairs from_arrays, from_records;
+  dem::pass::NearPairs from_arrays, from_records;
   from_arrays.sort_out(p, nl, 2, 0.1e-3);
-  from_records.sort_out(dem::BallPositions{record.data(), 12, record.data() + 3, 12}, p.size(), nl,
-                        2, 0.1e-3);
+  from_records.sort_out(dem::pass::BallPositions{record.data(), 12, record.data() + 3, 12},
+                        p.size(), nl, 2, 0.1e-3);
   EXPECT_EQ(from_records.pair, from_arrays.pair);
   EXPECT_EQ(from_records.pair.size(), 3u);  // overlaps of 0.1 and 0.05 mm, gaps of 0.05 and 0.15 mm
   EXPECT_EQ(from_records.partner, from_arrays.partner);

@@ -1,8 +1,8 @@
 // The force pass keeps each ball's state record (position, radius, velocity, inverse mass, spin)
 // as the last pass left it, written as the ball moved, instead of copying every ball again
-// (ForceScratch::state_current). These tests compare that carried state with a fresh copy: the
-// forces of a step must be those of a pass that starts from the particles themselves, bit for bit,
-// both when nothing touched the balls and after the particles were changed from outside.
+// (dem::pass::PassState::state_current). These tests compare that carried state with a fresh copy:
+// the forces of a step must be those of a pass that starts from the particles themselves, bit for
+// bit, both when nothing touched the balls and after the particles were changed from outside.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "dem/pass/force_pass.hpp"
 #include "dem/simulation.hpp"
 #include "verification_support.hpp"
 
@@ -35,8 +36,9 @@ std::vector<Vec3> fresh_forces(const dem::Simulation& sim) {
   dem::Particles p = sim.particles();
   std::vector<dem::Wall> walls = sim.walls();
   dem::NeighborList nl = sim.neighbors();
-  dem::ForceScratch scratch;
-  dem::compute_contact_forces(p, sim.materials(), walls, nl, sim.settings().dt_s, scratch);
+  dem::pass::PassState scratch;
+  dem::pass::compute_contact_forces(
+      {p, sim.materials(), walls, nl, scratch, sim.settings().gravity_m_s2, sim.settings().dt_s});
   return p.force_N;
 }
 
@@ -83,9 +85,10 @@ TEST(StateRecords, ChangesMadeThroughParticlesReachTheNextPass) {
 }
 
 // The moving pass writes the balls' state only into its records and leaves the forces in its
-// sums; the particle arrays are brought up to date when read (ForceScratch::particles_behind).
-// Reading them after every step, or only at the end, must give the same state to the bit, and
-// that state must be the last step's (ChangesMadeThroughParticlesReachTheNextPass covers writes).
+// sums; the particle arrays are brought up to date when read
+// (dem::pass::PassState::particles_behind). Reading them after every step, or only at the end, must
+// give the same state to the bit, and that state must be the last step's
+// (ChangesMadeThroughParticlesReachTheNextPass covers writes).
 TEST(StateRecords, ParticleArraysReadLateOrEveryStepAgree) {
   verification::ThreadCount count(1);
   dem::Simulation read_late = make_column();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/pass/force_pass.hpp"
 #include "dem/simulation.hpp"
 #include "io/scene_config.hpp"
 #include "verification_support.hpp"
@@ -300,18 +301,18 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   const dem::MaterialTable mt = sim.materials();
   dem::NeighborList nl(sim.settings().skin_m);
   nl.rebuild(p, walls);
-  dem::ForceScratch scratch;
+  dem::pass::PassState scratch;
   const double dt = sim.settings().dt_s;
   const dem::Vec3 g = sim.settings().gravity_m_s2;
+  const dem::pass::EngineState engine{p, mt, walls, nl, scratch, g, dt};
   verification::ThreadCount count(2);
   const auto yes = [](double) { return true; };
   int advanced = 0, finished = 0;
   const auto advance = [&] { ++advanced; };
   // The first pass sorts the near pairs out and copies the balls' state: a pass of its own.
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance, [](double) {}),
-            0);
+  EXPECT_EQ(dem::pass::integrate_steps(engine, 10, {yes, advance, [](double) {}}), 0);
   EXPECT_EQ(advanced, 0);
-  nl.note_max_displacement(dem::compute_forces_and_integrate(p, mt, walls, nl, g, dt, scratch));
+  nl.note_max_displacement(dem::pass::compute_forces_and_integrate(engine));
 
   const auto note = [&](double moved_m) {
     nl.note_max_displacement(moved_m);
@@ -327,8 +328,7 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
     aheads.push_back(ahead_m);
     return advanced < 3;
   };
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, fewer_than_3, advance, note),
-            3);
+  EXPECT_EQ(dem::pass::integrate_steps(engine, 10, {fewer_than_3, advance, note}), 3);
   EXPECT_EQ(advanced, 3);
   EXPECT_EQ(finished, 3);
   // Before pass 0; after pass 0 ahead; after passes 1 and 2 without (the check), then ahead; after
@@ -342,23 +342,27 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
   EXPECT_GT(aheads[5], 0.0);
   EXPECT_EQ(aheads[6], 0.0);
   EXPECT_EQ(scratch.lookahead_misses, 0u);
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 2, yes, advance, note), 2);
+  EXPECT_EQ(dem::pass::integrate_steps(engine, 2, {yes, advance, note}), 2);
   EXPECT_EQ(finished, 5);
-  EXPECT_EQ(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 0, yes, advance, note), 0);
+  EXPECT_EQ(dem::pass::integrate_steps(engine, 0, {yes, advance, note}), 0);
   // Thrown while pass 2 of the run is under way: that pass is still made and finished, but no
   // longer reported.
-  EXPECT_THROW(dem::integrate_steps(p, mt, walls, nl, g, dt, scratch, 10, yes, advance,
-                                    [&](double moved_m) {
-                                      note(moved_m);
-                                      if (finished == 7) throw std::runtime_error("wall failed");
-                                    }),
+  EXPECT_THROW(dem::pass::integrate_steps(engine, 10,
+                                          {yes, advance,
+                                           [&](double moved_m) {
+                                             note(moved_m);
+                                             if (finished == 7) {
+                                               throw std::runtime_error("wall failed");
+                                             }
+                                           }}),
                std::runtime_error);
   EXPECT_EQ(finished, 7);
   EXPECT_EQ(advanced, 7);
-  EXPECT_THROW(dem::integrate_steps(
-                   p, mt, walls, nl, g, dt, scratch, 10,
-                   [](double) -> bool { throw std::runtime_error("check failed"); }, advance, note),
-               std::runtime_error);
+  EXPECT_THROW(
+      dem::pass::integrate_steps(
+          engine, 10,
+          {[](double) -> bool { throw std::runtime_error("check failed"); }, advance, note}),
+      std::runtime_error);
   EXPECT_EQ(finished, 7);
   // And the state after all that is the state after as many steps one at a time (1 + 3 + 2 + 3).
   dem::Simulation alone = make_falling_column();
@@ -367,7 +371,7 @@ TEST(IntegrateSteps, StopsWhenAskedAndPassesExceptionsOn) {
     for (int s = 0; s < 9; ++s) alone.step();
   }
   const dem::Particles& a = alone.particles();
-  dem::sync_particles(p, scratch);
+  dem::pass::sync_particles(p, scratch);
   ASSERT_EQ(a.size(), p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::size_t j = std::find(a.tag.begin(), a.tag.end(), p.tag[i]) - a.tag.begin();

@@ -7,10 +7,10 @@
 #include "dem/leapfrog.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/pass_state.hpp"
 #include "dem/vec3.hpp"
 
-namespace dem {
+namespace dem::pass {
 
 // Balls [begin, end) whose sums are complete (each stays as the ball's force and torque): with
 // `move`, each takes its leapfrog step from its record and writes the record back; eight balls at
@@ -21,4 +21,4 @@ PassDisplacement finish_balls(const Particles& p, const NeighborList& nl, const 
                               const BallSum* sum, BallState* state, const LeapfrogSettings* move,
                               std::uint32_t begin, std::uint32_t end);
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -8,10 +8,10 @@
 
 #include "dem/lanes.hpp"
 #include "dem/material.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/pass_state.hpp"
 #include "dem/vec3.hpp"
 
-namespace dem {
+namespace dem::pass {
 
 // A chunk of pairs: their results, as the lane kernel leaves them for take_chunk(). Fixed size,
 // so that chunks start at fixed pairs (forces.cpp, Determinism) and fit in the L1 cache.
@@ -45,4 +45,4 @@ void take_chunk(const PairChunk* pk, const std::uint32_t* owner, const std::uint
 void take_crossing(const PairChunk* pk, const std::uint32_t* partner, BallSum* sum,
                    std::int64_t count);
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-namespace dem {
+namespace dem::pass {
 
 // Moves each thread's share toward its part of the threads' summed speed (pairs[t] / seconds[t],
 // thread t's pairs and the wall-clock seconds of its sweep in one pass): a quarter of the way,
@@ -20,4 +20,4 @@ namespace dem {
 void rebalance_shares(std::vector<double>& share, std::span<const std::uint32_t> pairs,
                       std::span<const double> seconds);
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -14,7 +14,7 @@
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
 
-namespace dem {
+namespace dem::pass {
 
 // Where the sort reads each ball's position and radius: ball i's position at position[i *
 // position_stride .. + 2], its radius at radius[i * radius_stride]. The particle arrays, or the
@@ -87,4 +87,4 @@ struct NearPairs {
   std::size_t memory_bytes() const;
 };
 
-}  // namespace dem
+}  // namespace dem::pass

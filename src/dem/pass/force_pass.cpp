@@ -7,7 +7,7 @@
 // starts its next pass as soon as the threads whose balls it needs are far enough, waiting on
 // their flags (spin_barrier.hpp). The kernel reads each ball's state from one record per ball
 // (BallState: two cache lines per partner, not five arrays); the records are copied from the
-// particles only when the last pass did not leave them current (ForceScratch::state_current). The
+// particles only when the last pass did not leave them current (PassState::state_current). The
 // balls are cut into fixed blocks of 128, and each thread takes a contiguous run of blocks with its
 // share of the pairs (shares that follow the threads' measured speeds, thread_balance.hpp, so that
 // a slower or busier core gets fewer). A thread first evaluates its crossing pairs, those whose
@@ -23,7 +23,7 @@
 //  3. each of its balls takes its leapfrog step (on lanes) from its record and writes the record
 //     back for the next pass (ball_moves.cpp); its sum stays as its force and torque. The
 //     particle arrays are written only when someone reads them (sync_particles(),
-//     ForceScratch::particles_behind).
+//     PassState::particles_behind).
 // A ball's sum receives its partner pairs first (their owners come earlier in the sweep), then
 // its own pairs in list order, then its walls in wall order; and a ball may move as soon as the
 // sweep has passed it, every pair that reads it being done (an earlier thread's sweep reads a copy
@@ -47,20 +47,20 @@
 #include <limits>
 #include <stdexcept>
 
-#include "dem/ball_moves.hpp"
-#include "dem/lane_records.hpp"
 #include "dem/leapfrog.hpp"
-#include "dem/near_pairs.hpp"
-#include "dem/pair_kernel.hpp"
-#include "dem/simulation.hpp"
-#include "dem/spin_barrier.hpp"
-#include "dem/thread_balance.hpp"
-#include "dem/wall_kernel.hpp"
+#include "dem/pass/ball_moves.hpp"
+#include "dem/pass/force_pass.hpp"
+#include "dem/pass/lane_records.hpp"
+#include "dem/pass/near_pairs.hpp"
+#include "dem/pass/pair_kernel.hpp"
+#include "dem/pass/spin_barrier.hpp"
+#include "dem/pass/thread_balance.hpp"
+#include "dem/pass/wall_kernel.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 namespace {
 
@@ -90,7 +90,7 @@ void snapshot_balls(const Particles& p, BallState* __restrict state,
 // Block layout of the current neighbour list's wall candidates: wall_block_first[w * (blocks +
 // 1) + b] is the first candidate of wall w whose ball is in block b or later (candidate lists are
 // in ball order).
-void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scratch) {
+void make_block_layout(const NeighborList& nl, std::size_t n, PassState& scratch) {
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
   const std::size_t walls = nl.walls.size();
   scratch.wall_block_first.assign(walls * (blocks + 1), 0);
@@ -113,12 +113,12 @@ void make_block_layout(const NeighborList& nl, std::size_t n, ForceScratch& scra
 // (a waiting thread would otherwise spin through the time slice of the thread it waits for). The
 // processors are counted once: omp_get_num_procs() asks the kernel for the thread's affinity on
 // every call, a system call that a pass per step cannot afford.
-std::uint32_t pass_barrier_spins(ForceScratch& scratch) {
+std::uint32_t pass_barrier_spins(PassState& scratch) {
   if (scratch.processors == 0) scratch.processors = omp_get_num_procs();
   return omp_get_max_threads() > scratch.processors ? 16 : SpinBarrier::kDefaultSpinsBeforeYield;
 }
 
-// Per thread, in ForceScratch::pair_pack: one pair chunk and one wall chunk.
+// Per thread, in PassState::pair_pack: one pair chunk and one wall chunk.
 constexpr std::size_t kScratchDoubles = (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
 
 // One pass, in three parts so that a single parallel region can hold many passes
@@ -179,7 +179,7 @@ std::size_t run_start(const std::vector<double>& share, const std::uint32_t* blo
 
 // The records are still those the last pass left (each ball's state written as it moved),
 // unless the balls were reordered or touched since.
-bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& scratch) {
+bool records_current(std::size_t n, const NeighborList& nl, const PassState& scratch) {
   return scratch.state_current && scratch.state_build == nl.rebuild_count() &&
          scratch.state_balls == n;
 }
@@ -189,7 +189,7 @@ bool records_current(std::size_t n, const NeighborList& nl, const ForceScratch& 
 // parallel region, its set-up on one thread. `ahead_m`: also once every ball has moved that much
 // further. `after_pass_in_team`: the pass follows one of the same run, which leaves the records
 // current.
-bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceScratch& scratch,
+bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const PassState& scratch,
                         double ahead_m = 0.0, bool after_pass_in_team = false) {
   const std::size_t n = p.size();
   if (n == 0 || nl.offset.size() != n + 1) return false;
@@ -201,8 +201,8 @@ bool pass_ready_in_team(const Particles& p, const NeighborList& nl, const ForceS
 // follows that one in the same run of passes (integrate_steps), whose sweeps may still be going
 // on: it then writes nothing that they read, and the pass is pass_ready_in_team().
 void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                    NeighborList& nl, double dt, ForceScratch& scratch,
-                    const LeapfrogSettings* move, PassPlan& plan, const PassPlan* previous) {
+                    NeighborList& nl, double dt, PassState& scratch, const LeapfrogSettings* move,
+                    PassPlan& plan, const PassPlan* previous) {
   plan.mt = &mt;
   plan.move = move;
   plan.dt = dt;
@@ -326,7 +326,7 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
 // Where runs are shorter than the pairs' reach, the crossing pairs of two threads reach the same
 // balls: the later thread then takes its turn after the earlier one (a chain of flags).
 void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& walls, NeighborList& nl,
-                     ForceScratch& scratch, std::size_t me, std::size_t threads,
+                     PassState& scratch, std::size_t me, std::size_t threads,
                      SpinBarrier* barrier) {
   const std::size_t n = plan.n, blocks = plan.blocks;
   if (n == 0) return;
@@ -555,7 +555,7 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
 // After every thread's run_pass_thread() (`threads` of them): the flags, the shares, the walls'
 // loads. Returns how far the balls moved (zeros without move).
 Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& nl,
-                  ForceScratch& scratch, std::size_t threads) {
+                  PassState& scratch, std::size_t threads) {
   if (plan.n == 0) return {};
   const std::size_t at = plan.parity * plan.slots;
   Moved moved;
@@ -616,7 +616,7 @@ Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& 
 // The whole pass in a parallel region of its own; `move` null: forces only. Returns the largest
 // squared displacement since the last build (0 without move).
 double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls, NeighborList& nl,
-                  double dt, ForceScratch& scratch, const LeapfrogSettings* move) {
+                  double dt, PassState& scratch, const LeapfrogSettings* move) {
   PassPlan plan;
   make_pass_plan(p, mt, walls, nl, dt, scratch, move, plan, nullptr);
   if (plan.n == 0) return 0.0;
@@ -634,7 +634,7 @@ double force_pass(Particles& p, const MaterialTable& mt, std::vector<Wall>& wall
 
 }  // namespace
 
-void sync_particles(Particles& p, ForceScratch& scratch) {
+void sync_particles(Particles& p, PassState& scratch) {
   if (!scratch.particles_behind) return;
   const std::size_t n = p.size();
   const BallState* state = scratch.ball_state.data();
@@ -654,27 +654,29 @@ void sync_particles(Particles& p, ForceScratch& scratch) {
   scratch.particles_behind = false;
 }
 
-void compute_contact_forces(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                            NeighborList& nl, double dt, ForceScratch& scratch) {
-  force_pass(p, mt, walls, nl, dt, scratch, nullptr);
-  scratch.near.put_back(nl);
-  sync_particles(p, scratch);
+void compute_contact_forces(const EngineState& e) {
+  force_pass(e.particles, e.materials, e.walls, e.neighbors, e.dt_s, e.pass, nullptr);
+  e.pass.near.put_back(e.neighbors);
+  sync_particles(e.particles, e.pass);
 }
 
-double compute_forces_and_integrate(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                                    NeighborList& nl, const Vec3& gravity_m_s2, double dt,
-                                    ForceScratch& scratch) {
-  const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
-  return std::sqrt(force_pass(p, mt, walls, nl, dt, scratch, &move));
+double compute_forces_and_integrate(const EngineState& e) {
+  const LeapfrogSettings move{e.dt_s, e.gravity_m_s2, e.materials.damping().local_alpha};
+  return std::sqrt(
+      force_pass(e.particles, e.materials, e.walls, e.neighbors, e.dt_s, e.pass, &move));
 }
 
-std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<Wall>& walls,
-                             NeighborList& nl, const Vec3& gravity_m_s2, double dt,
-                             ForceScratch& scratch, std::int64_t max_steps,
-                             const std::function<bool(double)>& may_step,
-                             const std::function<void()>& advanced,
-                             const std::function<void(double)>& finished) {
-  const LeapfrogSettings move{dt, gravity_m_s2, mt.damping().local_alpha};
+std::int64_t integrate_steps(const EngineState& e, std::int64_t max_steps, const StepHooks& hooks) {
+  Particles& p = e.particles;
+  const MaterialTable& mt = e.materials;
+  std::vector<Wall>& walls = e.walls;
+  NeighborList& nl = e.neighbors;
+  PassState& scratch = e.pass;
+  const double dt = e.dt_s;
+  const std::function<bool(double)>& may_step = hooks.may_step;
+  const std::function<void()>& advanced = hooks.advanced;
+  const std::function<void(double)>& finished = hooks.finished;
+  const LeapfrogSettings move{dt, e.gravity_m_s2, mt.damping().local_alpha};
   PassPlan plans[2];  // the pass under way and the next; a pass's plan is plans[k % 2]
   // May a pass be made, on what `finished` has reported so far?
   const auto may_go = [&] { return may_step(0.0) && pass_ready_in_team(p, nl, scratch); };
@@ -694,7 +696,7 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   // 2 (k + 1), plus 1 to stop. Whether pass k + 1 may be made depends on how far the balls have
   // moved by the end of pass k, which thread 0 knows only up to pass k - 1: it looks a step
   // ahead, by twice the largest step of a ball in pass k - 1, and checks afterwards that the
-  // trigger would have let the pass go (ForceScratch::lookahead_misses). Where the look-ahead
+  // trigger would have let the pass go (PassState::lookahead_misses). Where the look-ahead
   // reaches a trigger, it waits for pass k instead and decides on what that pass left, so that
   // the region ends only where a step must rebuild or sort. Nothing may leave the
   // region by an exception: thread 0 catches, stops the loop, and the error is thrown after it.
@@ -764,4 +766,4 @@ std::int64_t integrate_steps(Particles& p, const MaterialTable& mt, std::vector<
   return static_cast<std::int64_t>(last) + 1;
 }
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -1,4 +1,4 @@
-#include "dem/near_pairs.hpp"
+#include "dem/pass/near_pairs.hpp"
 
 #include <omp.h>
 
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-namespace dem {
+namespace dem::pass {
 
 void NearPairs::put_back(NeighborList& nl) {
   if (!live) return;
@@ -134,4 +134,4 @@ std::size_t NearPairs::memory_bytes() const {
          bytes(is_near) + bytes(position_m) + bytes(shear);
 }
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -24,7 +24,7 @@
 #include <immintrin.h>
 #endif
 
-namespace dem {
+namespace dem::pass {
 
 // Waits by spinning, then by yielding the core (see above).
 inline void spin_pause() {
@@ -114,4 +114,4 @@ class SpinFlags {
   std::size_t count_ = 0;
 };
 
-}  // namespace dem
+}  // namespace dem::pass

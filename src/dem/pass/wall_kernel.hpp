@@ -5,10 +5,10 @@
 
 #include <cstdint>
 
-#include "dem/lane_records.hpp"
 #include "dem/material.hpp"
 #include "dem/particles.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/lane_records.hpp"
+#include "dem/pass/pass_state.hpp"
 #include "dem/vec3.hpp"
 #include "dem/walls.hpp"
 
@@ -16,7 +16,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 // The wall kernel takes a wall's candidates in chunks of kWallChunk, kGroup at a time. For a
 // shape without a lane form (see LaneShape) a WallChunk first holds the chunk's geometry.
@@ -62,6 +62,6 @@ inline void take_wall_records(const WallShare* __restrict share,
   }
 }
 
-}  // namespace dem
+}  // namespace dem::pass
 
 #pragma GCC diagnostic pop

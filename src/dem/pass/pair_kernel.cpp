@@ -1,15 +1,15 @@
-#include "dem/pair_kernel.hpp"
+#include "dem/pass/pair_kernel.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "dem/lane_records.hpp"
 #include "dem/linear_contact_law.hpp"
+#include "dem/pass/lane_records.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 static_assert(kChunk % kGroup == 0);
 
@@ -176,4 +176,4 @@ void take_crossing(const PairChunk* __restrict pk, const std::uint32_t* __restri
   }
 }
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -1,16 +1,16 @@
-#include "dem/wall_kernel.hpp"
+#include "dem/pass/wall_kernel.hpp"
 
 #include <algorithm>
 #include <type_traits>
 #include <variant>
 
-#include "dem/lane_records.hpp"
 #include "dem/linear_contact_law.hpp"
+#include "dem/pass/lane_records.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 namespace {
 
@@ -166,4 +166,4 @@ void wall_contacts(const WallShape& shape, bool uniform, bool uniform_mass, cons
       shape);
 }
 
-}  // namespace dem
+}  // namespace dem::pass

@@ -1,13 +1,13 @@
-#include "dem/ball_moves.hpp"
+#include "dem/pass/ball_moves.hpp"
 
 #include <algorithm>
 
-#include "dem/lane_records.hpp"
+#include "dem/pass/lane_records.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of this file only.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 PassDisplacement finish_balls(const Particles& p, const NeighborList& nl,
                               const Vec3* __restrict near_position, const BallSum* __restrict sum,
@@ -80,4 +80,4 @@ PassDisplacement finish_balls(const Particles& p, const NeighborList& nl,
   moved.step_m2 = max_v2 * move->dt_s * move->dt_s;
   return moved;
 }
-}  // namespace dem
+}  // namespace dem::pass

@@ -13,13 +13,13 @@
 #include "dem/lanes.hpp"
 #include "dem/linear_contact_law.hpp"
 #include "dem/material.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/pass_state.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of the kernels only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 using Quad = double __attribute__((vector_size(32)));
 
@@ -208,6 +208,6 @@ template <bool kPartner>
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
-}  // namespace dem
+}  // namespace dem::pass
 
 #pragma GCC diagnostic pop

@@ -1,8 +1,8 @@
-#include "dem/thread_balance.hpp"
+#include "dem/pass/thread_balance.hpp"
 
 #include <algorithm>
 
-namespace dem {
+namespace dem::pass {
 
 void rebalance_shares(std::vector<double>& share, std::span<const std::uint32_t> pairs,
                       std::span<const double> seconds) {
@@ -24,4 +24,4 @@ void rebalance_shares(std::vector<double>& share, std::span<const std::uint32_t>
   for (double& s : share) s /= total;
 }
 
-}  // namespace dem
+}  // namespace dem::pass
