@@ -10,6 +10,10 @@ add_library(dssdem_dem
   dem/diagnostics.cpp
   # The force pass (dem/pass/force_pass.hpp is what simulation.cpp uses of it).
   dem/pass/force_pass.cpp
+  dem/pass/pass_runs.cpp
+  dem/pass/pass_plan.cpp
+  dem/pass/pass_thread.cpp
+  dem/pass/pass_totals.cpp
   dem/pass/near_pairs.cpp
   dem/pass/pair_kernel.cpp
   dem/pass/wall_kernel.cpp

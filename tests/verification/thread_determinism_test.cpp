@@ -1,6 +1,6 @@
 // The engine sums every ball's forces and every wall's load in an order that does not depend on the
-// thread count (forces.cpp), so runs at 1 and 2 threads must agree bit for bit: positions,
-// velocities and spins of every ball, and the wall loads.
+// thread count (docs/ARCHITECTURE.md, "The force pass"), so runs at 1 and 2 threads must agree bit
+// for bit: positions, velocities and spins of every ball, and the wall loads.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,7 +124,7 @@ dem::Simulation make_pressed_block(double overlap_m = 1.0e-6, double jitter_m = 
 // An earlier thread's pairs then reach past a short run's end, the crossing pairs of two threads
 // reach the same balls and must be taken in thread order, and the scans of the crossing pairs
 // that the threads keep from pass to pass must be made again when another thread wrote over them
-// (forces.cpp, run_pass_thread); every step must still give the bits of one thread, through
+// (dem/pass/pass_thread.cpp); every step must still give the bits of one thread, through
 // step() and run().
 class ManyThreads : public testing::TestWithParam<int> {};
 
@@ -216,7 +216,7 @@ TEST_P(ManyThreads, RunsOfStepsWithNoBarrierGiveTheSameBits) {
 }
 
 // Each thread keeps its scan of the crossing pairs while the near pairs and its run stay the same
-// (forces.cpp, run_pass_thread); a pass with a smaller team, in which another thread's scan wrote
+// (dem/pass/pass_thread.cpp); a pass with a smaller team, in which another thread's scan wrote
 // over that thread's blocks, must not leave it a stale scan. Here the team and the shares cycle
 // through such passes: 3 threads, then 2 with thread 0's run reaching to where thread 1's ended
 // (thread 1 is then the last, which scans nothing), then the 3 threads with the same runs as

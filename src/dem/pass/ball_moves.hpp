@@ -1,4 +1,4 @@
-// The last part of the force pass's sweep (forces.cpp): the balls whose sums are complete take
+// The last part of the force pass's sweep (pass_thread.cpp): the balls whose sums are complete take
 // their leapfrog step from their records and write the records back for the next pass.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The lane helpers that the force pass's kernels share (pair_kernel.cpp, wall_kernel.cpp,
-// ball_moves.cpp, forces.cpp): the loads and transposes between the balls' records (one ball per
-// record, BallState) and lane packs (one ball per lane), the stores back, the shear histories'
+// ball_moves.cpp, pass_thread.cpp): the loads and transposes between the balls' records (one ball
+// per record, BallState) and lane packs (one ball per lane), the stores back, the shear histories'
 // loads and stores around the contact law, and the per-ball sums (BallSum) as lane packs.
 #pragma once
 

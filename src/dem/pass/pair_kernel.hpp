@@ -1,7 +1,7 @@
-// The ball-ball contacts of the force pass (forces.cpp): the contact law on SIMD lanes for a chunk
-// of near pairs (pair_kernel()), and the chunk's results added to the balls' sums (take_chunk(),
-// take_crossing()), in the fixed order that makes 1 and N threads agree bitwise (forces.cpp,
-// Determinism).
+// The ball-ball contacts of the force pass (pass_thread.cpp): the contact law on SIMD lanes for a
+// chunk of near pairs (pair_kernel()), and the chunk's results added to the balls' sums
+// (take_chunk(), take_crossing()), in the fixed order that makes 1 and N threads agree bitwise
+// (docs/ARCHITECTURE.md, "The force pass").
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,7 @@
 namespace dem::pass {
 
 // A chunk of pairs: their results, as the lane kernel leaves them for take_chunk(). Fixed size,
-// so that chunks start at fixed pairs (forces.cpp, Determinism) and fit in the L1 cache.
+// so that chunks start at fixed pairs (docs/ARCHITECTURE.md) and fit in the L1 cache.
 inline constexpr std::int64_t kChunk = 128;
 static_assert(kChunk % kLanes == 0);
 struct alignas(64) PairChunk {

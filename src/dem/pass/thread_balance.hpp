@@ -1,7 +1,7 @@
 // How the force pass shares its pairs among threads: each thread's fraction follows its measured
 // speed, so that a thread on a slower or busier core (another program on it, a shared virtual
 // machine, a power-saving core) is given fewer pairs and the threads reach the pass's barrier
-// together. The results do not depend on the split (forces.cpp, Determinism), only the time does.
+// together. The results do not depend on the split (docs/ARCHITECTURE.md), only the time does.
 #pragma once
 
 #include <cstdint>

@@ -49,7 +49,7 @@ void wall_geometry(const Shape& shape, const BallState* __restrict state,
 // geometry and then the contact law, kGroup at a time, into one record per candidate
 // (out[k]); a wall counts as infinitely heavy, so m* is the ball's mass. Shear histories updated
 // in place. Every candidate takes the same lane whatever [lo, hi) is (its index modulo kGroup,
-// as the pairs' positions are fixed, forces.cpp, Determinism): the lanes of a group outside
+// as the pairs' positions are fixed, docs/ARCHITECTURE.md): the lanes of a group outside
 // [lo, hi) compute copies of its nearest candidate and keep nothing.
 // kUniform: one ball material; kUniformMass: all balls have the same mass, so sqrt(m*) is one
 // number (`uniform_sqrt_m_eff`, as the lanes would compute it).

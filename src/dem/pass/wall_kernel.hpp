@@ -1,6 +1,7 @@
-// The ball-wall contacts of the force pass (forces.cpp): a wall's candidates, a chunk at a time,
-// through the one contact law on SIMD lanes into one record per candidate (wall_contacts()), and
-// those records added to the balls' sums as the sweep reaches their blocks (take_wall_records()).
+// The ball-wall contacts of the force pass (pass_thread.cpp): a wall's candidates, a chunk at a
+// time, through the one contact law on SIMD lanes into one record per candidate (wall_contacts()),
+// and those records added to the balls' sums as the sweep reaches their blocks
+// (take_wall_records()).
 #pragma once
 
 #include <cstdint>
