@@ -1,14 +1,15 @@
-// The ball-wall contacts of the force pass (forces.cpp): a wall's candidates, a chunk at a time,
-// through the one contact law on SIMD lanes into one record per candidate (wall_contacts()), and
-// those records added to the balls' sums as the sweep reaches their blocks (take_wall_records()).
+// The ball-wall contacts of the force pass (pass_thread.cpp): a wall's candidates, a chunk at a
+// time, through the one contact law on SIMD lanes into one record per candidate (wall_contacts()),
+// and those records added to the balls' sums as the sweep reaches their blocks
+// (take_wall_records()).
 #pragma once
 
 #include <cstdint>
 
-#include "dem/lane_records.hpp"
 #include "dem/material.hpp"
 #include "dem/particles.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/lane_records.hpp"
+#include "dem/pass/pass_state.hpp"
 #include "dem/vec3.hpp"
 #include "dem/walls.hpp"
 
@@ -16,7 +17,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 // The wall kernel takes a wall's candidates in chunks of kWallChunk, kGroup at a time. For a
 // shape without a lane form (see LaneShape) a WallChunk first holds the chunk's geometry.
@@ -62,6 +63,6 @@ inline void take_wall_records(const WallShare* __restrict share,
   }
 }
 
-}  // namespace dem
+}  // namespace dem::pass
 
 #pragma GCC diagnostic pop

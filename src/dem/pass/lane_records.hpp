@@ -1,6 +1,6 @@
 // The lane helpers that the force pass's kernels share (pair_kernel.cpp, wall_kernel.cpp,
-// ball_moves.cpp, forces.cpp): the loads and transposes between the balls' records (one ball per
-// record, BallState) and lane packs (one ball per lane), the stores back, the shear histories'
+// ball_moves.cpp, pass_thread.cpp): the loads and transposes between the balls' records (one ball
+// per record, BallState) and lane packs (one ball per lane), the stores back, the shear histories'
 // loads and stores around the contact law, and the per-ball sums (BallSum) as lane packs.
 #pragma once
 
@@ -13,13 +13,13 @@
 #include "dem/lanes.hpp"
 #include "dem/linear_contact_law.hpp"
 #include "dem/material.hpp"
-#include "dem/simulation.hpp"
+#include "dem/pass/pass_state.hpp"
 
 // See lanes.hpp: lane packs passed by value between inline functions of the kernels only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace dem {
+namespace dem::pass {
 
 using Quad = double __attribute__((vector_size(32)));
 
@@ -208,6 +208,6 @@ template <bool kPartner>
   __builtin_memcpy(static_cast<void*>(&sum), &v, sizeof(Lanes));
 }
 
-}  // namespace dem
+}  // namespace dem::pass
 
 #pragma GCC diagnostic pop

@@ -1,14 +1,14 @@
 // How the force pass shares its pairs among threads: each thread's fraction follows its measured
 // speed, so that a thread on a slower or busier core (another program on it, a shared virtual
 // machine, a power-saving core) is given fewer pairs and the threads reach the pass's barrier
-// together. The results do not depend on the split (forces.cpp, Determinism), only the time does.
+// together. The results do not depend on the split (docs/ARCHITECTURE.md), only the time does.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
-namespace dem {
+namespace dem::pass {
 
 // Moves each thread's share toward its part of the threads' summed speed (pairs[t] / seconds[t],
 // thread t's pairs and the wall-clock seconds of its sweep in one pass): a quarter of the way,
@@ -20,4 +20,4 @@ namespace dem {
 void rebalance_shares(std::vector<double>& share, std::span<const std::uint32_t> pairs,
                       std::span<const double> seconds);
 
-}  // namespace dem
+}  // namespace dem::pass
