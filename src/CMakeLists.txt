@@ -78,6 +78,10 @@ add_library(dssdem_report
   report/run_data.cpp
   report/fabric.cpp
   report/gnuplot.cpp
+  report/figure_parts.cpp
+  report/curve_figures.cpp
+  report/mode_figures.cpp
+  report/chain_figures.cpp
   report/figures.cpp
   report/html.cpp
   report/report.cpp
