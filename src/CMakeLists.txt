@@ -31,6 +31,12 @@ add_library(dssdem_dss
   dss/cycle_table.cpp
   dss/sample.cpp
   dss/summary.cpp
+  dss/health_check.cpp
+  dss/generate_stage.cpp
+  dss/consolidate_stage.cpp
+  dss/shear_drive.cpp
+  dss/cap_control.cpp
+  dss/shear_stage.cpp
   dss/dss_run.cpp
 )
 target_link_libraries(dssdem_dss PUBLIC dssdem_dem fmt::fmt PRIVATE dssdem_warnings)

@@ -15,6 +15,7 @@
 #include "dss/run_state.hpp"
 #include "dss/sample.hpp"
 #include "dss/shear_state.hpp"
+#include "dss/simulation_failure.hpp"
 
 namespace dss {
 
@@ -26,6 +27,9 @@ struct RunProgress {
 };
 
 class DssRun;
+class GenerateStage;
+class ConsolidateStage;
+class ShearStage;
 
 // Receives what a run produces. Not on the hot path (called per sample, or every few hundred
 // steps for progress).
@@ -40,12 +44,6 @@ class RunObserver {
   // to the same bits, and at each stage's end (stage_end). Called every step: keep it cheap. It
   // may throw to stop the run (an interrupt).
   virtual void on_safe_point(const DssRun&, bool /*stage_end*/) {}
-};
-
-// Why a run stopped early (instability, escaped balls, ...): the cause and a likely fix.
-class SimulationFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 class DssRun {
@@ -82,17 +80,19 @@ class DssRun {
   const ShearState& shear_state() const { return shear_state_; }
 
  private:
-  Sample take_sample(Stage stage);
+  // The stages (generate_stage.cpp, consolidate_stage.cpp, shear_stage.cpp) work on the run's
+  // state below through the helpers here.
+  friend class GenerateStage;
+  friend class ConsolidateStage;
+  friend class ShearStage;
+
+  // The readings every row holds; the shear stage adds its own columns.
+  Sample take_sample(Stage stage) const;
   void record(const Sample& s);
-  void check_health(Stage stage) const;
-  void check_servo(const Sample& s, double target_Pa);
   void progress(Stage stage, double fraction, const std::string& detail);
   void set_stage_materials(double ball_friction);
   void safe_point(bool stage_end = false) { observer_.on_safe_point(*this, stage_end); }
   void next_stage(Stage stage);
-  bool shear_done(const BoundaryReadings& b);
-  double shear_tilt_rate(const BoundaryReadings& b);
-  void shear_sample(double gamma);
 
   CaseSpec spec_;
   RunObserver& observer_;
@@ -109,11 +109,6 @@ class DssRun {
   std::int64_t servo_outside_ = 0;
   RunPosition pos_;         // loop variables of the stages (run_state.hpp)
   ShearState shear_state_;  // the shear stage's step-to-step state (saved in RunState)
-  // Set from the case and the materials at each entry to shear(), a resumed one too.
-  bool shear_drained_ =
-      true;  // the servo holds sigma_zz during shear (else the caps are fixed in z)
-  double wall_shear_dashpot_ = 0.0;    // shear dashpot of one ball-cap contact, N s/m
-  double wall_shear_to_normal_ = 1.0;  // a ball-cap contact's k_s / k_n
 };
 
 }  // namespace dss

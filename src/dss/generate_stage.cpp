@@ -1,0 +1,145 @@
+#include "dss/generate_stage.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numbers>
+#include <utility>
+
+#include "dss/apparatus.hpp"
+#include "dss/dss_run.hpp"
+#include "dss/feasibility.hpp"
+#include "dss/health_check.hpp"
+#include "dss/specimen.hpp"
+#include "dss/stage_support.hpp"
+
+namespace dss {
+
+namespace {
+
+double mean_speed(const dem::Particles& p) {
+  double s = 0.0;
+  for (const dem::Vec3& v : p.velocity_m_s) s += dem::norm(v);
+  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+}
+
+// Growth pushes the balls apart at about the growth speed of the radius, and in a loose specimen
+// (no gravity) such a gas only cools through rare collisions. Settling therefore calms the
+// specimen as PFC's CALM does: every kCalmEvery steps the velocities and spins are zeroed, until
+// the mean speed reached in kCalmEvery steps is below the case's threshold.
+constexpr std::int64_t kCalmEvery = 100;
+
+}  // namespace
+
+void GenerateStage::run() {
+  if (run_.pos_.phase == 0) place();
+  if (run_.pos_.phase == 1) grow();
+  settle();
+  finish();
+}
+
+std::int64_t GenerateStage::total_steps() const {
+  const GenerationSpec& g = run_.spec_.generation;
+  return g.growth_steps + g.settle_max_steps;
+}
+
+void GenerateStage::sample_if_due(std::int64_t steps) {
+  if (steps % run_.spec_.generation.sample_every_steps != 0) return;
+  check_health(*run_.sim_, Stage::generate);
+  run_.record(run_.take_sample(Stage::generate));
+}
+
+void GenerateStage::place() {
+  const CaseSpec& spec = run_.spec_;
+  const double r_final = 0.5 * spec.specimen.ball_diameter_m;
+  dem::Particles balls = place_balls(spec);
+  const double r0 = balls.radius_m.empty() ? r_final : balls.radius_m[0];
+  run_.solid_volume_m3_ = static_cast<double>(balls.size()) * 4.0 / 3.0 * std::numbers::pi *
+                          r_final * r_final * r_final;
+  dem::SimulationSettings settings;
+  settings.dt_s = spec.generation.dt_s;
+  settings.skin_m = 0.1 * spec.specimen.ball_diameter_m;
+  const CaseSpec generation_spec = generation_stage_spec(spec);
+  run_.sim_ = std::make_unique<dem::Simulation>(
+      std::move(balls), ball_materials(generation_spec, spec.generation.friction),
+      make_apparatus(spec), settings);
+  const dem::CriticalTimeStep crit = critical_time_step(generation_spec, r0);
+  run_.observer_.on_message(fmt::format(
+      "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
+      "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
+      std::as_const(*run_.sim_).particles().size(), r0 * 1e3, r_final / r0,
+      fill_fraction(spec.specimen), settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s,
+      crit.mode));
+  run_.record(run_.take_sample(Stage::generate));
+  RunPosition& pos = run_.pos_;
+  pos.phase = 1;
+  pos.phase_steps = 0;
+  pos.placement_radius_m = pos.radius_now_m = r0;
+}
+
+void GenerateStage::grow() {
+  const GenerationSpec& g = run_.spec_.generation;
+  RunPosition& pos = run_.pos_;
+  dem::Simulation& sim = *run_.sim_;
+  const double r0 = pos.placement_radius_m;
+  const double r_final = 0.5 * run_.spec_.specimen.ball_diameter_m;
+  while (pos.phase_steps < g.growth_steps) {
+    const std::int64_t s = ++pos.phase_steps;
+    // Linear growth of the radius from r0 to r_final.
+    const double r_next =
+        r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
+    sim.scale_radii(r_next / pos.radius_now_m);
+    pos.radius_now_m = r_next;
+    sim.step();
+    sample_if_due(s);
+    if (s % kProgressEvery == 0) {
+      run_.progress(Stage::generate, static_cast<double>(s) / total_steps(),
+                    fmt::format("radius {:.4f} mm", r_next * 1e3));
+    }
+    run_.safe_point();
+  }
+  pos.phase = 2;
+  pos.phase_steps = 0;
+  pos.mean_speed_m_s = mean_speed(std::as_const(sim).particles());
+}
+
+void GenerateStage::settle() {
+  const GenerationSpec& g = run_.spec_.generation;
+  RunPosition& pos = run_.pos_;
+  dem::Simulation& sim = *run_.sim_;
+  while (pos.phase_steps < g.settle_max_steps) {
+    const std::int64_t settled = pos.phase_steps;
+    if (settled % kCalmEvery == 0) {
+      if (settled > 0) {
+        pos.mean_speed_m_s = mean_speed(std::as_const(sim).particles());
+        if (pos.mean_speed_m_s < g.settle_speed_m_s) break;
+      }
+      dem::Particles& p = sim.particles();
+      std::fill(p.velocity_m_s.begin(), p.velocity_m_s.end(), dem::Vec3{});
+      std::fill(p.spin_rad_s.begin(), p.spin_rad_s.end(), dem::Vec3{});
+    }
+    sim.step();
+    ++pos.phase_steps;
+    sample_if_due(settled + 1);
+    if ((settled + 1) % kProgressEvery == 0) {
+      run_.progress(Stage::generate, static_cast<double>(g.growth_steps + settled) / total_steps(),
+                    fmt::format("settling, mean speed {:.3g} mm/s", pos.mean_speed_m_s * 1e3));
+    }
+    run_.safe_point();
+  }
+}
+
+void GenerateStage::finish() {
+  const GenerationSpec& g = run_.spec_.generation;
+  const double speed = run_.pos_.mean_speed_m_s;
+  check_health(*run_.sim_, Stage::generate);
+  run_.record(run_.take_sample(Stage::generate));
+  run_.observer_.on_message(fmt::format(
+      "generate: grown in {} steps, settled in {} steps to a mean speed {:.3g} mm/s{}",
+      g.growth_steps, run_.pos_.phase_steps, speed * 1e3,
+      speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)"
+                                 : ""));
+  run_.next_stage(Stage::consolidate);
+}
+
+}  // namespace dss
