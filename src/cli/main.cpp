@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/verbs.hpp"
+#include "dss/spec_error.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const io::InputError& e) {
+    fmt::print(stderr, "dssdem: error: {}\n", e.what());
+    return 2;
+  } catch (const dss::SpecError& e) {
+    // A case the test cannot carry out is bad input too, whichever layer found it.
     fmt::print(stderr, "dssdem: error: {}\n", e.what());
     return 2;
   } catch (const io::OutputError& e) {

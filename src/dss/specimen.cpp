@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "dss/feasibility.hpp"
-#include "io/input_error.hpp"
+#include "dss/spec_error.hpp"
 
 namespace dss {
 
@@ -25,8 +25,9 @@ dem::Particles place_balls(const CaseSpec& spec) {
   const double R = 0.5 * s.diameter_m - r0;  // range of the centres
   const double Z = 0.5 * s.height_m - r0;
   if (R <= 0.0 || Z <= 0.0) {
-    throw io::InputError(fmt::format("[specimen]: a ball of {} mm does not fit the specimen",
-                                     s.ball_diameter_m * 1e3));
+    throw SpecError(
+        "specimen", "",
+        fmt::format("a ball of {} mm does not fit the specimen", s.ball_diameter_m * 1e3));
   }
   // Grid of cells one placement diameter wide; each cell keeps a chain of its balls.
   const double cell = 2.0 * r0;
@@ -73,10 +74,11 @@ dem::Particles place_balls(const CaseSpec& spec) {
       placed = true;
     }
     if (!placed) {
-      throw io::InputError(fmt::format(
-          "[specimen] n_balls: could place only {} of {} balls at the reduced radius {:.3g} mm; "
-          "expected fewer balls or a larger [generation] radius_multiplier",
-          i, s.n_balls, r0 * 1e3));
+      throw SpecError(
+          "specimen", "n_balls",
+          fmt::format("could place only {} of {} balls at the reduced radius {:.3g} mm; expected "
+                      "fewer balls or a larger [generation] radius_multiplier",
+                      i, s.n_balls, r0 * 1e3));
     }
   }
   dem::Particles p;

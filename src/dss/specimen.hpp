@@ -9,7 +9,7 @@
 namespace dss {
 
 // Places spec.specimen.n_balls balls of radius r / radius_multiplier(spec) in the cylinder of the
-// specimen's diameter, |z| <= height/2. Throws io::InputError if they cannot be placed.
+// specimen's diameter, |z| <= height/2. Throws SpecError if they cannot be placed.
 dem::Particles place_balls(const CaseSpec& spec);
 
 }  // namespace dss

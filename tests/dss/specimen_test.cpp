@@ -2,9 +2,11 @@
 // request that cannot fit refused at once.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "dss/feasibility.hpp"
+#include "dss/spec_error.hpp"
 #include "dss/specimen.hpp"
-#include "io/input_error.hpp"
 
 namespace {
 
@@ -60,7 +62,32 @@ TEST(Specimen, ImpossiblePlacementRefused) {
   spec.generation.radius_multiplier = 1.0;  // place at the full radius: cannot reach 0.54
   spec.specimen.n_balls = static_cast<std::int64_t>(0.58 * dss::specimen_volume_m3(spec.specimen) /
                                                     (4.0 / 3.0 * 3.14159265 * 1e-9));
-  EXPECT_THROW(dss::place_balls(spec), io::InputError);
+  try {
+    dss::place_balls(spec);
+    FAIL() << "the placement was not refused";
+  } catch (const dss::SpecError& e) {
+    EXPECT_EQ(e.section(), "specimen");
+    EXPECT_EQ(e.key(), "n_balls");
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("[specimen] n_balls: could place only ", 0), 0u) << what;
+    EXPECT_NE(what.find("expected fewer balls or a larger [generation] radius_multiplier"),
+              std::string::npos)
+        << what;
+  }
+}
+
+TEST(Specimen, BallLargerThanTheSpecimenRefused) {
+  dss::CaseSpec spec = small_case(1, 1);
+  spec.specimen.ball_diameter_m = 0.012;  // taller than the 10 mm specimen at any multiplier
+  spec.generation.radius_multiplier = 1.0;
+  try {
+    dss::place_balls(spec);
+    FAIL() << "the placement was not refused";
+  } catch (const dss::SpecError& e) {
+    EXPECT_EQ(e.section(), "specimen");
+    EXPECT_EQ(e.key(), "");
+    EXPECT_STREQ(e.what(), "[specimen]: a ball of 12 mm does not fit the specimen");
+  }
 }
 
 }  // namespace

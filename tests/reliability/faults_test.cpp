@@ -111,6 +111,24 @@ TEST_F(Faults, CapsThatCloseWithoutReachingTheTargetSayWhatToChange) {
   EXPECT_NE(out.find("try a higher [contact] stiffness_N_per_m"), std::string::npos) << out;
 }
 
+TEST_F(Faults, BallsThatCannotBePlacedAreBadInput) {
+  // Placed at their full radius, 134 balls fill 0.349 of the specimen, within the case check's
+  // limit, but the centres' room inside the walls jams the random placement first: the run
+  // refuses the case as bad input, with the key to change, before any step.
+  const std::string c =
+      variant({{"n_balls = 180", "n_balls = 134"},
+               {"growth_steps = 6000", "growth_steps = 6000\nradius_multiplier = 1.0"}});
+  const fs::path dir = work() / "out", log = work() / "log";
+  ASSERT_EQ(run({"run", c, "--out", dir.string(), "--threads", "1", "--quiet"}, log), 2)
+      << slurp(log);
+  const std::string out = slurp(log);
+  EXPECT_NE(out.find("dssdem: error: [specimen] n_balls: could place only "), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("expected fewer balls or a larger [generation] radius_multiplier"),
+            std::string::npos)
+      << out;
+}
+
 TEST_F(Faults, ResultsFolderThatCannotBeMadeIsBadInput) {
   const fs::path file = work() / "a_file";
   std::ofstream(file) << "not a folder\n";
