@@ -1,7 +1,7 @@
 // The DSS apparatus on the engine: bottom cap, top cap (planes normal to z) and the rigid lateral
 // cylinder, with what the lab reads off them (cap stresses, height, lateral pressure).
-// Frame (DESIGN.md): z up, x the shear direction, y the lateral wall's rotation axis, origin at the
-// specimen centre; compression positive.
+// Frame (docs/PHYSICS.md): z up, x the shear direction, y the lateral wall's rotation axis, origin
+// at the specimen centre; compression positive.
 #pragma once
 
 #include <vector>
@@ -45,7 +45,7 @@ void stop_lateral(dem::Simulation& sim);
 // Sets the friction of the caps and of the lateral wall.
 void set_wall_friction(dem::Simulation& sim, double cap_friction, double lateral_friction);
 
-// PFC's servo (DESIGN.md): v = G (sigma - target), G = alpha A / (k_wall N_c dt), capped at
+// PFC's servo (docs/PHYSICS.md): v = G (sigma - target), G = alpha A / (k_wall N_c dt), capped at
 // max_speed; positive v moves the cap away from the specimen. With no contact the cap closes
 // at max_speed. With viscous damping a moving cap also changes its force at once through the
 // contact dashpots, by c N_c v; PFC's gain ignores this (it assumes local damping) and then the
@@ -57,10 +57,10 @@ double servo_speed(const dem::WallLoad& load, double sigma_Pa, double target_Pa,
 
 // The servo with an integral term, for a cap that must keep moving to hold its stress (a sheared
 // specimen contracting or dilating at a steady rate). The proportional servo alone then lags by
-// the error that makes its speed: at full size, a contraction of ~3 mm/s per cap left the caps
-// 2.5 kPa under their target. The integral term accumulates G e dt / integral_time and carries
-// that speed instead; it is clamped to +-max_speed (no wind-up while the speed is capped) and
-// left unchanged while the cap touches nothing. integral_time_s = 0 gives servo_speed().
+// the error that makes its speed, e = v / G, for the whole shear (docs/PHYSICS.md). The integral
+// term accumulates G e dt / integral_time and carries that speed instead; it is clamped to
+// +-max_speed (no wind-up while the speed is capped) and left unchanged while the cap touches
+// nothing. integral_time_s = 0 gives servo_speed().
 struct CapServo {
   double integral_m_s = 0.0;  // the integral term's speed, m/s (state between steps)
 };

@@ -1,5 +1,5 @@
-// Summary: the numbers a DSS run is judged by (DESIGN.md's summary.json keys), derived from the
-// run's samples and its end of consolidation.
+// Summary: the numbers a DSS run is judged by (summary.json's first keys, docs/PHYSICS.md),
+// derived from the run's samples and its end of consolidation.
 #pragma once
 
 #include <optional>
