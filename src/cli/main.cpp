@@ -1,5 +1,5 @@
 // dssdem: the command line. Each verb registers its options from its own file (verbs.hpp).
-// Exit codes (DESIGN.md): 0 ok, 2 bad input, 3 the simulation failed, 130 interrupted.
+// Exit codes (README.md): 0 ok, 2 bad input, 3 the simulation failed, 130 interrupted.
 #include <fmt/format.h>
 #include <omp.h>
 #include <CLI/CLI.hpp>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/verbs.hpp"
+#include "dss/spec_error.hpp"
 #include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
@@ -37,6 +38,10 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const io::InputError& e) {
+    fmt::print(stderr, "dssdem: error: {}\n", e.what());
+    return 2;
+  } catch (const dss::SpecError& e) {
+    // A case the test cannot carry out is bad input too, whichever layer found it.
     fmt::print(stderr, "dssdem: error: {}\n", e.what());
     return 2;
   } catch (const io::OutputError& e) {
