@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace io {
 
@@ -262,6 +264,129 @@ void TableReader::finish() const {
   }
 }
 
+namespace {
+
+std::string_view trimmed(std::string_view s) {
+  const std::size_t b = s.find_first_not_of(" \t");
+  if (b == std::string_view::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+// Line `line` (from 1) of the text, without its line break.
+std::string_view line_of(std::string_view text, std::size_t line) {
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k < line && begin != std::string_view::npos; ++k) {
+    begin = text.find('\n', begin);
+    if (begin != std::string_view::npos) ++begin;
+  }
+  if (begin == std::string_view::npos || begin > text.size()) return {};
+  std::string_view out = text.substr(begin, text.find('\n', begin) - begin);
+  if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
+  return out;
+}
+
+bool is_key_text(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ||
+           c == ' ' || c == '\t' || c == '"' || c == '\'';
+  });
+}
+
+// The table a `[table]` or `[[table]]` line opens, or the key a `key = ...` line sets; empty for
+// any other line (a value's continuation, a comment).
+struct LineSubject {
+  std::string table, key;
+};
+LineSubject subject_of(std::string_view line) {
+  const std::string_view t = trimmed(line);
+  if (t.empty() || t.front() == '#') return {};
+  if (t.front() == '[') {
+    std::string_view inner = t.substr(t.find_first_not_of('['));
+    inner = inner.substr(0, std::min(inner.find(']'), inner.find('#')));
+    inner = trimmed(inner);
+    if (is_key_text(inner)) return {std::string(inner), {}};
+    return {};
+  }
+  const std::size_t eq = t.find('=');
+  if (eq == std::string_view::npos) return {};
+  const std::string_view key = trimmed(t.substr(0, eq));
+  if (!is_key_text(key)) return {};
+  return {{}, std::string(key)};
+}
+
+// Text on one line: control characters (a line break toml++ quotes as it saw it) written as
+// escapes; tabs kept where asked, so that a caret line can line up with them.
+std::string one_line(std::string_view text, bool keep_tabs = false) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\t' && keep_tabs) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// The line, and a caret under the column (tabs kept, so that it lines up wherever the line is
+// shown; a UTF-8 character counts as one column, as toml++ counts).
+std::string excerpt(std::string_view line, std::size_t line_no, std::size_t column) {
+  const std::string number = std::to_string(line_no);
+  std::string under;
+  std::size_t col = 1;
+  for (std::size_t k = 0; k < line.size() && col < column; ++k) {
+    const unsigned char c = static_cast<unsigned char>(line[k]);
+    if ((c & 0xC0) == 0x80) continue;  // a UTF-8 continuation byte
+    under += c == '\t' ? '\t' : ' ';
+    ++col;
+  }
+  for (; col < column && col <= line.size() + 1; ++col) under += ' ';
+  return fmt::format("  {} | {}\n  {} | {}^", number, one_line(line, true),
+                     std::string(number.size(), ' '), under);
+}
+
+}  // namespace
+
+std::string syntax_error_message(const std::string& text, const std::string& name, std::size_t line,
+                                 std::size_t column, std::string_view description) {
+  const std::string_view source_line = line_of(text, line);
+  const LineSubject subject = subject_of(source_line);
+  // toml++ says "Error while parsing <construct>: <what>"; the construct is worth naming only
+  // when the line's key or table does not already place the error.
+  std::string what = one_line(description), construct;
+  const std::string_view prefix = "Error while parsing ";
+  if (what.rfind(prefix, 0) == 0 && what.find(": ") != std::string::npos) {
+    construct = what.substr(prefix.size(), what.find(": ") - prefix.size());
+    what = what.substr(what.find(": ") + 2);
+  }
+  if (construct == "key-value pair" || construct == "table header") construct.clear();
+  const std::string in = construct.empty() ? "" : " (while parsing " + construct + ")";
+  std::string summary;
+  if (!subject.key.empty() && what.rfind("expected value", 0) == 0) {
+    summary = fmt::format(": `{} =` has no value", subject.key);
+  } else if (!subject.key.empty()) {
+    summary = fmt::format(" at `{}`: {}{}", subject.key, what, in);
+  } else if (!subject.table.empty()) {
+    summary = fmt::format(" in [{}]: {}{}", subject.table, what, in);
+  } else {
+    summary = fmt::format(": {}{}", what, in);
+  }
+  std::string out = fmt::format("{}:{}:{}: TOML syntax error{}", name, line, column, summary);
+  if (line > 0) {
+    out += '\n';
+    out += excerpt(source_line, line, column);
+  }
+  return out;
+}
+
 toml::table parse_toml_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the file (does it exist?)", path));
@@ -274,8 +399,8 @@ toml::table parse_toml_text(const std::string& text, const std::string& name) {
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, e.source().begin.line,
-                                 e.source().begin.column, e.description()));
+    const toml::source_position at = e.source().begin;
+    throw InputError(syntax_error_message(text, name, at.line, at.column, e.description()));
   }
 }
 

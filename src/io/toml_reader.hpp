@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -69,10 +70,17 @@ class TableReader {
   std::set<std::string> known_;
 };
 
-// Parses a TOML file; syntax errors become InputError with the line and column.
+// Parses a TOML file; a syntax error becomes an InputError (syntax_error_message).
 toml::table parse_toml_file(const std::string& path);
 // The same for text already read; `name` stands for the file in messages.
 toml::table parse_toml_text(const std::string& text, const std::string& name);
+
+// "case.toml:11:12: TOML syntax error: `friction =` has no value" (or "... error at `key`: what",
+// "... error in [table]: what"), naming the key or table of the offending line where it is a
+// `key = ...` or `[table]` line, then that line and a caret under the column (lines and columns
+// from 1, as toml++ gives them).
+std::string syntax_error_message(const std::string& text, const std::string& name, std::size_t line,
+                                 std::size_t column, std::string_view description);
 
 // Levenshtein distance, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);

@@ -2,9 +2,10 @@
 // substrings its one-line message must hold (file, line where TOML gives it, key, what was found,
 // what was expected) in a sidecar: case/NAME.toml with case/NAME.expected, and
 // scene/NAME/scene.toml (with its balls.csv) with scene/NAME/expected. Each is run through the
-// dssdem binary as a user would; it must exit with code 2, print exactly one line on stderr that
-// holds every expected substring, and write nothing (no results folder, no file in the folder it
-// ran in).
+// dssdem binary as a user would; it must exit with code 2, print exactly one message line on
+// stderr that holds every expected substring (a TOML syntax error adds the offending line and a
+// caret under its column, "  4 | [specimen" and "    |          ^", which the expected substrings
+// may hold too), and write nothing (no results folder, no file in the folder it ran in).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -90,7 +92,10 @@ TEST_P(BadInputCorpus, ExitsTwoWithOneMessageAndWritesNothing) {
   const std::string err = slurp(work / "stderr");
   std::size_t lines = 0;
   std::stringstream s(err);
-  for (std::string line; std::getline(s, line);) lines += !line.empty();
+  const std::regex excerpt("  [0-9 ]+ \\| .*");
+  for (std::string line; std::getline(s, line);) {
+    lines += !line.empty() && !std::regex_match(line, excerpt);
+  }
   EXPECT_EQ(lines, 1u) << "one message, got:\n" << err;
   EXPECT_EQ(err.rfind("dssdem: error: ", 0), 0u) << err;
   for (const std::string& m : b.message) {

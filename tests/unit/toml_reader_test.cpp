@@ -1,10 +1,12 @@
 // io::TableReader: every failure is an io::InputError whose message names the file, the line, the
-// key, what was found and what was expected (DESIGN.md, bad input; STYLE.md 7).
+// key, what was found and what was expected (docs/RELIABILITY.md, bad input); a TOML syntax error
+// also shows the offending line with a caret under the column.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "io/input_error.hpp"
 #include "io/toml_reader.hpp"
@@ -157,7 +159,57 @@ TEST(ParseTomlFile, SyntaxErrorGivesFileAndLine) {
   test_files::ScratchDir dir("dssdem-toml");
   const std::string path = dir / "broken.toml";
   test_files::write_text(path, "[scene]\nsteps = 10\ndt_s = = 1e-6\n");
-  expect_parts(error_of([&] { io::parse_toml_file(path); }), {path + ":3:", "TOML syntax error"});
+  expect_parts(error_of([&] { io::parse_toml_file(path); }),
+               {path + ":3:8: TOML syntax error at `dt_s`", "  3 | dt_s = = 1e-6"});
+}
+
+// The lines of a message.
+std::vector<std::string> lines_of(const std::string& message) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = message.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    out.push_back(message.substr(begin, end - begin));
+  }
+  out.push_back(message.substr(begin));
+  return out;
+}
+
+TEST(ParseTomlText, KeyWithoutValueShowsTheLineAndACaret) {
+  const std::string message = error_of(
+      [] { io::parse_toml_text("id = \"a\"\n[contact]\nfriction =\nk = 1\n", "case.toml"); });
+  const std::vector<std::string> lines = lines_of(message);
+  ASSERT_EQ(lines.size(), 3u) << message;
+  EXPECT_EQ(lines[0], "case.toml:3:11: TOML syntax error: `friction =` has no value");
+  EXPECT_EQ(lines[1], "  3 | friction =");
+  EXPECT_EQ(lines[2], "    |           ^");
+}
+
+TEST(ParseTomlText, UnclosedTableHeaderNamesTheTable) {
+  const std::vector<std::string> lines = lines_of(
+      error_of([] { io::parse_toml_text("id = \"a\"\n\n\n[specimen\nd = 1\n", "case.toml"); }));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "case.toml:4:10: TOML syntax error in [specimen]: expected ']', saw '\\n'");
+  EXPECT_EQ(lines[1], "  4 | [specimen");
+  EXPECT_EQ(lines[2], "    |          ^");
+}
+
+TEST(ParseTomlText, RedefinedKeyNamesTheKey) {
+  const std::vector<std::string> lines =
+      lines_of(error_of([] { io::parse_toml_text("[specimen]\nd = 1\nd = 2\n", "c.toml"); }));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "c.toml:3:5: TOML syntax error at `d`: cannot redefine existing integer 'd'");
+  EXPECT_EQ(lines[2], "    |     ^");
+}
+
+TEST(ParseTomlText, OtherLinesNameTheConstructAndKeepTabsUnderTheCaret) {
+  // The second line of an array: no key of its own; a tab before the error stays a tab below.
+  const std::vector<std::string> lines =
+      lines_of(error_of([] { io::parse_toml_text("a = [1,\n\t2 3]\n", "c.toml"); }));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].rfind("c.toml:2:4: TOML syntax error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find("(while parsing array)"), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[1], "  2 | \t2 3]");
+  EXPECT_EQ(lines[2], "    | \t  ^");
 }
 
 TEST(ParseTomlFile, MissingFileNamesIt) {
