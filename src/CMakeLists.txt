@@ -15,6 +15,7 @@ add_library(dssdem_dem
   dem/integrator.cpp
   dem/time_step.cpp
   dem/diagnostics.cpp
+  dem/dense_packing.cpp
 )
 target_include_directories(dssdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dssdem_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE dssdem_warnings)
@@ -23,6 +24,7 @@ target_compile_options(dssdem_dem PRIVATE -fno-math-errno)
 
 add_library(dssdem_dss
   dss/case_spec.cpp
+  dss/scale.cpp
   dss/feasibility.cpp
   dss/specimen.cpp
   dss/measurement_sphere.cpp
@@ -40,6 +42,7 @@ target_link_libraries(dssdem_dss PUBLIC dssdem_dem fmt::fmt PRIVATE dssdem_warni
 add_library(dssdem_io
   io/toml_reader.cpp
   io/ball_csv.cpp
+  io/ball_csv_writer.cpp
   io/scene_config.cpp
   io/output_dir.cpp
   io/vtk_writer.cpp
@@ -57,6 +60,7 @@ add_library(dssdem_results
   results/checkpoint_codec.cpp
   results/checkpoint_store.cpp
   results/mode_summary.cpp
+  results/run_recorder.cpp
 )
 target_link_libraries(dssdem_results PUBLIC dssdem_io dssdem_dss nlohmann_json::nlohmann_json
   PRIVATE dssdem_warnings)
@@ -98,6 +102,7 @@ add_library(dssdem_cli
   cli/interrupt.cpp
   cli/scene_command.cpp
   cli/bench_command.cpp
+  cli/bench_workload.cpp
   cli/report_command.cpp
   cli/run_command.cpp
   cli/sweep_command.cpp

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli/option_checks.hpp"
 #include "cli/run_command.hpp"
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
@@ -93,11 +94,12 @@ Verb add_calibrate_verb(CLI::App& app, CommonOptions&) {
                   "Results folder (default results/calibrate-<spec name>); "
                   "rerunning into it resumes");
   cmd->add_option("--jobs", o->jobs, "Runs at once on each rank (default: cores / threads per run)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1));
   cmd->add_option("--threads-per-run", o->threads_per_run, "Threads of each run (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1));
   cmd->add_flag("--force", o->force, "Start over in a folder that holds something else");
-  return {cmd, [o] { return run_calibrate(*o); }};
+  return {cmd, [o] { return run_calibrate(*o); },
+          "dssdem calibrate cases/calibration/glass-beads-table1.toml"};
 }
 
 }  // namespace cli

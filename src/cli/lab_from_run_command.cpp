@@ -92,7 +92,8 @@ Verb add_lab_from_run_verb(CLI::App& app, CommonOptions&) {
   cmd->add_option("--test-id", o->test_id, "The lab test's ID (default: the run's case id)");
   cmd->add_option("--every-pct", o->every_pct,
                   "One reading per this much shear strain, % (default 0.1)");
-  return {cmd, [o] { return run_lab_from_run(*o); }};
+  return {cmd, [o] { return run_lab_from_run(*o); },
+          "dssdem lab-from-run results/ref --out ref.csv"};
 }
 
 }  // namespace cli

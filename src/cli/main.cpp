@@ -1,18 +1,37 @@
 // dssdem: the command line. Each verb registers its options from its own file (verbs.hpp).
-// Exit codes (DESIGN.md): 0 ok, 2 bad input, 3 the simulation failed, 130 interrupted.
+// Exit codes (README.md, docs/RELIABILITY.md): 0 ok, 2 bad input, 3 the simulation failed,
+// 130 interrupted.
 #include <fmt/format.h>
 #include <omp.h>
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 
+namespace {
+
+// What `dssdem` alone prints: each verb, what it does, and an example of its use.
+void print_verbs(const CLI::App& app, const std::vector<cli::Verb>& verbs, std::FILE* out) {
+  fmt::print(out,
+             "{}\n\nUsage: dssdem VERB [OPTIONS]  (dssdem VERB --help lists a verb's options)\n\n",
+             app.get_description());
+  fmt::print(out, "Verbs:\n");
+  for (const cli::Verb& v : verbs) {
+    fmt::print(out, "  {:<13} {}\n  {:<13}   e.g. {}\n", v.command->get_name(),
+               v.command->get_description(), "", v.example);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"dssdem: discrete element simulation of the direct simple shear test"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string(DSSDEM_VERSION));
 
   cli::CommonOptions common;
@@ -34,6 +53,8 @@ int main(int argc, char** argv) {
     for (const cli::Verb& v : verbs) {
       if (v.command->parsed()) return v.run();
     }
+    // No verb: a usage error, answered with the list of verbs.
+    print_verbs(app, verbs, stderr);
     return 2;
   } catch (const io::InputError& e) {
     fmt::print(stderr, "dssdem: error: {}\n", e.what());

@@ -28,7 +28,8 @@ Verb add_report_verb(CLI::App& app, CommonOptions&) {
       cmd->add_option("--slab-mm", *slab_mm,
                       "Thickness of the force-chain cross-section, mm (default: one "
                       "mean contact branch length, about a ball diameter)");
-  return {cmd, [options, slab_mm, slab] {
+  return {cmd,
+          [options, slab_mm, slab] {
             if (slab->count() > 0) options->slab_thickness_mm = *slab_mm;
             try {
               const report::ReportResult r = report::make_report(*options);
@@ -43,7 +44,8 @@ Verb add_report_verb(CLI::App& app, CommonOptions&) {
               fmt::print(stderr, "dssdem: report failed: {}\n", e.what());
               return 3;
             }
-          }};
+          },
+          "dssdem report results/ref"};
 }
 
 }  // namespace cli

@@ -3,23 +3,22 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 
 #include "cli/interrupt.hpp"
+#include "cli/option_checks.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dss/dss_run.hpp"
 #include "dss/feasibility.hpp"
+#include "dss/scale.hpp"
 #include "io/input_error.hpp"
-#include "io/vtk_writer.hpp"
 #include "report/report.hpp"
 #include "results/case_config.hpp"
 #include "results/checkpoint.hpp"
-#include "results/force_chains.hpp"
-#include "results/run_outputs.hpp"
+#include "results/run_recorder.hpp"
 
 namespace cli {
 
@@ -29,18 +28,13 @@ dss::CaseSpec load_case(const RunOptions& o) {
     if (!(*o.scale > 0.0) || !std::isfinite(*o.scale)) {
       throw io::InputError(fmt::format("--scale: found {}, expected a number > 0", *o.scale));
     }
-    dss::apply_scale(spec, *o.scale);
-    // The sphere scales with the specimen but the balls do not: below scale 0.5 the paper's
-    // sphere would reach the caps, so it is reduced to the largest that fits (and said so).
-    const double limit = 0.5 * std::min(spec.specimen.height_m, spec.specimen.diameter_m) -
-                         0.5 * spec.specimen.ball_diameter_m;
-    if (spec.measurement.sphere_radius_m > limit && limit > 0.0) {
-      if (o.notes)
-        fmt::print(stderr,
-                   "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} "
-                   "mm to fit the specimen\n",
-                   *o.scale, spec.measurement.sphere_radius_m * 1e3, limit * 1e3);
-      spec.measurement.sphere_radius_m = limit;
+    const dss::ScaleNotes notes = dss::scale_case(spec, *o.scale);
+    if (notes.sphere_reduced_from_m && o.notes) {
+      fmt::print(stderr,
+                 "note: --scale {}: measurement sphere radius reduced from {:.3g} mm to {:.3g} "
+                 "mm to fit the specimen\n",
+                 *o.scale, *notes.sphere_reduced_from_m * 1e3,
+                 spec.measurement.sphere_radius_m * 1e3);
     }
   }
   if (o.gamma_max_pct) {
@@ -61,10 +55,6 @@ const char* stage_label(dss::Stage s) {
   return dss::stage_name(s);
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 // A run stopped by SIGINT or SIGTERM after writing its checkpoint.
 struct RunInterrupted {
   int signal;
@@ -72,91 +62,25 @@ struct RunInterrupted {
   std::string checkpoint;
 };
 
-results::HistoryWriter open_history(const std::string& dir, const results::ResultsState* resumed) {
-  const std::string path = dir + "/history.csv";
-  return resumed ? results::HistoryWriter(path, resumed->history_bytes)
-                 : results::HistoryWriter(path);
-}
-
-// Writes what the run produces into the results folder, shows progress, and writes the
-// checkpoints: every checkpoint_every_s of wall time, at each stage's end, and on an interrupt.
-// `resumed` is the checkpoint's record of the folder when the run resumes from one.
-class FolderObserver : public dss::RunObserver {
+// The run's recorder (results/run_recorder.hpp) with the program's side: the messages and a live
+// progress line on stderr, and a checkpoint and a stop on SIGINT or SIGTERM.
+class RunConsole : public results::RunRecorder {
  public:
-  FolderObserver(const std::string& dir, bool quiet, bool vtk, double checkpoint_every_s,
-                 const dss::CaseSpec& spec, const results::ResultsState* resumed = nullptr)
-      : dir_(dir),
-        history_(open_history(dir, resumed)),
-        log_(dir + "/log.txt", resumed != nullptr),
+  RunConsole(const std::string& dir, bool quiet, double checkpoint_every_s,
+             const dss::CaseSpec& spec, const results::ResultsState* resumed = nullptr)
+      : results::RunRecorder(dir, spec.output.vtk, checkpoint_every_s, spec, resumed),
         quiet_(quiet),
-        vtk_(vtk),
-        series_(dir + "/vtk/snapshots.pvd"),
-        start_(std::chrono::steady_clock::now()),
-        stage_start_(start_),
-        spec_(spec),
-        checkpoint_every_s_(checkpoint_every_s),
-        last_checkpoint_(start_) {
-    if (resumed) {
-      series_.load_existing();
-      series_.keep_first(resumed->vtk_series_entries);
-      wall_before_ = resumed->wall_seconds;
-      sessions_ = resumed->sessions + 1;
-    }
-  }
-
-  void on_sample(const dss::Sample& s) override { history_.write(s); }
+        stage_start_(std::chrono::steady_clock::now()) {}
 
   void on_safe_point(const dss::DssRun& run, bool stage_end) override {
     const int signal = interrupt_signal();
-    if (!stage_end && signal == 0) {
-      // A clock read every 16 steps is enough for an interval of seconds.
-      if (checkpoint_every_s_ <= 0.0 || ++safe_points_ % 16 != 0) return;
-      if (seconds_since(last_checkpoint_) < checkpoint_every_s_) return;
-    }
-    const std::string path = save(run);
-    if (signal != 0) throw RunInterrupted{signal, run.simulation().step_count(), path};
-  }
-
-  // Writes a checkpoint of the run now; returns its path.
-  std::string save(const dss::DssRun& run) {
-    results::ResultsState r;
-    r.history_bytes = history_.bytes();
-    r.vtk_series_entries = series_.size();
-    r.wall_seconds = wall_seconds();
-    r.sessions = sessions_;
-    const std::string path = results::write_checkpoint(
-        dir_, run.simulation().step_count(),
-        results::encode_checkpoint(spec_, run.state(), run.simulation(), r));
-    last_checkpoint_ = std::chrono::steady_clock::now();
-    log_.line(fmt::format("checkpoint: {} ({} stage, step {})", path,
-                          stage_label(run.position().stage), run.simulation().step_count()));
-    return path;
-  }
-
-  // Wall time of this run, over all its sessions (a killed session's time after its last
-  // checkpoint is lost).
-  double wall_seconds() const { return wall_before_ + seconds_since(start_); }
-
-  // Force chains (for `report`) and, if asked, VTK snapshots (for ParaView) at a chosen strain.
-  void on_snapshot(const dem::Simulation& sim, double gamma) override {
-    const std::string label = fmt::format("gamma_{:.2f}pct", 100.0 * gamma);
-    std::filesystem::create_directories(dir_ + "/forcechains");
-    results::write_force_chains(
-        sim, dir_ + "/forcechains/" + results::force_chain_file_name(100.0 * gamma));
-    if (vtk_) {
-      std::filesystem::create_directories(dir_ + "/vtk");
-      io::write_vtk_snapshot(sim, dir_ + "/vtk", label,
-                             {{"gamma_pct", 100.0 * gamma}, {"time_s", sim.time_s()}});
-      series_.add_snapshot(sim.time_s(), label);
-      series_.write();
-    }
-    on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/{}{}", 100.0 * gamma,
-                           results::force_chain_file_name(100.0 * gamma),
-                           vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
+    if (signal == 0) return results::RunRecorder::on_safe_point(run, stage_end);
+    const std::string path = save_checkpoint(run);
+    throw RunInterrupted{signal, run.simulation().step_count(), path};
   }
 
   void on_message(const std::string& text) override {
-    log_.line(text);
+    results::RunRecorder::on_message(text);
     progress_.finish();
     fmt::print(stderr, "{}\n", text);
   }
@@ -182,27 +106,16 @@ class FolderObserver : public dss::RunObserver {
   void finish() { progress_.finish(); }
 
  private:
-  std::string dir_;
-  results::HistoryWriter history_;
-  results::LogWriter log_;
   bool quiet_;
-  bool vtk_;
-  io::PvdSeries series_;
   Progress progress_;
-  std::chrono::steady_clock::time_point start_, stage_start_;
+  std::chrono::steady_clock::time_point stage_start_;
   dss::Stage stage_ = dss::Stage::generate;
   std::int64_t stage_start_step_ = 0;
-  const dss::CaseSpec& spec_;
-  double checkpoint_every_s_;
-  std::chrono::steady_clock::time_point last_checkpoint_;
-  std::uint64_t safe_points_ = 0;
-  double wall_before_ = 0.0;
-  std::uint32_t sessions_ = 1;
 };
 
 // Runs (or goes on with) `run` to its end, an interrupt or a failure; writes summary.json and,
 // at the end, the figures. Returns the exit code.
-int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
+int drive(dss::DssRun& run, RunConsole& observer, const std::string& dir) {
   results::RunStats stats;
   stats.threads = omp_get_max_threads();
   stats.version = DSSDEM_VERSION_STRING;
@@ -231,9 +144,7 @@ int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
   }
   observer.finish();
   stats.wall_seconds = observer.wall_seconds();
-  if (run.started()) {
-    io::write_file_atomically(dir + "/summary.json", summary_json(run, stats).dump(2) + "\n");
-  }
+  observer.write_summary(run, stats);
   if (code != 0) {
     observer.on_message(stopped);
     return code;
@@ -257,18 +168,9 @@ int drive(dss::DssRun& run, FolderObserver& observer, const std::string& dir) {
 int run_case(const RunOptions& o) {
   const dss::CaseSpec spec = load_case(o);
   const std::string dir = o.out_dir.empty() ? "results/" + spec.id : o.out_dir;
-  if (!o.force && std::filesystem::exists(results::checkpoint_dir(dir))) {
-    throw io::InputError(fmt::format(
-        "{}: the results folder holds a run's checkpoint; continue that run with `dssdem resume "
-        "{}`, or pass --force to start again (the checkpoint is then removed)",
-        dir, dir));
-  }
-  io::prepare_output_dir(dir, o.force);
-  results::remove_checkpoints(
-      dir);  // a forced run starts afresh: no old checkpoint may be resumed into it
-  io::write_file_atomically(dir + "/case.toml", results::case_to_toml(spec));
+  results::start_run_folder(dir, spec, o.force);
 
-  FolderObserver observer(dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec);
+  RunConsole observer(dir, o.quiet, o.checkpoint_every_s, spec);
   observer.on_message(
       fmt::format("dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}",
                   DSSDEM_VERSION_STRING, o.case_file, spec.id, spec.specimen.n_balls, spec.scale,
@@ -286,7 +188,7 @@ int resume_run(const ResumeOptions& o) {
   std::vector<std::string> skipped;
   results::Checkpoint c = results::read_newest_checkpoint(o.dir, path, skipped);
   const dss::CaseSpec spec = c.spec;
-  FolderObserver observer(o.dir, o.quiet, spec.output.vtk, o.checkpoint_every_s, spec, &c.results);
+  RunConsole observer(o.dir, o.quiet, o.checkpoint_every_s, spec, &c.results);
   for (const std::string& s : skipped) observer.on_message("resume: passed over " + s);
   const dss::RunPosition pos = c.run.position;
   observer.on_message(fmt::format(
@@ -339,9 +241,10 @@ Verb add_run_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_flag("--quiet", o->quiet, "No live progress line");
   cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
                   "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_at_least(0.0));
   add_threads_option(cmd, common);
-  return {cmd, [o] { return run_case(*o); }};
+  return {cmd, [o] { return run_case(*o); },
+          "dssdem run cases/paper/K5e5-F0.2-100-D-M.toml --out results/ref"};
 }
 
 Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
@@ -352,9 +255,9 @@ Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_flag("--quiet", o->quiet, "No live progress line");
   cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
                   "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_at_least(0.0));
   add_threads_option(cmd, common);
-  return {cmd, [o] { return resume_run(*o); }};
+  return {cmd, [o] { return resume_run(*o); }, "dssdem resume results/ref"};
 }
 
 Verb add_check_verb(CLI::App& app, CommonOptions&) {
@@ -362,7 +265,7 @@ Verb add_check_verb(CLI::App& app, CommonOptions&) {
   CLI::App* cmd =
       app.add_subcommand("check", "Validate a DSS case without running it (writes nothing)");
   add_case_options(cmd, *o);
-  return {cmd, [o] { return check_case(*o); }};
+  return {cmd, [o] { return check_case(*o); }, "dssdem check cases/paper/K5e5-F0.2-100-D-M.toml"};
 }
 
 }  // namespace cli

@@ -66,8 +66,8 @@ void write_particles(const dem::Simulation& sim, const std::string& dir) {
   std::vector<std::uint32_t> by_tag(p.size());
   for (std::uint32_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = i;
   // Each number in its shortest form that reads back as the same double. The lines are made in
-  // chunks on all threads and written in order (measured on 11,400 balls: 10-14 ms a file with
-  // 17 significant digits on one thread, the run's largest serial part between steps).
+  // chunks on all threads and written in order: formatting a large file on one thread would be
+  // the run's largest serial part between steps.
   constexpr std::size_t kChunk = 1024;
   const std::size_t chunks = (by_tag.size() + kChunk - 1) / kChunk;
   std::vector<fmt::memory_buffer> text(chunks);
@@ -175,7 +175,8 @@ Verb add_scene_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_option("--out", options->out_dir, "Results folder")->required();
   cmd->add_flag("--force", options->force, "Write over an existing results folder");
   add_threads_option(cmd, common);
-  return {cmd, [options] { return run_scene(*options); }};
+  return {cmd, [options] { return run_scene(*options); },
+          "dssdem scene examples/settling-column/scene.toml --out out/column"};
 }
 
 }  // namespace cli

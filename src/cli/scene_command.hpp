@@ -1,5 +1,5 @@
 // `dssdem scene SCENE.toml --out DIR`: runs a generic engine scene and writes walls.csv and
-// particles_<step>.csv (DESIGN.md, output contract).
+// particles_<step>.csv (docs/CASE-FILES.md, scene files).
 #pragma once
 
 #include <string>

@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/option_checks.hpp"
 #include "cli/run_command.hpp"
 #include "cli/verbs.hpp"
 #include "io/input_error.hpp"
@@ -192,11 +193,11 @@ Verb add_sweep_verb(CLI::App& app, CommonOptions&) {
   cmd->add_option("--gamma-max", o->gamma_max_pct, "Final shear strain of every case, %");
   cmd->add_option("--jobs", o->jobs,
                   "Cases run at once on each rank (default: its cores / threads per case)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1));
   cmd->add_option("--threads-per-case", o->threads_per_case, "Threads of each run (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1));
   cmd->add_flag("--force", o->force, "Write over an existing results folder");
-  return {cmd, [o] { return run_sweep(*o); }};
+  return {cmd, [o] { return run_sweep(*o); }, "dssdem sweep cases/paper/ --out results/table2"};
 }
 
 }  // namespace cli

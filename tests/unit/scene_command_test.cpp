@@ -1,6 +1,6 @@
 // End to end: `dssdem scene` on the settling-column example writes the output contract of
-// DESIGN.md (walls.csv and particles_<step>.csv at every output_every step and at the end, with
-// their exact headers) and refuses an existing non-empty results folder without --force.
+// docs/CASE-FILES.md (walls.csv and particles_<step>.csv at every output_every step and at the end,
+// with their exact headers) and refuses an existing non-empty results folder without --force.
 #include <gtest/gtest.h>
 
 #include <array>

@@ -1,0 +1,111 @@
+#include "cli/bench_workload.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "dem/contacts.hpp"
+#include "dem/diagnostics.hpp"
+#include "io/ball_csv_writer.hpp"
+#include "io/output_dir.hpp"
+
+namespace cli {
+
+namespace {
+
+constexpr double kDensity_kg_m3 = 2670.0;
+constexpr double kTopWallSpeed_m_s = 0.005;
+
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
+}  // namespace
+
+// Contact stiffness 5e5 N/m: the ball and wall properties are 1e6 N/m, two in series.
+dem::Simulation make_bench_simulation(const dem::DensePacking& pk) {
+  dem::Particles p;
+  for (std::size_t i = 0; i < pk.centre_m.size(); ++i) {
+    p.add(static_cast<std::int64_t>(i + 1), pk.centre_m[i], pk.radius_m, kDensity_kg_m3, 0);
+  }
+  const double k = 1.0e6;
+  dem::Material m{kDensity_kg_m3, k, k, 0.2};
+  dem::Damping d;
+  d.normal_ratio = 0.7;
+  d.shear_ratio = 0.35;
+  std::vector<dem::Wall> walls(3);
+  for (dem::Wall& w : walls) {
+    w.normal_stiffness_N_per_m = w.shear_stiffness_N_per_m = k;
+    w.friction = 0.0;
+  }
+  walls[0].name = "bottom";
+  walls[0].shape = dem::PlaneWall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, {}};
+  walls[1].name = "cylinder";
+  dem::CylinderWall cyl;
+  cyl.radius_m = pk.cylinder_radius_m;
+  walls[1].shape = cyl;
+  walls[2].name = "top";
+  walls[2].shape =
+      dem::PlaneWall{{0.0, 0.0, pk.height_m}, {0.0, 0.0, -1.0}, {0.0, 0.0, -kTopWallSpeed_m_s}};
+  dem::SimulationSettings s;
+  s.dt_s = 1.0e-6;
+  return dem::Simulation(std::move(p), dem::MaterialTable({m}, d), std::move(walls), s);
+}
+
+BenchResult time_simulation(dem::Simulation& sim, std::int64_t steps) {
+  BenchResult r;
+  r.balls = sim.particles().size();
+  r.steps = steps;
+  r.threads = omp_get_max_threads();
+  sim.step();
+  const std::size_t rebuilds_before = sim.neighbors().rebuild_count();
+  const dem::ContactCounts c0 = dem::contact_counts(sim);
+  sim.set_profiling(true);
+  sim.reset_profile();
+  const auto start = std::chrono::steady_clock::now();
+  sim.run(steps);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sim.set_profiling(false);
+  const dem::ContactCounts c1 = dem::contact_counts(sim);
+  const double contacts =
+      0.5 * static_cast<double>(c0.ball_ball + c0.ball_wall + c1.ball_ball + c1.ball_wall);
+  const double ball_steps = static_cast<double>(r.balls) * static_cast<double>(steps);
+  r.particle_steps_per_s = ball_steps / r.seconds;
+  r.ns_per_ball_step = 1e9 * r.seconds / ball_steps;
+  r.ns_per_contact =
+      contacts > 0.0 ? 1e9 * r.seconds / (contacts * static_cast<double>(steps)) : 0.0;
+  r.pairs_per_ball =
+      static_cast<double>(sim.neighbors().partner.size()) / static_cast<double>(r.balls);
+  r.rebuild_share = sim.profile().rebuild_s / r.seconds;
+  r.rebuilds = sim.neighbors().rebuild_count() - rebuilds_before;
+  r.bytes_per_ball = static_cast<double>(sim.memory_bytes()) / static_cast<double>(r.balls);
+  r.peak_rss_bytes_per_ball = peak_rss_bytes() / static_cast<double>(r.balls);
+  r.coordination = c1.coordination();
+  return r;
+}
+
+void write_packing(const dem::DensePacking& pk, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::vector<io::BallRecord> balls(pk.centre_m.size());
+  for (std::size_t i = 0; i < balls.size(); ++i) {
+    balls[i] = {static_cast<std::int64_t>(i + 1), pk.centre_m[i], pk.radius_m, {}};
+  }
+  io::write_ball_csv(dir + "/balls.csv", balls, false);
+  const std::string geometry = dir + "/geometry.txt";
+  std::unique_ptr<std::FILE, io::FileCloser> g(io::open_for_writing(geometry));
+  fmt::print(g.get(),
+             "# the container of balls.csv: planes z = 0 and z = height_m, cylinder about z\n"
+             "balls {}\nradius_m {:.17g}\ncylinder_radius_m {:.17g}\nheight_m {:.17g}\n",
+             pk.centre_m.size(), pk.radius_m, pk.cylinder_radius_m, pk.height_m);
+  io::check_written(g.get(), geometry);
+}
+
+}  // namespace cli

@@ -1,0 +1,51 @@
+// The workload of `dssdem bench`: the engine around a generated dense packing
+// (dem/dense_packing.hpp) or a scene, timed for a number of steps, and the packing written for
+// bench/compare-lammps, which runs the same workload in LAMMPS (docs/PERFORMANCE.md).
+//
+// The workload: 2 mm balls in a cylinder of height 2/7 of its diameter (the DSS specimen's
+// shape), linear spring-dashpot with shear history, contact stiffness 5e5 N/m, friction 0.2,
+// damping ratios 0.7 (normal) and 0.35 (shear), frictionless walls, the top wall moving down at
+// 5 mm/s, dt = 1e-6 s.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "dem/dense_packing.hpp"
+#include "dem/simulation.hpp"
+
+namespace cli {
+
+constexpr double kBenchBallRadius_m = 1.0e-3;
+
+// What one timed run cost.
+struct BenchResult {
+  std::string workload;
+  std::size_t balls = 0;
+  std::int64_t steps = 0;
+  int threads = 1;
+  double seconds = 0.0;
+  double particle_steps_per_s = 0.0;
+  double ns_per_ball_step = 0.0;
+  double ns_per_contact = 0.0;  // per touching pair (ball-ball or ball-wall) per step
+  double pairs_per_ball = 0.0;  // neighbour-list pairs (within the skin)
+  double rebuild_share = 0.0;   // of the timed seconds
+  std::size_t rebuilds = 0;
+  double bytes_per_ball = 0.0;  // container capacities of balls, lists, history and scratch
+  double peak_rss_bytes_per_ball = 0.0;
+  double coordination = 0.0;  // mean contacts per ball, at the end
+  double setup_s = 0.0;       // generation (or reading) of the packing
+};
+
+// The benchmark's materials and walls around a packing.
+dem::Simulation make_bench_simulation(const dem::DensePacking& pk);
+
+// Times `steps` steps of `sim` after one untimed step (the first neighbour build and cold caches
+// stay out of the figures).
+BenchResult time_simulation(dem::Simulation& sim, std::int64_t steps);
+
+// Writes DIR/balls.csv (the ball CSV format) and DIR/geometry.txt (the container).
+void write_packing(const dem::DensePacking& pk, const std::string& dir);
+
+}  // namespace cli

@@ -1,0 +1,252 @@
+#include "dem/dense_packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+namespace dem {
+
+namespace {
+
+constexpr int kBlockBalls = 3000;             // balls of the periodic cube
+constexpr double kStartSolidFraction = 0.55;  // of the random start
+constexpr double kOverlapTolerance = 1.0e-3;  // of the diameter, for a relaxation to be done
+constexpr double kMomentum = 0.9;             // share of the last sweep's displacement repeated
+constexpr int kRelaxSweeps = 250;             // at most, per relaxation
+constexpr double kFinalGrowth = 3.0e-4;       // relative radius growth that loads the contacts
+
+// splitmix64: a small, fully specified generator, so a seed means the same packing everywhere.
+struct Random {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+// The periodic cube of side L (balls of radius r), binned in cells at least a diameter wide.
+struct PeriodicGrid {
+  double side = 0.0;
+  int cells = 1;  // per edge
+  std::vector<std::uint32_t> start, ball;
+
+  int cell_index(double c) const {
+    const int k = static_cast<int>(c / side * cells);
+    return k < 0 ? 0 : (k >= cells ? cells - 1 : k);
+  }
+  std::uint32_t cell_of(const Vec3& x) const {
+    return static_cast<std::uint32_t>((cell_index(x.z) * cells + cell_index(x.y)) * cells +
+                                      cell_index(x.x));
+  }
+  void bin(const std::vector<Vec3>& x) {
+    start.assign(static_cast<std::size_t>(cells) * cells * cells + 1, 0);
+    for (const Vec3& p : x) ++start[cell_of(p) + 1];
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    ball.resize(x.size());
+    for (std::uint32_t i = 0; i < x.size(); ++i) ball[fill[cell_of(x[i])]++] = i;
+  }
+};
+
+double wrap(double c, double side) {
+  return c - side * std::floor(c / side);
+}
+
+// Relaxes the periodic packing x (radius r, cube side L) by at most kRelaxSweeps sweeps; true
+// when it got to no overlap above the tolerance and no more motion; counts the sweeps.
+bool relax_periodic(std::vector<Vec3>& x, double r, double L, int& sweeps) {
+  PeriodicGrid g;
+  g.side = L;
+  g.cells = std::max(1, static_cast<int>(L / (2.0 * r)));
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  std::vector<Vec3> next(x.size()), previous(x);
+  const double tolerance = kOverlapTolerance * 2.0 * r;
+  for (int s = 0; s < kRelaxSweeps; ++s, ++sweeps) {
+    g.bin(x);
+    double worst = 0.0, moved = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst, moved)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const std::size_t i = static_cast<std::size_t>(ii);
+      const Vec3 xi = x[i];
+      Vec3 push;
+      const int cx = g.cell_index(xi.x), cy = g.cell_index(xi.y), cz = g.cell_index(xi.z);
+      // The 27 neighbour cells, each once even when the cube is only a few cells wide.
+      const int span = std::min(g.cells, 3);
+      for (int dz = 0; dz < span; ++dz) {
+        for (int dy = 0; dy < span; ++dy) {
+          for (int dx = 0; dx < span; ++dx) {
+            const int zc = (cz + dz - 1 + g.cells) % g.cells,
+                      yc = (cy + dy - 1 + g.cells) % g.cells,
+                      xc = (cx + dx - 1 + g.cells) % g.cells;
+            const std::size_t c = (static_cast<std::size_t>(zc) * g.cells + yc) * g.cells + xc;
+            for (std::uint32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
+              const std::uint32_t j = g.ball[k];
+              if (j == i) continue;
+              Vec3 d = x[j] - xi;  // minimum image
+              d.x -= L * std::round(d.x / L);
+              d.y -= L * std::round(d.y / L);
+              d.z -= L * std::round(d.z / L);
+              const double d2 = norm2(d);
+              if (d2 >= 4.0 * r * r || d2 == 0.0) continue;
+              const double dist = std::sqrt(d2);
+              const double overlap = 2.0 * r - dist;
+              worst = std::max(worst, overlap);
+              push -= d * (0.5 * overlap / dist);
+            }
+          }
+        }
+      }
+      const Vec3 step = push + (xi - previous[i]) * kMomentum;
+      next[i] = {wrap(xi.x + step.x, L), wrap(xi.y + step.y, L), wrap(xi.z + step.z, L)};
+      moved = std::max(moved, norm2(step));
+    }
+    // The momentum term needs the previous positions unwrapped relative to the new ones.
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      Vec3 back = x[i] - next[i];
+      back.x -= L * std::round(back.x / L);
+      back.y -= L * std::round(back.y / L);
+      back.z -= L * std::round(back.z / L);
+      previous[i] = next[i] + back;
+    }
+    x.swap(next);
+    if (worst < tolerance && moved < 0.01 * tolerance * tolerance) return true;
+  }
+  return false;
+}
+
+// A jammed periodic cube of kBlockBalls balls of radius 1 (its side returned in `side`).
+std::vector<Vec3> jammed_block(std::uint64_t seed, double& side, int& sweeps) {
+  const double ball_volume = 4.0 / 3.0 * std::numbers::pi;
+  side = std::cbrt(kBlockBalls * ball_volume / kStartSolidFraction);
+  Random rng{seed};
+  std::vector<Vec3> x(kBlockBalls);
+  for (Vec3& p : x) p = {rng.uniform() * side, rng.uniform() * side, rng.uniform() * side};
+  double r = 1.0;
+  relax_periodic(x, r, side, sweeps);
+  // Grow by steps (as a radius factor); a step that does not relax is undone and halved.
+  double step = 0.02;
+  while (step > 2.0e-4) {
+    std::vector<Vec3> trial = x;
+    if (relax_periodic(trial, r * (1.0 + step), side, sweeps)) {
+      x.swap(trial);
+      r *= 1.0 + step;
+    } else {
+      step *= 0.5;
+    }
+  }
+  // Back to radius 1, grown by kFinalGrowth (the cube shrinks instead of the balls growing).
+  const double s = 1.0 / (r * (1.0 + kFinalGrowth));
+  for (Vec3& p : x) p *= s;
+  side *= s;
+  return x;
+}
+
+// Relaxes x (radius r) inside the cylinder of radius R between the planes z = 0 and z = H, the
+// walls pushing balls back in, for `count` sweeps; returns the largest overlap left.
+double relax_in_cylinder(std::vector<Vec3>& x, double r, double R, double H, int count) {
+  const double cell = 2.0 * r;
+  const int nxy = static_cast<int>(2.0 * R / cell) + 1, nz = static_cast<int>(H / cell) + 1;
+  const auto index = [&](double c, double lo, int n) {
+    const int k = static_cast<int>((c - lo) / cell);
+    return k < 0 ? 0 : (k >= n ? n - 1 : k);
+  };
+  const auto cell_of = [&](const Vec3& p) {
+    return static_cast<std::uint32_t>((index(p.z, 0.0, nz) * nxy + index(p.y, -R, nxy)) * nxy +
+                                      index(p.x, -R, nxy));
+  };
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  std::vector<Vec3> next(x.size()), previous(x);
+  std::vector<std::uint32_t> start, ball(x.size());
+  double worst = 0.0;
+  for (int s = 0; s < count; ++s) {
+    start.assign(static_cast<std::size_t>(nxy) * nxy * nz + 1, 0);
+    for (const Vec3& p : x) ++start[cell_of(p) + 1];
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::uint32_t i = 0; i < x.size(); ++i) ball[fill[cell_of(x[i])]++] = i;
+    }
+    worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const std::size_t i = static_cast<std::size_t>(ii);
+      const Vec3 xi = x[i];
+      Vec3 push;
+      const int cx = index(xi.x, -R, nxy), cy = index(xi.y, -R, nxy), cz = index(xi.z, 0.0, nz);
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z) {
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, nxy - 1); ++y) {
+          const std::size_t row = (static_cast<std::size_t>(z) * nxy + y) * nxy;
+          for (std::uint32_t k = start[row + std::max(cx - 1, 0)];
+               k < start[row + std::min(cx + 1, nxy - 1) + 1]; ++k) {
+            const std::uint32_t j = ball[k];
+            if (j == i) continue;
+            const Vec3 d = x[j] - xi;
+            const double d2 = norm2(d);
+            if (d2 >= 4.0 * r * r || d2 == 0.0) continue;
+            const double dist = std::sqrt(d2);
+            worst = std::max(worst, 2.0 * r - dist);
+            push -= d * (0.5 * (2.0 * r - dist) / dist);
+          }
+        }
+      }
+      if (xi.z < r) push.z += r - xi.z;
+      if (xi.z > H - r) push.z -= xi.z - (H - r);
+      const double rho = std::hypot(xi.x, xi.y);
+      if (rho > R - r) {
+        push.x -= xi.x / rho * (rho - (R - r));
+        push.y -= xi.y / rho * (rho - (R - r));
+      }
+      next[i] = xi + push + (xi - previous[i]) * kMomentum;
+    }
+    previous.swap(x);
+    x.swap(next);
+  }
+  return worst;
+}
+
+}  // namespace
+
+DensePacking dense_cylinder_packing(std::int64_t n_balls, std::uint64_t seed,
+                                    double ball_radius_m) {
+  DensePacking pk;
+  double side = 0.0;
+  const std::vector<Vec3> block = jammed_block(seed, side, pk.sweeps);
+  const double r = 1.0;  // radius in the block's units
+  // The cylinder (height 2/7 of its diameter) holding about n_balls at the block's density.
+  const double density = static_cast<double>(kBlockBalls) / (side * side * side);
+  const double R =
+      std::cbrt(7.0 * static_cast<double>(n_balls) / density / (4.0 * std::numbers::pi));
+  const double H = 4.0 / 7.0 * R;
+  const int tiles_xy = static_cast<int>(std::ceil(R / side)),
+            tiles_z = static_cast<int>(std::ceil(H / side));
+  // Copies of the block, cut to the cylinder by the centres: the balls at the cut stick out of
+  // the walls, and the relaxation below pushes them in, which packs the cut layer as densely as
+  // the inside (walls tangent to the balls left the cut layer loose, and it unloaded at once).
+  std::vector<Vec3> x;
+  for (int tz = 0; tz < tiles_z; ++tz) {
+    for (int ty = -tiles_xy; ty < tiles_xy; ++ty) {
+      for (int tx = -tiles_xy; tx < tiles_xy; ++tx) {
+        for (const Vec3& b : block) {
+          const Vec3 c = b + Vec3{tx * side, ty * side, tz * side};
+          if (std::hypot(c.x, c.y) < R && c.z < H) x.push_back(c);
+        }
+      }
+    }
+  }
+  relax_in_cylinder(x, r, R, H, kRelaxSweeps);
+  const double scale = ball_radius_m / r;
+  pk.radius_m = ball_radius_m;
+  for (Vec3& c : x) c *= scale;
+  pk.cylinder_radius_m = R * scale;
+  pk.height_m = H * scale;
+  pk.centre_m = std::move(x);
+  return pk;
+}
+
+}  // namespace dem
