@@ -111,9 +111,8 @@ struct ShearSpec {
   double cap_friction = 10.0;
   double lateral_friction = 0.0;
   double sigma_tolerance_Pa = 0.5e3;
-  // A loose specimen contracts while sheared faster than the platen speed can follow: at full
-  // size the caps, capped at 2 mm/s, lost 100 kPa by 8 % of strain. The caps' shear speed
-  // gamma_dot h / 2 is ~24 mm/s; the servo may move at up to twice that.
+  // A loose specimen contracts while sheared faster than a slow servo can follow: the caps' shear
+  // speed gamma_dot h / 2 is ~24 mm/s, and the servo may move at up to twice that.
   double servo_max_speed_m_s = 0.050;
   // Integral time of the caps' servo while shearing (apparatus.hpp, CapServo); 0: proportional
   // only, as PFC's servo. The proportional servo's own response time is ~0.03 ms at K = 5e5.

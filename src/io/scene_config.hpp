@@ -1,4 +1,4 @@
-// SceneConfig: a generic engine scene (`dssdem scene`), read from TOML as DESIGN.md specifies.
+// SceneConfig: a generic engine scene (`dssdem scene`), read from TOML (docs/CASE-FILES.md, "Scene").
 #pragma once
 
 #include <cstdint>

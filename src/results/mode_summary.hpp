@@ -1,6 +1,6 @@
 // summary.json keys of the shear modes beyond the drained monotonic test: the lateral boundary,
 // the constant-volume pore-pressure record and the cyclic test's liquefaction and cycle table.
-// Keys are only added, never renamed (DESIGN.md's output contract); docs/MODES.md lists them.
+// Keys are only added, never renamed (README.md, Outputs); docs/MODES.md lists them.
 #pragma once
 
 #include <nlohmann/json.hpp>
