@@ -1,6 +1,7 @@
 // Read-only walks over the current contacts, for measurement and output (not the hot path).
 // The force reported for a contact is its elastic part: the normal spring k_n delta and the stored
-// shear spring force, as the last force pass left it (dashpot forces are not stored).
+// shear spring force, as the last force pass left it (dashpot forces are not stored); its shear
+// part is elastic_shear_force().
 #pragma once
 
 #include <cstdint>
@@ -15,8 +16,9 @@ struct BallContactView {
   Vec3 point_m;        // midway through the overlap
   Vec3 normal;         // unit, i -> j
   double overlap_m;
-  Vec3 force_on_i_N;  // elastic force j exerts on i
+  Vec3 force_on_i_N;  // elastic force j exerts on i: shear history - normal k_n overlap
   double normal_stiffness_N_per_m;
+  double normal_force_N;  // the normal spring's force, k_n overlap
 };
 
 // Calls fn(const BallContactView&) for every touching ball pair.
@@ -36,8 +38,9 @@ void for_each_ball_contact(const Simulation& sim, Fn&& fn) {
       const Vec3 n = d * (1.0 / dist);
       const double overlap = rsum - dist;
       const PairConstants& pc = sim.materials().pair(p.material[i], p.material[j]);
+      const double normal_N = pc.kn * overlap;
       fn(BallContactView{i, j, p.position_m[i] + n * (p.radius_m[i] - 0.5 * overlap), n, overlap,
-                         nl.shear_N[k] - n * (pc.kn * overlap), pc.kn});
+                         nl.shear_N[k] - n * normal_N, pc.kn, normal_N});
     }
   }
 }
@@ -48,8 +51,18 @@ struct WallContactView {
   Vec3 point_m;
   Vec3 normal;  // unit, ball -> wall
   double overlap_m;
-  Vec3 force_on_ball_N;  // elastic part
+  Vec3 force_on_ball_N;   // elastic part: shear history - normal k_n overlap
+  double normal_force_N;  // the normal spring's force, k_n overlap
 };
+
+// The elastic force's shear part: the force on the ball with its normal spring's part taken back
+// out (what the outputs and the energy write as the contact's shear force).
+inline Vec3 elastic_shear_force(const BallContactView& c) {
+  return c.force_on_i_N + c.normal * c.normal_force_N;
+}
+inline Vec3 elastic_shear_force(const WallContactView& c) {
+  return c.force_on_ball_N + c.normal * c.normal_force_N;
+}
 
 template <class Fn>
 void for_each_wall_contact(const Simulation& sim, Fn&& fn) {
@@ -66,8 +79,9 @@ void for_each_wall_contact(const Simulation& sim, Fn&& fn) {
       const PairConstants pc =
           sim.materials().wall_pair(p.material[i], wall.normal_stiffness_N_per_m,
                                     wall.shear_stiffness_N_per_m, wall.friction);
+      const double normal_N = pc.kn * overlap;
       fn(WallContactView{i, w, p.position_m[i] + c.normal * (p.radius_m[i] - 0.5 * overlap),
-                         c.normal, overlap, cand.shear_N[k] - c.normal * (pc.kn * overlap)});
+                         c.normal, overlap, cand.shear_N[k] - c.normal * normal_N, normal_N});
     }
   }
 }

@@ -15,17 +15,15 @@ Energies energies(const Simulation& sim) {
   const MaterialTable& mt = sim.materials();
   for_each_ball_contact(sim, [&](const BallContactView& c) {
     const PairConstants& pc = mt.pair(p.material[c.i], p.material[c.j]);
-    const Vec3 fs = c.force_on_i_N + c.normal * (pc.kn * c.overlap_m);
     e.elastic_J += 0.5 * pc.kn * c.overlap_m * c.overlap_m;
-    if (pc.ks > 0.0) e.elastic_J += 0.5 * norm2(fs) / pc.ks;
+    if (pc.ks > 0.0) e.elastic_J += 0.5 * norm2(elastic_shear_force(c)) / pc.ks;
   });
   for_each_wall_contact(sim, [&](const WallContactView& c) {
     const Wall& w = sim.walls()[c.wall];
     const PairConstants pc = mt.wall_pair(p.material[c.ball], w.normal_stiffness_N_per_m,
                                           w.shear_stiffness_N_per_m, w.friction);
-    const Vec3 fs = c.force_on_ball_N + c.normal * (pc.kn * c.overlap_m);
     e.elastic_J += 0.5 * pc.kn * c.overlap_m * c.overlap_m;
-    if (pc.ks > 0.0) e.elastic_J += 0.5 * norm2(fs) / pc.ks;
+    if (pc.ks > 0.0) e.elastic_J += 0.5 * norm2(elastic_shear_force(c)) / pc.ks;
   });
   return e;
 }

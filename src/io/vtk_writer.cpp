@@ -236,6 +236,26 @@ std::pair<double, double> projected_range(const Box& b, const dem::Vec3& origin,
 
 constexpr int kCylinderSegments = 72;  // 5 degrees per facet: smooth enough at specimen scale
 
+// Appends a cylindrical band of kCylinderSegments facets (two triangles each) of radius
+// `radius_m` between the circles about `bottom` and `top`, whose planes (e1, e2) span.
+void add_cylinder_band(PolyPiece& piece, const dem::Vec3& bottom, const dem::Vec3& top,
+                       const dem::Vec3& e1, const dem::Vec3& e2, double radius_m) {
+  const std::int64_t first = static_cast<std::int64_t>(piece.point_count());
+  for (int k = 0; k < kCylinderSegments; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / kCylinderSegments;
+    const dem::Vec3 radial = (e1 * std::cos(phi) + e2 * std::sin(phi)) * radius_m;
+    for (const dem::Vec3& x : {bottom + radial, top + radial}) {
+      piece.points.insert(piece.points.end(), {x.x, x.y, x.z});
+    }
+  }
+  for (int k = 0; k < kCylinderSegments; ++k) {
+    const std::int64_t lo0 = first + 2 * k, hi0 = lo0 + 1;
+    const std::int64_t lo1 = first + 2 * ((k + 1) % kCylinderSegments), hi1 = lo1 + 1;
+    piece.polys.add({lo0, lo1, hi1});
+    piece.polys.add({lo0, hi1, hi0});
+  }
+}
+
 // Appends one wall's surface to `piece`; returns the number of cells added.
 std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box& box) {
   auto add_point = [&](const dem::Vec3& x) {
@@ -270,20 +290,8 @@ std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box&
       const double z_lo = stack->z_bottom_m + ring * stack->ring_height_m();
       const double z_hi = z_lo + stack->ring_height_m();
       const dem::Vec3 c{stack->center_m.x + stack->ring_offset_x_m(ring), stack->center_m.y, 0.0};
-      const std::int64_t first = static_cast<std::int64_t>(piece.point_count());
-      for (int k = 0; k < kCylinderSegments; ++k) {
-        const double phi = 2.0 * std::numbers::pi * k / kCylinderSegments;
-        const dem::Vec3 radial{stack->radius_m * std::cos(phi), stack->radius_m * std::sin(phi),
-                               0.0};
-        add_point(c + radial + dem::Vec3{0.0, 0.0, z_lo});
-        add_point(c + radial + dem::Vec3{0.0, 0.0, z_hi});
-      }
-      for (int k = 0; k < kCylinderSegments; ++k) {
-        const std::int64_t lo0 = first + 2 * k, hi0 = lo0 + 1;
-        const std::int64_t lo1 = first + 2 * ((k + 1) % kCylinderSegments), hi1 = lo1 + 1;
-        piece.polys.add({lo0, lo1, hi1});
-        piece.polys.add({lo0, hi1, hi0});
-      }
+      add_cylinder_band(piece, c + dem::Vec3{0.0, 0.0, z_lo}, c + dem::Vec3{0.0, 0.0, z_hi},
+                        dem::Vec3{1.0, 0.0, 0.0}, dem::Vec3{0.0, 1.0, 0.0}, stack->radius_m);
     }
     return 2 * kCylinderSegments * static_cast<std::size_t>(stack->count);
   }
@@ -297,19 +305,8 @@ std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box&
   }
   dem::Vec3 e1, e2;
   tangent_frame(cyl.axis, e1, e2);
-  const std::int64_t first = static_cast<std::int64_t>(piece.point_count());
-  for (int k = 0; k < kCylinderSegments; ++k) {
-    const double phi = 2.0 * std::numbers::pi * k / kCylinderSegments;
-    const dem::Vec3 radial = (e1 * std::cos(phi) + e2 * std::sin(phi)) * cyl.radius_m;
-    add_point(cyl.center_m + cyl.axis * s_lo + radial);
-    add_point(cyl.center_m + cyl.axis * s_hi + radial);
-  }
-  for (int k = 0; k < kCylinderSegments; ++k) {
-    const std::int64_t lo0 = first + 2 * k, hi0 = lo0 + 1;
-    const std::int64_t lo1 = first + 2 * ((k + 1) % kCylinderSegments), hi1 = lo1 + 1;
-    piece.polys.add({lo0, lo1, hi1});
-    piece.polys.add({lo0, hi1, hi0});
-  }
+  add_cylinder_band(piece, cyl.center_m + cyl.axis * s_lo, cyl.center_m + cyl.axis * s_hi, e1, e2,
+                    cyl.radius_m);
   return 2 * kCylinderSegments;
 }
 
@@ -332,10 +329,8 @@ void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
     ++coordination[a];
     ++coordination[b];
     contacts.lines.add({a, b});
-    const double fn = c.normal_stiffness_N_per_m * c.overlap_m;
-    normal_force.push_back(fn);
-    // force_on_i = shear - n fn, so the shear part is what remains after adding back n fn.
-    shear_force.push_back(c.force_on_i_N + c.normal * fn);
+    normal_force.push_back(c.normal_force_N);
+    shear_force.push_back(dem::elastic_shear_force(c));
     normal.push_back(c.normal);
     overlap.push_back(c.overlap_m);
   });

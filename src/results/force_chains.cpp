@@ -22,8 +22,8 @@ void write_force_chains(const dem::Simulation& sim, const std::string& path) {
   fmt::print(f.get(), "{}\n", kForceChainHeader);
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
     const dem::Vec3 &a = p.position_m[c.i], &b = p.position_m[c.j], &x = c.point_m;
-    const double fn = c.normal_stiffness_N_per_m * c.overlap_m;
-    const double fs = dem::norm(c.force_on_i_N + c.normal * fn);
+    const double fn = c.normal_force_N;
+    const double fs = dem::norm(dem::elastic_shear_force(c));
     // 9 significant digits resolve a nanometre at specimen scale, far below any overlap.
     fmt::print(f.get(),
                "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
