@@ -58,7 +58,7 @@ inline Lanes root(Lanes x) {
 
 // Two packs side by side: every operation is two independent SIMD instructions, issued
 // together, so that one pack's long square-root and division latencies overlap the other's work
-// (measured: 12 % faster than one pack; three or four packs were slower, spilling registers).
+// (three or four packs would spill registers).
 struct Lanes2 {
   Lanes a, b;
 };

@@ -1,5 +1,5 @@
-// The linear contact law (PFC3D 3.1 conventions, DESIGN.md), as a value-type evaluator shared by
-// ball-ball and ball-wall contacts: one formula, two callers. It is written once, as a template
+// The linear contact law (PFC3D 3.1 conventions, docs/PHYSICS.md), as a value-type evaluator shared
+// by ball-ball and ball-wall contacts: one formula, two callers. It is written once, as a template
 // over the number type: double for one contact, Lanes (lanes.hpp) for one contact per SIMD lane.
 #pragma once
 

@@ -17,7 +17,7 @@ struct Material {
   double friction = 0.5;
 };
 
-// The two damping schemes (DESIGN.md): viscous contact dashpots, c = 2 beta sqrt(m* k), or PFC's
+// The two damping schemes (docs/PHYSICS.md): contact dashpots, c = 2 beta sqrt(m* k), or PFC's
 // local damping F <- F - alpha |F| sign(v) per degree of freedom. Both may be set; zero is off.
 struct Damping {
   double normal_ratio = 0.0;  // beta_n, critical damping ratio of the normal dashpot

@@ -11,8 +11,8 @@ namespace {
 
 // Makes room for n elements, and an eighth more when v must grow. The lists grow a little from
 // build to build while a specimen is pressed; growing them to the exact size took fresh memory at
-// every build, one page fault per 4 KiB page on first touch, on one thread (measured on the
-// LAMMPS workload: clearing the 47,000 pairs' histories took 2.4 ms of a 6-8 ms build).
+// every build, one page fault per 4 KiB page on first touch, on one thread (a large part of a
+// build's time).
 template <class T>
 void reserve_with_room(std::vector<T>& v, std::size_t n) {
   if (v.capacity() < n) v.reserve(n + n / 8);

@@ -1,6 +1,6 @@
 // Critical time step of the central-difference scheme for the linear law, from every mode of one
-// contact (DESIGN.md): normal and tangential (rotation adds compliance), ball-ball and ball-wall,
-// each with its damping ratio.
+// contact: normal and tangential (rotation adds compliance), ball-ball and ball-wall,
+// each with its damping ratio (docs/PHYSICS.md, Integration and the time step).
 #pragma once
 
 #include <vector>

@@ -60,7 +60,7 @@ struct PlaneWall {
 
 // A rigid circular cylinder with the balls inside. Its axis may rotate at a constant rate about a
 // fixed axis (unit `spin_axis`) through `spin_point_m`, on top of the translation `velocity_m_s`;
-// the wall velocity at a point q is then v + omega x (q - spin_point) (DESIGN.md, lateral wall).
+// the wall velocity at a point q is then v + omega x (q - spin_point) (docs/PHYSICS.md, Walls).
 // A finite `half_length_m` makes it a ring: balls beyond the ends along the axis do not touch it.
 struct CylinderWall {
   Vec3 center_m;

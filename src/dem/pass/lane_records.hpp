@@ -24,8 +24,7 @@ namespace dem::pass {
 using Quad = double __attribute__((vector_size(32)));
 
 // The kernels' helpers below are always inlined: they are a few shuffles each, and GCC's size
-// limits left load_quads() and pair_records() as calls once the wall kernel had grown (measured:
-// 10 % fewer particle-steps/s overall).
+// limits would otherwise leave load_quads() and pair_records() as calls in the larger kernels.
 
 // Four consecutive fields (from `field`) of the balls idx[0..7], one lane per ball: loads the
 // eight records' quads and transposes them (12 shuffles).

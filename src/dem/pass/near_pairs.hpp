@@ -34,8 +34,8 @@ struct NearPairs {
   std::vector<std::uint32_t> pair, owner, partner;
   // Their shear histories, in the same order: while `live`, these are the current ones and the
   // list's own entries for near pairs are stale (the kernel reads and writes this contiguous copy
-  // instead of the list's scattered entries: measured 13 % of the kernel's time); put_back()
-  // returns them to the list.
+  // instead of the list's scattered entries, which cost the kernel much of its time);
+  // put_back() returns them to the list.
   std::vector<Vec3> shear;
   bool live = false;
   // Per block of balls (the force pass's blocks, blocks + 1 entries): the first near pair of the

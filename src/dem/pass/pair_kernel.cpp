@@ -19,11 +19,11 @@ namespace {
 // pairs per step of the loop, into the chunk; their shear histories (NearPairs::shear) are
 // updated in place. The last step of a short chunk repeats its last pair in the spare lanes and
 // keeps only the real ones, so that every pair goes through the same (SIMD) instructions.
-// (Listing the touching pairs first every step and skipping the rest was measured slower: the
-// listing cost more than the lanes it saved; the near pairs are sorted out only every few hundred
-// steps.) kUniform: one ball material, so the constants are the same in every lane;
-// kUniformMass: all balls have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`,
-// computed as the lanes would, so the results do not change).
+// (The touching pairs are not listed first to skip the rest: listing them every step would cost
+// more than the lanes it saves; the near pairs are sorted out only every few hundred steps.)
+// kUniform: one ball material, so the constants are the same in every lane; kUniformMass: all balls
+// have the same mass, so sqrt(m*) is one number (`uniform_sqrt_m_eff`, computed as the lanes would,
+// so the results do not change).
 template <bool kUniform, bool kUniformMass>
 [[gnu::noinline]] void pair_lanes(const BallState* __restrict state,
                                   const std::uint32_t* __restrict owner,
@@ -125,10 +125,9 @@ PairKernel pair_kernel(bool uniform, bool uniform_mass) {
 
 // Adds the chunk's near pairs [first, first + count) to the sums of their balls (an open pair
 // adds zeros), pair by pair in list order: one SIMD multiply-add per ball and pair on the pair's
-// record, in place of scalar sums with a loop per owner (measured: 13 % more particle-steps/s
-// overall). The owners are this thread's. A partner at or past sum_end is in a later thread's run
-// (the slot of its copy, see run_pass_thread in forces.cpp): its sum has had the pair already
-// (take_crossing).
+// record, in place of scalar sums with a loop per owner. The owners are this thread's. A partner
+// at or past sum_end is in a later thread's run (the slot of its copy, see pass_thread.cpp): its
+// sum has had the pair already (take_crossing).
 void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict owner,
                 const std::uint32_t* __restrict partner, BallSum* __restrict sum,
                 std::uint32_t sum_end, std::int64_t first, std::int64_t count) {
@@ -146,9 +145,8 @@ void take_chunk(const PairChunk* __restrict pk, const std::uint32_t* __restrict 
       const std::uint32_t i = owner[k], j = partner[k];
       if (j < sum_end) store_sum(sum[j], with_record<true>(load_sum(sum[j]), record[l]));
       // The owner's running sum stays in a register while its pairs last and is stored after
-      // each one, so that the next pair never waits for a store to reach a load (measured: a
-      // load and a store per pair through memory took 14 % longer overall). A load that is not
-      // needed reads `unused`.
+      // each one, so that the next pair never waits for a store to reach a load. A load that is
+      // not needed reads `unused`.
       const bool same = i == run_owner;
       const Lanes loaded = load_sum(same ? unused : sum[i]);
       const LaneMask keep_run = LaneMask{} - static_cast<std::int64_t>(same);

@@ -17,8 +17,7 @@ namespace dem::pass {
 
 // A ball's state at the start of the force pass, as the pair kernel reads it: position and
 // radius, velocity and inverse mass, spin (m, m/s, 1/kg, rad/s). One record per ball, so that
-// reading a partner touches two cache lines rather than five arrays (measured: the copy pays for
-// itself, the kernel is 20 % faster with it).
+// reading a partner touches two cache lines rather than five arrays.
 struct alignas(32) BallState {
   double value[12];  // x y z r | vx vy vz 1/m | wx wy wz (pad)
 };
@@ -119,8 +118,8 @@ struct PassState {
   // While true, the particles' positions, velocities and spins are those of the records (which
   // are then current) and their forces and torques those of ball_sum, and the particle
   // arrays themselves are out of date: the moving pass writes each ball's state only once, into
-  // its record, and leaves its force and torque in its sum (measured: 5-8 % more particle-steps/s
-  // on 1 thread than writing the arrays as well). sync_particles() brings the arrays up to date.
+  // its record, and leaves its force and torque in its sum. sync_particles() brings the arrays up
+  // to date.
   bool particles_behind = false;
   // Each thread's fraction of the sweep's pairs (empty: equal shares). After every pass with more
   // than one thread it moves toward the threads' measured speeds (pairs per second of sweep), so

@@ -4,9 +4,8 @@
 //
 // Why not `#pragma omp barrier`: libgomp's barrier makes a futex_wake system call on every pass,
 // from the last thread to arrive, whether or not a thread sleeps. On a virtual machine a system
-// call can cost over a microsecond (measured 1.15 us on the 2-core benchmark host), and the last
-// thread to arrive is the one the step is waiting for, so the cost lands on every step's critical
-// path (measured: 2.8 us from the last arrival to its own departure).
+// call can cost over a microsecond, and the last thread to arrive is the one the step is waiting
+// for, so the cost lands on every step's critical path.
 //
 // A thread that waits long gives its core up with std::this_thread::yield() after some spins:
 // a few thousand (about 0.2 ms) by default, and a handful where the caller knows there are more

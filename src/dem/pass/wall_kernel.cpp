@@ -15,9 +15,9 @@ namespace dem::pass {
 namespace {
 
 // A shape whose contact geometry is written for lanes (contact_at on Lanes2: the plane, the
-// cylinder): the wall kernel finds it from the balls' records, 16 candidates at a time
-// (measured: the walls fell from 12 % of the profile to 7.7 %). Others (the ring stack, with
-// its search over rings) are found one candidate at a time first (wall_geometry).
+// cylinder): the wall kernel finds it from the balls' records, 16 candidates at a time. Others
+// (the ring stack, with its search over rings) are found one candidate at a time first
+// (wall_geometry).
 template <class Shape>
 concept LaneShape = requires(const Shape& s, const Vector3<Lanes2>& x, const Lanes2& r) {
   s.contact_at(x, r);
