@@ -1,4 +1,5 @@
-// SceneConfig: a generic engine scene (`dssdem scene`), read from TOML (docs/CASE-FILES.md, "Scene").
+// SceneConfig: a generic engine scene (`dssdem scene`), read from TOML (docs/CASE-FILES.md,
+// "Scene").
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Springs in series and the per-pair constants (PFC3D 3.1 convention, DESIGN.md): a contact's
+// Springs in series and the per-pair constants (PFC3D 3.1 convention, docs/PHYSICS.md): a contact's
 // stiffness is k = kA kB / (kA + kB), ball-ball friction min(muA, muB), a ball-wall contact takes
 // the wall's friction, and the dashpot constant is 2 beta sqrt(k) (times sqrt(m*) per contact).
 #include <gtest/gtest.h>

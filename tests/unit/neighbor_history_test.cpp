@@ -1,7 +1,7 @@
 // The contact history is stored per pair of the neighbour list and re-matched by the balls' stable
-// tags whenever the list is rebuilt, which also re-sorts the balls (STYLE.md 5). The stored value
-// is the shear force on the pair's owner, so when a rebuild makes the other ball the owner the
-// value must change sign; ball-wall history follows the ball's tag.
+// tags whenever the list is rebuilt, which also re-sorts the balls (docs/ARCHITECTURE.md). The
+// stored value is the shear force on the pair's owner, so when a rebuild makes the other ball the
+// owner the value must change sign; ball-wall history follows the ball's tag.
 #include <gtest/gtest.h>
 
 #include <algorithm>

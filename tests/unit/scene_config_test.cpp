@@ -1,5 +1,5 @@
-// io::read_scene: the generic scene file of DESIGN.md, its documented defaults, the stiffness
-// conventions and its error messages.
+// io::read_scene: the generic scene file (docs/CASE-FILES.md), its documented defaults, the
+// stiffness conventions and its error messages.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,8 +52,8 @@ TEST_F(SceneConfig, DefaultsOfAMinimalScene) {
   EXPECT_EQ(cfg.gravity_m_s2.y, 0.0);
   EXPECT_EQ(cfg.gravity_m_s2.z, 0.0);
   EXPECT_FALSE(cfg.skin_m.has_value());
-  // DESIGN.md: density from specific gravity 2.67, K = 5e5 N/m (ball property, kn = ks = K),
-  // viscous damping 0.7 for normal and shear unless shear_damping_ratio is given.
+  // docs/CASE-FILES.md: density from specific gravity 2.67, K = 5e5 N/m (ball property, kn = ks =
+  // K), viscous damping 0.7 for normal and shear unless shear_damping_ratio is given.
   EXPECT_EQ(cfg.material.density_kg_m3, 2670.0);
   EXPECT_EQ(cfg.material.normal_stiffness_N_per_m, 5.0e5);
   EXPECT_EQ(cfg.material.shear_stiffness_N_per_m, 5.0e5);
@@ -130,7 +130,7 @@ TEST_F(SceneConfig, ReadsEveryKey) {
   EXPECT_EQ(cyl->radius_m, 0.035);
   EXPECT_EQ(cyl->spin_rate_rad_s, 2.5);
   EXPECT_EQ(cyl->half_length_m, 0.01);
-  EXPECT_EQ(cyl->spin_axis.y, 1.0) << "DESIGN.md: the lateral wall rotates about y";
+  EXPECT_EQ(cyl->spin_axis.y, 1.0) << "the lateral wall rotates about y (docs/PHYSICS.md)";
   EXPECT_EQ(cyl->spin_point_m.z, 0.001) << "the spin point defaults to the centre";
 }
 

@@ -71,7 +71,7 @@ TEST(CylinderWall, GapAndNormalFromTheAxis) {
 TEST(CylinderWall, TiltedAxis) {
   dem::CylinderWall c;
   const double theta = 0.1;
-  c.axis = {std::sin(theta), 0.0, std::cos(theta)};  // DESIGN.md: (sin t, 0, cos t)
+  c.axis = {std::sin(theta), 0.0, std::cos(theta)};  // docs/PHYSICS.md: (sin t, 0, cos t)
   c.radius_m = 0.035;
   c.center_m = {0.001, 0.0, 0.0};
   // 0.05 along the axis plus 0.02 along y (perpendicular to the axis): 0.02 from the axis.

@@ -1,4 +1,4 @@
-// The critical time step of the central-difference scheme (DESIGN.md, Integration).
+// The critical time step of the central-difference scheme (docs/PHYSICS.md).
 // For x'' + 2 zeta w x' + w^2 x = 0 with the damping force taken at the half step before, as the
 // engine does, x_{n+1} - 2 x_n + x_{n-1} = -W^2 x_n - 2 zeta W (x_n - x_{n-1}) with W = w dt; its
 // characteristic polynomial l^2 + (W^2 + 2 zeta W - 2) l + (1 - 2 zeta W) has both roots inside the

@@ -1,9 +1,9 @@
 // Contact history (the incremental shear spring force) lives beside the neighbour list and is
-// re-matched by stable tag whenever the list is rebuilt and the balls re-sorted (STYLE.md 5). If it
-// is carried over correctly, a rebuild changes nothing but the order of summation: a step taken
-// after a forced rebuild and the same step taken without one must give the same forces to
-// round-off. A lost or mis-signed history would make them differ by the size of the shear forces
-// themselves (of order mu F_n).
+// re-matched by stable tag whenever the list is rebuilt and the balls re-sorted
+// (docs/ARCHITECTURE.md). If it is carried over correctly, a rebuild changes nothing but the order
+// of summation: a step taken after a forced rebuild and the same step taken without one must give
+// the same forces to round-off. A lost or mis-signed history would make them differ by the size of
+// the shear forces themselves (of order mu F_n).
 //
 // The comparison is made one step at a time, from the state of a run that rebuilds on its
 // displacement trigger, at every step of it. (Two whole runs side by side, one rebuilt every

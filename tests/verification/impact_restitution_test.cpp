@@ -1,6 +1,6 @@
 // Head-on impacts with a viscous normal dashpot against the analytic linear spring-dashpot
 // solution. For m* x'' + c x' + k x = 0 with c = 2 beta sqrt(m* k), x(0) = 0, x'(0) = v0 (the
-// dashpot is not clipped, DESIGN.md), the overlap is x = v0/w_d exp(-beta w_n t) sin(w_d t),
+// dashpot is not clipped, docs/PHYSICS.md), the overlap is x = v0/w_d exp(-beta w_n t) sin(w_d t),
 // w_n = sqrt(k/m*), w_d = w_n sqrt(1 - beta^2); it returns to zero at t_c = pi/w_d with speed
 // v0 exp(-beta w_n t_c), so
 //   restitution e = exp(-pi beta / sqrt(1 - beta^2)),  duration t_c = pi / (w_n sqrt(1 - beta^2)).

@@ -1,6 +1,7 @@
-// A scene whose fixed dt_s exceeds the critical time step is bad input (DESIGN.md): `dssdem scene`
-// must exit with code 2 and one message naming the file, the key ([scene] dt_s) and the critical
-// step, within seconds and without writing into the results folder. Just below the bound it runs.
+// A scene whose fixed dt_s exceeds the critical time step is bad input (docs/PHYSICS.md): `dssdem
+// scene` must exit with code 2 and one message naming the file, the key ([scene] dt_s) and the
+// critical step, within seconds and without writing into the results folder. Just below the bound
+// it runs.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -23,7 +23,7 @@
 
 namespace verification {
 
-// A ball material with kn = ks = stiffness (the ball-property convention of DESIGN.md).
+// A ball material with kn = ks = stiffness (the ball-property convention of docs/PHYSICS.md).
 inline dem::Material ball_material(double density_kg_m3, double stiffness_N_per_m,
                                    double friction) {
   dem::Material m;
