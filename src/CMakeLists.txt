@@ -62,6 +62,7 @@ add_library(dssdem_io
   io/scene_config.cpp
   io/output_dir.cpp
   io/vtk_writer.cpp
+  io/pvd_series.cpp
   io/binary_io.cpp
 )
 target_link_libraries(dssdem_io PUBLIC dssdem_dem PkgConfig::TOMLPP fmt::fmt PRIVATE dssdem_warnings)
