@@ -301,7 +301,9 @@ LineSubject subject_of(std::string_view line) {
   const std::string_view t = trimmed(line);
   if (t.empty() || t.front() == '#') return {};
   if (t.front() == '[') {
-    std::string_view inner = t.substr(t.find_first_not_of('['));
+    const std::size_t name_at = t.find_first_not_of('[');
+    if (name_at == std::string_view::npos) return {};  // a line of brackets only: no name
+    std::string_view inner = t.substr(name_at);
     inner = inner.substr(0, std::min(inner.find(']'), inner.find('#')));
     inner = trimmed(inner);
     if (is_key_text(inner)) return {std::string(inner), {}};

@@ -201,6 +201,16 @@ TEST(ParseTomlText, RedefinedKeyNamesTheKey) {
   EXPECT_EQ(lines[2], "    |     ^");
 }
 
+TEST(ParseTomlText, BracketOnlyLineIsAnErrorWithoutATableName) {
+  // A line of brackets alone names no table: the message still places it (found by fuzzing).
+  const std::vector<std::string> lines =
+      lines_of(error_of([] { io::parse_toml_text("id = \"a\"\n[\nd = 1\n", "c.toml"); }));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].rfind("c.toml:2:", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[0].find(" in ["), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[1], "  2 | [");
+}
+
 TEST(ParseTomlText, OtherLinesNameTheConstructAndKeepTabsUnderTheCaret) {
   // The second line of an array: no key of its own; a tab before the error stays a tab below.
   const std::vector<std::string> lines =
