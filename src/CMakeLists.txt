@@ -106,6 +106,10 @@ add_library(dssdem_study
   study/child_runs.cpp
   study/mpi_session.cpp
   study/run_pool.cpp
+  study/seed_list.cpp
+  study/seed_statistics.cpp
+  study/sweep_ledger.cpp
+  study/sweep_table.cpp
   study/case_variant.cpp
   study/calibration_spec.cpp
   study/misfit.cpp

@@ -45,6 +45,7 @@ dss::CaseSpec load_case(const RunOptions& o) {
     }
     spec.shear.gamma_max = *o.gamma_max_pct / 100.0;
   }
+  if (o.seed) spec.specimen.seed = *o.seed;
   if (o.scale || o.gamma_max_pct)
     results::check_case_physics(spec, o.case_file + " (with command-line overrides)");
   return spec;
@@ -116,7 +117,8 @@ class RunConsole : public results::RunRecorder {
 
 // Runs (or goes on with) `run` to its end, an interrupt or a failure; writes summary.json and,
 // at the end, the figures. Returns the exit code.
-int drive(dss::DssRun& run, RunConsole& observer, const std::string& dir) {
+int drive(dss::DssRun& run, RunConsole& observer, const std::string& dir,
+          dss::Stage last_stage = dss::Stage::shear) {
   results::RunStats stats;
   stats.threads = omp_get_max_threads();
   stats.version = dssdem::kVersion;
@@ -125,7 +127,7 @@ int drive(dss::DssRun& run, RunConsole& observer, const std::string& dir) {
   {
     InterruptGuard guard;
     try {
-      run.run_all();
+      run.run_all(last_stage);
     } catch (const dss::SimulationFailure& e) {
       stats.status = std::string("failed: ") + e.what();
       stopped = fmt::format(
@@ -143,12 +145,21 @@ int drive(dss::DssRun& run, RunConsole& observer, const std::string& dir) {
       code = 130;
     }
   }
+  if (code == 0 && !run.position().finished) {
+    stats.status = fmt::format("stopped after the {} stage: continue with `dssdem resume {}`",
+                               stage_label(last_stage), dir);
+  }
   observer.finish();
   stats.wall_seconds = observer.wall_seconds();
   observer.write_summary(run, stats);
   if (code != 0) {
     observer.on_message(stopped);
     return code;
+  }
+  if (!run.position().finished) {  // --stop-after: no shear curves to draw yet
+    observer.on_message(fmt::format("{} in {}: results so far in {}", stats.status,
+                                    format_duration(stats.wall_seconds), dir));
+    return 0;
   }
   // The figures of the run (report.html included) in DIR/figures; a missing plotting tool costs
   // the figures, not the results.
@@ -176,7 +187,7 @@ int run_case(const RunOptions& o) {
       "dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}", dssdem::kVersion,
       o.case_file, spec.id, spec.specimen.n_balls, spec.scale, omp_get_max_threads(), dir));
   dss::DssRun run(spec, observer);
-  return drive(run, observer, dir);
+  return drive(run, observer, dir, o.stop_after.value_or(dss::Stage::shear));
 }
 
 int resume_run(const ResumeOptions& o) {
@@ -198,7 +209,7 @@ int resume_run(const ResumeOptions& o) {
       pos.finished ? ", finished" : "", c.sim->step_count(), omp_get_max_threads(),
       c.results.history_bytes));
   dss::DssRun run(spec, observer, std::move(c.run), std::move(c.sim));
-  return drive(run, observer, o.dir);
+  return drive(run, observer, o.dir, o.stop_after.value_or(dss::Stage::shear));
 }
 
 int check_case(const RunOptions& o) {
@@ -223,12 +234,29 @@ int check_case(const RunOptions& o) {
   return 0;
 }
 
+void add_stop_after_option(CLI::App* cmd, std::optional<dss::Stage>& stop_after) {
+  cmd->add_option_function<std::string>(
+         "--stop-after",
+         [&stop_after](const std::string& v) {
+           stop_after = v == "generate" ? dss::Stage::generate : dss::Stage::consolidate;
+         },
+         "End the run after this stage (generate or consolidate); `dssdem resume DIR` goes on")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (v == "generate" || v == "consolidate") return {};
+            return fmt::format("found \"{}\", expected generate or consolidate", v);
+          },
+          "generate|consolidate"));
+}
+
 namespace {
 void add_case_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("CASE", o.case_file, "Case file (TOML)")->required();
   cmd->add_option("--scale", o.scale,
                   "Multiply the specimen's diameter and height by S (balls by S^3)");
   cmd->add_option("--gamma-max", o.gamma_max_pct, "Final shear strain, % (overrides the case)");
+  cmd->add_option("--seed", o.seed, "Seed of the specimen's placement (overrides [specimen] seed)")
+      ->check(integer_in(0));
 }
 }  // namespace
 
@@ -242,6 +270,7 @@ Verb add_run_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
                   "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
       ->check(number_at_least(0.0));
+  add_stop_after_option(cmd, o->stop_after);
   add_threads_option(cmd, common);
   return {cmd, [o] { return run_case(*o); },
           "dssdem run cases/paper/K5e5-F0.2-100-D-M.toml --out results/ref"};
@@ -256,6 +285,7 @@ Verb add_resume_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_option("--checkpoint-every", o->checkpoint_every_s,
                   "Wall seconds between checkpoints (default 300; 0: at stage ends only)")
       ->check(number_at_least(0.0));
+  add_stop_after_option(cmd, o->stop_after);
   add_threads_option(cmd, common);
   return {cmd, [o] { return resume_run(*o); }, "dssdem resume results/ref"};
 }

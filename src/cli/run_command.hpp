@@ -1,10 +1,14 @@
 // `dssdem run CASE.toml` and `dssdem check CASE.toml`.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "dss/case_spec.hpp"
+#include "dss/sample.hpp"
 
 namespace cli {
 
@@ -13,6 +17,8 @@ struct RunOptions {
   std::string out_dir;  // default: results/<id>
   std::optional<double> scale;
   std::optional<double> gamma_max_pct;
+  std::optional<std::int64_t> seed;      // overrides [specimen] seed
+  std::optional<dss::Stage> stop_after;  // stop at this stage's end (resume goes on from there)
   bool force = false;
   bool quiet = false;               // no progress line (sweep children)
   bool notes = true;                // say what load_case adjusted (off for calibrate's checks)
@@ -21,9 +27,14 @@ struct RunOptions {
 
 struct ResumeOptions {
   std::string dir;
+  std::optional<dss::Stage> stop_after;
   bool quiet = false;
   double checkpoint_every_s = 300;
 };
+
+// --stop-after STAGE ("generate" or "consolidate"): the run ends at that stage's end, with its
+// checkpoint, so that `dssdem resume` can go on (a preparation study needs no shearing).
+void add_stop_after_option(CLI::App* cmd, std::optional<dss::Stage>& stop_after);
 
 // Reads the case and applies the command-line overrides (throws io::InputError).
 dss::CaseSpec load_case(const RunOptions& options);

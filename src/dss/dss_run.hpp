@@ -59,9 +59,13 @@ class DssRun {
   void generate();
   void consolidate();
   void shear();
-  void run_all() {
+  // The stages from the position reached through `last` (a run stopped after consolidating can
+  // go on from its checkpoint later).
+  void run_all(Stage last = Stage::shear) {
     if (pos_.stage == Stage::generate && !pos_.finished) generate();
+    if (last == Stage::generate) return;
     if (pos_.stage == Stage::consolidate && !pos_.finished) consolidate();
+    if (last == Stage::consolidate) return;
     if (pos_.stage == Stage::shear && !pos_.finished) shear();
   }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -72,8 +73,13 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   j["sigma_zz_c_kPa"] = c.sigma_zz_c_Pa * 1e-3;
   j["k0"] = c.k0;
   j["k0_wall"] = c.k0_wall;
-  j["peak_stress_ratio"] = p.peak_stress_ratio;
-  j["gamma_at_peak_pct"] = 100.0 * p.gamma_at_peak;
+  // A run stopped before shearing (--stop-after) has no shear curve: null, not zero.
+  const bool sheared =
+      std::any_of(run.samples().begin(), run.samples().end(),
+                  [](const dss::Sample& s) { return s.stage == dss::Stage::shear; });
+  j["peak_stress_ratio"] = sheared ? nlohmann::json(p.peak_stress_ratio) : nlohmann::json(nullptr);
+  j["gamma_at_peak_pct"] =
+      sheared ? nlohmann::json(100.0 * p.gamma_at_peak) : nlohmann::json(nullptr);
   j["stress_ratio_at_5pct"] = opt(p.stress_ratio_at_5pct, 1.0);
   j["eps_v_at_5pct"] = opt(p.eps_v_at_5pct, 100.0);
   j["k_at_5pct"] = opt(p.k_at_5pct, 1.0);
@@ -86,6 +92,7 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   // Beyond the contract:
   j["status"] = stats.status;
   j["scale"] = run.spec().scale;
+  j["seed"] = run.spec().specimen.seed;
   j["sigma_zz_c_caps_kPa"] = c.sigma_zz_caps_Pa * 1e-3;
   j["height_c_mm"] = c.height_m * 1e3;
   j["consolidation_equilibrium_reached"] = c.equilibrium_reached;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "results/checkpoint.hpp"
 #include "results/run_outputs.hpp"
 
 extern char** environ;
@@ -48,23 +50,26 @@ void ChildRuns::start(std::size_t tag, const RunRequest& r) {
   std::error_code ec;
   const fs::path parent = fs::path(r.out_dir).parent_path();
   if (!parent.empty()) fs::create_directories(parent, ec);
-  std::vector<std::string> args = {"/proc/self/exe",
-                                   "run",
-                                   r.case_file,
-                                   "--out",
-                                   r.out_dir,
-                                   "--threads",
-                                   std::to_string(threads_per_run_),
-                                   "--quiet",
-                                   "--force"};
-  args.insert(args.end(), r.run_args.begin(), r.run_args.end());
+  const std::string threads = std::to_string(threads_per_run_);
+  std::vector<std::string> args;
+  const std::string checkpoints = results::checkpoint_dir(r.out_dir);
+  if (r.resume && fs::is_directory(checkpoints, ec) && !fs::is_empty(checkpoints, ec)) {
+    args = {"/proc/self/exe", "resume", r.out_dir, "--threads", threads, "--quiet"};
+    args.insert(args.end(), r.resume_args.begin(), r.resume_args.end());
+  } else {
+    args = {"/proc/self/exe", "run",   r.case_file, "--out",  r.out_dir,
+            "--threads",      threads, "--quiet",   "--force"};
+    args.insert(args.end(), r.run_args.begin(), r.run_args.end());
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
+  // A resumed run adds to the output of its first part.
   const std::string out = r.out_dir + ".out";
-  posix_spawn_file_actions_addopen(&actions, 2, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int mode = O_WRONLY | O_CREAT | (args[1] == "resume" ? O_APPEND : O_TRUNC);
+  posix_spawn_file_actions_addopen(&actions, 2, out.c_str(), mode, 0644);
   posix_spawn_file_actions_adddup2(&actions, 2, 1);
   pid_t pid = 0;
   // posix_spawn (a vfork-like clone in glibc) rather than fork: an MPI rank's registered memory
@@ -76,6 +81,10 @@ void ChildRuns::start(std::size_t tag, const RunRequest& r) {
         fmt::format("cannot start a run for {}: {}", r.label, std::strerror(err)));
   }
   running_[pid] = {tag, std::chrono::steady_clock::now()};
+}
+
+void ChildRuns::signal_all(int signal) const {
+  for (const auto& [pid, child] : running_) kill(pid, signal);
 }
 
 std::vector<ChildRuns::Finished> ChildRuns::reap(bool block) {

@@ -21,7 +21,8 @@ class ChildRuns {
   ChildRuns& operator=(const ChildRuns&) = delete;
 
   // Writes the case file where it is missing or differs from the request's text, then starts
-  // `dssdem run` on it; `tag` comes back from reap(). Throws std::runtime_error if it cannot start.
+  // `dssdem run` on it (or `dssdem resume` on its folder, see RunRequest::resume); `tag` comes back
+  // from reap(). Throws std::runtime_error if it cannot start.
   void start(std::size_t tag, const RunRequest& request);
 
   // The runs that have ended since the last call, as (tag, exit code, wall seconds); with `block`,
@@ -34,6 +35,9 @@ class ChildRuns {
   std::vector<Finished> reap(bool block);
 
   std::size_t running() const { return running_.size(); }
+
+  // Sends `signal` to every run still going (SIGTERM: each writes its checkpoint and stops).
+  void signal_all(int signal) const;
 
  private:
   struct Child {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <deque>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -40,7 +41,9 @@ nlohmann::json request_json(const RunRequest& r) {
           {"case_file", r.case_file},
           {"case_text", r.case_text},
           {"out_dir", r.out_dir},
-          {"run_args", r.run_args}};
+          {"run_args", r.run_args},
+          {"resume", r.resume},
+          {"resume_args", r.resume_args}};
 }
 
 RunRequest request_from_json(const nlohmann::json& j) {
@@ -50,6 +53,8 @@ RunRequest request_from_json(const nlohmann::json& j) {
   r.case_text = j.at("case_text").get<std::string>();
   r.out_dir = j.at("out_dir").get<std::string>();
   r.run_args = j.at("run_args").get<std::vector<std::string>>();
+  r.resume = j.at("resume").get<bool>();
+  r.resume_args = j.at("resume_args").get<std::vector<std::string>>();
   return r;
 }
 
@@ -112,8 +117,8 @@ std::string RunPool::describe() const {
       options_.threads_per_run);
 }
 
-std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests,
-                                     const DoneFn& on_done) {
+std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests, const DoneFn& on_done,
+                                     const StopFn& stop) {
   std::vector<RunOutcome> outcomes(requests.size());
   std::deque<std::size_t> pending;
   for (std::size_t k = 0; k < requests.size(); ++k) pending.push_back(k);
@@ -126,7 +131,17 @@ std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests,
     if (on_done) on_done(k, o);
   };
 
+  bool stopping = false;
   while (finished < requests.size()) {
+    if (!stopping && stop && stop()) {
+      // No more starts; the local runs are asked to checkpoint and stop. Runs on other ranks end
+      // as they would (their results still come back).
+      stopping = true;
+      finished += pending.size();
+      pending.clear();
+      local.signal_all(SIGTERM);
+    }
+    if (finished == requests.size()) break;
     while (!pending.empty() && static_cast<int>(local.running()) < local_slots_) {
       local.start(pending.front(), requests[pending.front()]);
       pending.pop_front();
@@ -164,7 +179,7 @@ std::vector<RunOutcome> RunPool::run(const std::vector<RunRequest>& requests,
       progress = true;
     }
     if (progress || finished == requests.size()) continue;
-    if (remote_outstanding == 0 && local.running() > 0) {
+    if (remote_outstanding == 0 && local.running() > 0 && !stop) {
       for (const ChildRuns::Finished& f : local.reap(true))
         record(f.tag, {f.exit_code, 0, f.wall_seconds});
     } else {

@@ -36,9 +36,13 @@ class RunPool {
   RunPool& operator=(const RunPool&) = delete;
 
   // Runs every request and returns their outcomes in the same order; `on_done(k, outcome)` is
-  // called on this thread as each run ends, in the order they end.
+  // called on this thread as each run ends, in the order they end. Once `stop()` says so (it is
+  // asked every few milliseconds), no more runs start and the running ones are sent SIGTERM
+  // (each checkpoints and ends with 130); runs never started keep the outcome exit code -1.
   using DoneFn = std::function<void(std::size_t, const RunOutcome&)>;
-  std::vector<RunOutcome> run(const std::vector<RunRequest>& requests, const DoneFn& on_done = {});
+  using StopFn = std::function<bool()>;
+  std::vector<RunOutcome> run(const std::vector<RunRequest>& requests, const DoneFn& on_done = {},
+                              const StopFn& stop = {});
 
   int total_slots() const;
   std::string describe() const;  // e.g. "2 runs at once: 1 on rank 0, 1 on 1 other rank"

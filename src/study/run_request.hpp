@@ -14,7 +14,18 @@ struct RunRequest {
   std::string case_text;  // its content; written to case_file where that differs
   std::string out_dir;    // the run's results folder (its output goes to out_dir + ".out")
   std::vector<std::string> run_args;  // more `dssdem run` options, e.g. {"--scale", "0.5"}
+  // Go on from the newest checkpoint in out_dir (`dssdem resume`, with resume_args) instead of
+  // starting over; where out_dir holds no checkpoint (e.g. on another node) the run starts over.
+  bool resume = false;
+  std::vector<std::string> resume_args;  // e.g. {"--stop-after", "consolidate"}
 };
+
+// A run ended by itself (success, bad input, a failed simulation), rather than being stopped
+// (interrupted: 130; killed: 128 + signal; not started: 127 or -1): running it again would end
+// the same way.
+inline bool ended_by_itself(int exit_code) {
+  return exit_code >= 0 && exit_code < 127;
+}
 
 struct RunOutcome {
   int exit_code = -1;  // the child's exit code; 128 + signal when killed
