@@ -9,10 +9,13 @@
 
 namespace dss {
 
-// Radius expansion into a rigid box cannot pass random close packing of equal spheres (0.64),
-// and the walls loosen the layers next to them; 0.60 is the refusal limit for the fill fraction
-// N v_ball / V_specimen at the final radius.
-inline constexpr double kMaxFillFraction = 0.60;
+// Radius expansion into a rigid box cannot pass random close packing of equal spheres (0.64):
+// beyond it, growth can only press the balls into each other. The refusal limit for the fill
+// fraction N v_ball / V_specimen at the final radius is that bound; below it, how full a given
+// cylinder can be grown (its walls loosen the layers next to them) is measured, not guessed
+// (docs/VALIDATION.md, the preparation study), and a growth that jams shows in the run's own
+// overlap check.
+inline constexpr double kMaxFillFraction = 0.64;
 // Random sequential placement jams near 0.38; placing at 0.25 keeps it quick.
 inline constexpr double kPlacementFillFraction = 0.25;
 // A chosen placement radius that asks for more than this is refused: above it the search for
