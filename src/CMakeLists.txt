@@ -91,6 +91,7 @@ add_library(dssdem_report
   report/gnuplot.cpp
   report/figure_parts.cpp
   report/curve_figures.cpp
+  report/seed_band.cpp
   report/mode_figures.cpp
   report/chain_figures.cpp
   report/figures.cpp

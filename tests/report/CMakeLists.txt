@@ -1,4 +1,5 @@
-# Output and report tests: the VTK writer, force chains, lab data, the report's figures and page.
+# Output and report tests: the VTK writer, force chains, lab data, the seed band, the report's
+# figures and page.
 # Tests that need a tool outside the build (gnuplot, python3 with VTK, chromium) are registered
 # only when configure finds it; `make test` installs them first (tools/bootstrap --with-report),
 # so on CI they always run. Configure prints which ones are off.
@@ -11,6 +12,7 @@ dssdem_test(test_vtk_writer test_vtk_writer.cpp)
 dssdem_test(test_lab_data test_lab_data.cpp)
 dssdem_test(test_report_force_chains test_report_force_chains.cpp)
 dssdem_test(test_report_run_data test_report_run_data.cpp)
+dssdem_test(test_seed_band test_seed_band.cpp)
 foreach(t test_vtk_writer test_lab_data test_report_force_chains test_report_run_data)
   target_link_libraries(${t} PRIVATE dssdem_test_fixtures)
 endforeach()
