@@ -92,6 +92,7 @@ add_library(dssdem_report
   report/figure_parts.cpp
   report/curve_figures.cpp
   report/seed_band.cpp
+  report/band_figures.cpp
   report/mode_figures.cpp
   report/chain_figures.cpp
   report/figures.cpp

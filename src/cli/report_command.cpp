@@ -1,5 +1,5 @@
 // `dssdem report DIR... [--lab FILE]... [--out DIR] [--slab-mm T]`: the paper's figures and an
-// HTML page from one or several results folders (docs/REPORT.md).
+// HTML page from one or several results folders or seed groups (docs/REPORT.md).
 #include <fmt/format.h>
 
 #include <memory>
@@ -16,7 +16,8 @@ Verb add_report_verb(CLI::App& app, CommonOptions&) {
   CLI::App* cmd = app.add_subcommand(
       "report", "Draw the paper's figures (PNG, SVG) and report.html from results folders");
   cmd->add_option("DIR", options->run_dirs,
-                  "Results folders of dssdem run, overlaid in every figure")
+                  "Results folders of dssdem run, overlaid in every figure; a folder of seed-<N> "
+                  "runs (dssdem sweep --seeds) adds the band over its seeds")
       ->required();
   // One file per --lab (repeat it), so that a folder after it is still a DIR.
   cmd->add_option("--lab", options->lab_files,

@@ -1,7 +1,7 @@
 // The pieces that the report's figures share (report/figures.cpp puts them together): the runs'
 // colours, file-name slugs, the data files that gnuplot reads, one figure's gnuplot job, and the
-// three families of figures: curves against strain, the shear modes' figures, and each run's
-// force chains and rose.
+// families of figures: curves against strain, the seed groups' bands, the shear modes' figures,
+// and each run's force chains and rose.
 #pragma once
 
 #include <fmt/format.h>
@@ -65,6 +65,11 @@ std::string strain_axes(const std::string& ylabel);
 void add_curve_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
                        const std::filesystem::path& gp_dir, const FigureOptions& options,
                        std::vector<PlotJob>& jobs, FigureSet& set);
+// Per seed group with monotonic shear data: the stress ratio and the volumetric strain against
+// strain, mean and min-max band over the seeds, groups overlaid.
+void add_seed_band_figures(const std::vector<SeedGroup>& groups,
+                           const std::filesystem::path& gp_dir, std::vector<PlotJob>& jobs,
+                           FigureSet& set);
 // The constant-volume and cyclic modes' figures, for the runs that have them.
 void add_mode_figures(const std::vector<RunData>& runs, const std::filesystem::path& gp_dir,
                       const FigureOptions& options, std::vector<PlotJob>& jobs, FigureSet& set);

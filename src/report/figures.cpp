@@ -14,8 +14,9 @@ namespace fs = std::filesystem;
 using figure_parts::DataFile;
 using figure_parts::PlotJob;
 
-FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
-                       const std::string& out_dir, const FigureOptions& options) {
+FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<SeedGroup>& groups,
+                       const std::vector<results::LabTest>& labs, const std::string& out_dir,
+                       const FigureOptions& options) {
   const fs::path gp_dir = fs::path(out_dir) / "gnuplot";
   std::error_code ec;
   fs::create_directories(gp_dir, ec);
@@ -28,6 +29,7 @@ FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<resul
   std::vector<PlotJob> jobs;
 
   figure_parts::add_curve_figures(runs, labs, gp_dir, options, jobs, set);
+  figure_parts::add_seed_band_figures(groups, gp_dir, jobs, set);
   figure_parts::add_mode_figures(runs, gp_dir, options, jobs, set);
   figure_parts::add_chain_figures(runs, gp_dir, options, jobs, set);
 

@@ -1,6 +1,7 @@
 // The report's figures, drawn by gnuplot from the runs' data: the four curve figures of the
-// paper's Figs. 5-8 (runs and lab tests overlaid), and per run the force chains of a central
-// x-z slab (Fig. 9) at each saved strain and the rose of strong-contact orientations.
+// paper's Figs. 5-8 (runs and lab tests overlaid), the spread over the seeds of each seed group,
+// and per run the force chains of a central x-z slab (Fig. 9) at each saved strain and the rose
+// of strong-contact orientations.
 #pragma once
 
 #include <optional>
@@ -35,8 +36,9 @@ struct RunFigures {
 };
 
 struct FigureSet {
-  std::vector<FigureFile> curves;  // shear stress, stress ratio, volumetric strain, k
-  std::vector<RunFigures> runs;    // same order as the runs
+  // Shear stress, stress ratio, volumetric strain, k; the seed bands; the shear modes' figures.
+  std::vector<FigureFile> curves;
+  std::vector<RunFigures> runs;  // same order as the runs
 };
 
 struct FigureOptions {
@@ -49,7 +51,9 @@ struct FigureOptions {
 
 // Writes the data files and script into `out_dir`/gnuplot/, runs gnuplot once and returns the
 // figures (PNG and SVG of each, in `out_dir`). Throws PlotError when gnuplot fails.
-FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
-                       const std::string& out_dir, const FigureOptions& options);
+// `groups` may be empty; their first seeds are among `runs` (SeedGroup::run_index).
+FigureSet draw_figures(const std::vector<RunData>& runs, const std::vector<SeedGroup>& groups,
+                       const std::vector<results::LabTest>& labs, const std::string& out_dir,
+                       const FigureOptions& options);
 
 }  // namespace report

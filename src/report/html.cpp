@@ -1,6 +1,7 @@
 #include "report/html.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <cstdio>
@@ -302,6 +303,26 @@ std::string metadata(const RunData& r) {
   return s;
 }
 
+// Which runs each seed group combines, and what the other figures show of it.
+std::string seed_groups_html(const std::vector<SeedGroup>& groups) {
+  if (groups.empty()) return "";
+  std::string s =
+      "<p>Seed groups (one case run with several seeds): the <code>seed-band</code> figures "
+      "(monotonic shearing only) draw the mean over each group's seeds and their min–max range. "
+      "The other figures and the tables show each group's first seed alone.</p>\n<ul>\n";
+  for (const SeedGroup& g : groups) {
+    s += fmt::format("<li>{}: {} seed{} ({}) in {}</li>\n", html_escape(g.label), g.seeds.size(),
+                     g.seeds.size() == 1 ? "" : "s", fmt::join(g.seeds, ", "),
+                     html_escape(fs::absolute(g.dir).lexically_normal().string()));
+  }
+  s += "</ul>\n";
+  for (const SeedGroup& g : groups) {
+    for (const std::string& n : g.notes)
+      s += fmt::format("<p class=\"note\">{}: {}</p>\n", html_escape(g.label), html_escape(n));
+  }
+  return s;
+}
+
 }  // namespace
 
 void write_report_html(const PageInputs& page, const std::string& path) {
@@ -344,6 +365,7 @@ void write_report_html(const PageInputs& page, const std::string& path) {
   h += lab_table(page.labs);
 
   h += "<h2 id=\"curves\">Shear response</h2>\n";
+  h += seed_groups_html(page.groups);
   for (const FigureFile& f : page.figures.curves) h += figure_html(f, page.out_dir);
 
   h += "<h2 id=\"chains\">Force chains</h2>\n";

@@ -13,7 +13,8 @@
 namespace report {
 
 struct PageInputs {
-  std::vector<RunData> runs;
+  std::vector<RunData> runs;  // a seed group's first seed among them
+  std::vector<SeedGroup> groups;
   std::vector<results::LabTest> labs;
   FigureSet figures;
   std::string out_dir;    // where the figures are, and where the page goes

@@ -32,8 +32,30 @@ ReportResult make_report(const ReportOptions& options) {
   }
   // Everything is read and checked before the first file is written.
   PageInputs page;
-  for (const std::string& dir : options.run_dirs) page.runs.push_back(read_run(dir));
+  for (const std::string& dir : options.run_dirs) {
+    std::error_code ec;
+    if (fs::exists(fs::path(dir) / "history.csv", ec)) {
+      page.runs.push_back(read_run(dir));
+    } else if (is_seed_group(dir)) {
+      // The group's first seed stands for it among the runs: its curves, tables and force
+      // chains are drawn as any run's, and the band figures add the spread over all its seeds.
+      page.groups.push_back(read_seed_group(dir));
+      page.groups.back().run_index = page.runs.size();
+      page.runs.push_back(page.groups.back().runs.front());
+    } else {
+      // read_run's message knows only runs; here a folder of seed runs is as good.
+      throw io::InputError(fmt::format(
+          "{}: {}, expected a results folder of dssdem run (with history.csv) or a folder of its "
+          "runs over seeds (seed-1/, seed-2/, ... as dssdem sweep --seeds writes them)",
+          dir,
+          fs::is_directory(dir, ec) ? "no history.csv and no seed-<N> run folders"
+                                    : "not a folder"));
+    }
+  }
   assign_labels(page.runs);
+  assign_labels(page.groups);
+  for (const SeedGroup& g : page.groups)
+    page.runs[g.run_index].label = fmt::format("{} seed {}", g.label, g.seeds.front());
   for (const std::string& file : options.lab_files)
     page.labs.push_back(results::read_lab_test(file));
 
@@ -51,7 +73,7 @@ ReportResult make_report(const ReportOptions& options) {
 
   FigureOptions fo;
   fo.slab_thickness_mm = options.slab_thickness_mm;
-  page.figures = draw_figures(page.runs, page.labs, result.out_dir, fo);
+  page.figures = draw_figures(page.runs, page.groups, page.labs, result.out_dir, fo);
   page.out_dir = result.out_dir;
   page.version = options.version.empty() ? std::string(dssdem::kVersion) : options.version;
   const std::time_t now = std::time(nullptr);

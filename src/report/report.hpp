@@ -9,7 +9,8 @@
 namespace report {
 
 struct ReportOptions {
-  std::vector<std::string> run_dirs;  // at least one
+  // At least one; each a results folder of dssdem run, or a seed group (run_data.hpp).
+  std::vector<std::string> run_dirs;
   std::vector<std::string> lab_files;
   std::string out_dir;  // empty: default_report_dir(run_dirs)
   std::optional<double> slab_thickness_mm;
@@ -25,8 +26,8 @@ struct ReportResult {
 // The first folder's figures/ for one run; report/ in the current folder for several.
 std::string default_report_dir(const std::vector<std::string>& run_dirs);
 
-// Bad input (a folder that is no run, a broken history or lab file) throws io::InputError before
-// anything is written; a gnuplot failure throws PlotError.
+// Bad input (a folder that is neither a run nor a seed group, a broken history or lab file) throws
+// io::InputError before anything is written; a gnuplot failure throws PlotError.
 ReportResult make_report(const ReportOptions& options);
 
 }  // namespace report

@@ -10,7 +10,9 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "dss/sample.hpp"
 #include "io/input_error.hpp"
@@ -189,6 +191,45 @@ void read_force_chain_snapshots(RunData& run, const fs::path& folder) {
     run.notes.push_back("forcechains/ holds no contacts_gamma_*pct.csv");
 }
 
+// The last name of a folder, also when it is given as "a/b/" or ".".
+std::string folder_name(const fs::path& dir) {
+  const fs::path p = fs::absolute(dir).lexically_normal();
+  return p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
+}
+
+// The seed of a folder named seed-<integer>; nullopt for any other name.
+std::optional<long long> seed_of(const std::string& name) {
+  constexpr std::string_view prefix = "seed-";
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0)
+    return std::nullopt;
+  long long seed = 0;
+  const char* end = name.data() + name.size();
+  const auto r = std::from_chars(name.data() + prefix.size(), end, seed);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  return seed;
+}
+
+struct SeedFolder {
+  long long seed;
+  fs::path path;
+  bool has_history;
+};
+
+// The seed-<integer> subfolders of a folder that is no run itself, by seed; empty otherwise.
+std::vector<SeedFolder> seed_folders(const fs::path& dir) {
+  std::vector<SeedFolder> out;
+  std::error_code ec;
+  if (fs::exists(dir / "history.csv", ec)) return out;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::optional<long long> seed = seed_of(e.path().filename().string());
+    if (!seed || !e.is_directory(ec)) continue;
+    out.push_back({*seed, e.path(), fs::is_regular_file(e.path() / "history.csv", ec)});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const SeedFolder& a, const SeedFolder& b) { return a.seed < b.seed; });
+  return out;
+}
+
 }  // namespace
 
 std::optional<double> RunData::summary_number(const std::string& key) const {
@@ -222,11 +263,40 @@ RunData read_run(const std::string& dir) {
       run.notes.push_back(fmt::format("summary.json: unknown shear_mode \"{}\"", mode));
     }
   }
-  if (run.case_id.empty()) run.case_id = fs::absolute(root).lexically_normal().filename().string();
-  if (run.case_id.empty())
-    run.case_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
+  if (run.case_id.empty()) run.case_id = folder_name(root);
   read_force_chain_snapshots(run, root / "forcechains");
   return run;
+}
+
+bool is_seed_group(const std::string& dir) {
+  const std::vector<SeedFolder> found = seed_folders(dir);
+  return std::any_of(found.begin(), found.end(), [](const SeedFolder& f) { return f.has_history; });
+}
+
+SeedGroup read_seed_group(const std::string& dir) {
+  SeedGroup group;
+  group.dir = dir;
+  for (const SeedFolder& f : seed_folders(dir)) {
+    if (!f.has_history) {
+      // A seed not started yet, or removed: the band is drawn from the others.
+      group.notes.push_back(
+          fmt::format("{}: no history.csv, left out", f.path.filename().string()));
+      continue;
+    }
+    group.seeds.push_back(f.seed);
+    group.runs.push_back(read_run(f.path.string()));
+  }
+  if (group.runs.empty()) {
+    throw io::InputError(
+        fmt::format("{}: no seed-<N> subfolder holds a history.csv, expected the runs of dssdem "
+                    "sweep --seeds",
+                    dir));
+  }
+  // A run without summary.json or case.toml is named after its folder ("seed-1"), which says
+  // nothing about the case: the group's folder (the case ID, as sweep names it) says more.
+  const RunData& first = group.runs.front();
+  group.label = first.case_id == folder_name(first.dir) ? folder_name(dir) : first.case_id;
+  return group;
 }
 
 void assign_labels(std::vector<RunData>& runs) {
@@ -236,6 +306,15 @@ void assign_labels(std::vector<RunData>& runs) {
     r.label = r.case_id;
     if (count[r.case_id] > 1)
       r.label += fmt::format(" ({})", fs::path(r.dir).lexically_normal().string());
+  }
+}
+
+void assign_labels(std::vector<SeedGroup>& groups) {
+  std::map<std::string, int> count;
+  for (const SeedGroup& g : groups) ++count[g.label];
+  for (SeedGroup& g : groups) {
+    if (count[g.label] > 1)
+      g.label += fmt::format(" ({})", fs::path(g.dir).lexically_normal().string());
   }
 }
 

@@ -1,7 +1,8 @@
 // RunData: what `dssdem report` reads from one results folder of `dssdem run` (README.md lists
 // its files): the shear-stage rows of history.csv (columns as dss/sample.hpp's schema names
 // them), summary.json, case.toml (through results::read_case) and the force-chain snapshots in
-// forcechains/.
+// forcechains/. SeedGroup: the runs of one case over several seeds, as `dssdem sweep --seeds`
+// leaves them (DIR/seed-1/, DIR/seed-2/, ...).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -55,8 +56,30 @@ struct RunData {
 // only adds a note.
 RunData read_run(const std::string& dir);
 
+// The runs of one case with different seeds: a folder that is no run itself but holds run
+// folders named seed-<integer>.
+struct SeedGroup {
+  std::string dir;
+  std::string label;  // the runs' case ID, else the folder's name; unique within a report
+  std::vector<long long> seeds;    // increasing
+  std::vector<RunData> runs;       // one per seed, same order
+  std::vector<std::string> notes;  // seed-* folders left out (no history.csv)
+  // Where the group's first seed stands among a report's runs (make_report sets it): the band
+  // takes that run's colour, so it matches the seed's curves in the other figures.
+  std::size_t run_index = 0;
+};
+
+// Whether `dir` is a seed group: no history.csv of its own, and at least one seed-<integer>
+// subfolder that has one.
+bool is_seed_group(const std::string& dir);
+
+// Reads every seed-<integer> run folder of `dir`, in seed order (read_run's errors apply to each).
+SeedGroup read_seed_group(const std::string& dir);
+
 // Gives each run a distinct legend label (the case ID, with the folder name added where two runs
 // share one).
 void assign_labels(std::vector<RunData>& runs);
+// The same for seed groups.
+void assign_labels(std::vector<SeedGroup>& groups);
 
 }  // namespace report

@@ -67,6 +67,10 @@ void write_chains(const std::filesystem::path& file, double gamma_pct) {
 
 }  // namespace
 
+double synthetic_stress_ratio(double gamma_pct) {
+  return ratio_at(gamma_pct);
+}
+
 double synthetic_chain_direction_deg(double gamma_pct) {
   return 90.0 + 45.0 * (1.0 - std::exp(-gamma_pct / 3.0));
 }
@@ -109,15 +113,15 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
     }
     row.stage = dss::Stage::shear;
     for (int i = 0; i < spec.shear_rows; ++i, step += 100) {
-      const double g = 10.0 * i / (spec.shear_rows - 1);
-      const double ratio = ratio_at(g), k = k_wall_at(g);
+      const double g = spec.gamma_max_pct * i / (spec.shear_rows - 1);
+      const double ratio = spec.response_scale * ratio_at(g), k = k_wall_at(g);
       row.step = step;
       row.time_s = step * 1e-6;
       row.gamma = g / 100.0;
       row.tau_xz_Pa = 1e3 * ratio * spec.sigma_zz_kPa;
       row.sigma_zz_Pa = 1e3 * spec.sigma_zz_kPa;
       row.stress_ratio = ratio;
-      row.eps_v = eps_v_at(g) / 100.0;
+      row.eps_v = spec.response_scale * eps_v_at(g) / 100.0;
       row.void_ratio = 0.614 - 0.01 * eps_v_at(g);
       row.k_ms = k - 0.03;
       row.k_wall = k;

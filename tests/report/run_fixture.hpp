@@ -14,13 +14,19 @@ struct SyntheticRun {
   double sigma_zz_kPa = 100.0;
   double stiffness_N_per_m = 5.0e5;
   double friction = 0.2;
-  int shear_rows = 400;  // gamma from 0 to 10 %
+  int shear_rows = 400;  // gamma from 0 to gamma_max_pct
+  double gamma_max_pct = 10.0;
+  // Multiplies the stress ratio and eps_v: runs of one case that differ as seeds do.
+  double response_scale = 1.0;
   std::vector<double> chain_strains_pct = {0.0, 4.0};
   bool write_summary = true;
 };
 
 // Writes the folder (created if needed).
 void write_synthetic_run(const std::string& dir, const SyntheticRun& spec = {});
+
+// The synthetic stress ratio at a strain, for response_scale 1 (the history multiplies it).
+double synthetic_stress_ratio(double gamma_pct);
 
 // The synthetic strong-chain direction at a strain, degrees from +x (90 at 0 %, tilting toward
 // 135 as gamma grows), which the rose must recover.

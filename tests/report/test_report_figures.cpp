@@ -1,7 +1,8 @@
 // The whole report on synthetic runs (needs gnuplot): every figure exists as a real PNG of the
 // set size and as SVG with the legend text, the page embeds every PNG and shows the paper's
-// values beside a matching case, the force-chain data hold exactly the slab, and the command line
-// refuses a folder that is no run with exit code 2 before writing anything.
+// values beside a matching case, the force-chain data hold exactly the slab, a seed group gets its
+// band figures, and the command line refuses a folder that is neither a run nor a seed group with
+// exit code 2 before writing anything.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -135,10 +136,91 @@ TEST(Report, OneRunDefaultsToItsFiguresFolder) {
   EXPECT_TRUE(fs::exists(fx.root / "run100/figures/gnuplot/figures.gp")) << "kept for restyling";
 }
 
+TEST(Report, ASeedGroupGetsItsBandFiguresBesideItsFirstSeedsFigures) {
+  // Two seeds of one case, sampled at different strains and ending at different strains: the
+  // band lies on a grid up to the smaller end (8 %), the response 0.9 and 1.1 times the
+  // fixture's, so its mean is the fixture's curve and min and max are 0.9 and 1.1 times it.
+  Fixture fx;
+  test_fixture::SyntheticRun a, b;
+  a.response_scale = 0.9;
+  b.response_scale = 1.1;
+  b.shear_rows = 301;
+  b.gamma_max_pct = 8.0;
+  test_fixture::write_synthetic_run((fx.root / "group/seed-1").string(), a);
+  test_fixture::write_synthetic_run((fx.root / "group/seed-2").string(), b);
+  // A cyclic group goes back and forth in strain: it has no band.
+  test_fixture::SyntheticRun c;
+  c.chain_strains_pct = {};
+  test_fixture::write_synthetic_run((fx.root / "cyclic/seed-1").string(), c);
+  std::ofstream(fx.root / "cyclic/seed-1/summary.json")
+      << R"({"case_id": "CYCLIC-CASE", "shear_mode": "cyclic"})";
+  report::ReportOptions o;
+  o.run_dirs = {(fx.root / "group").string(), (fx.root / "run200").string(),
+                (fx.root / "cyclic").string()};
+  o.out_dir = (fx.root / "out").string();
+  const report::ReportResult r = report::make_report(o);
+  // 4 curve figures, 2 band figures, 4 of the cyclic mode; for the group's first seed and the
+  // other run 2 snapshots and a rose each; PNG and SVG of every one.
+  EXPECT_EQ(r.figures.size(), 2u * (4 + 2 + 4 + 2 * 3));
+
+  for (const char* base : {"seed-band-stress-ratio", "seed-band-volumetric"}) {
+    const std::string svg = slurp(fx.root / "out" / (std::string(base) + ".svg"));
+    EXPECT_NE(svg.find("K5e5-F0.2-100-D-M mean of 2 seeds"), std::string::npos) << base;
+    EXPECT_NE(svg.find("K5e5-F0.2-100-D-M min–max"), std::string::npos) << base;
+    EXPECT_EQ(svg.find("K5e5-F0.2-200-D-M"), std::string::npos) << base << ": no group";
+    EXPECT_EQ(svg.find("CYCLIC-CASE"), std::string::npos) << base << ": cyclic";
+    EXPECT_GT(slurp(fx.root / "out" / (std::string(base) + ".png")).size(), 5000u) << base;
+  }
+  // The other figures draw the group's first seed, labelled as such.
+  EXPECT_NE(slurp(fx.root / "out/stress_ratio.svg").find("K5e5-F0.2-100-D-M seed 1"),
+            std::string::npos);
+
+  std::istringstream band(slurp(fx.root / "out/gnuplot/band0_stress_ratio.dat"));
+  std::string line;
+  std::size_t rows = 0;
+  double g = 0.0, mean = 0.0, sd = 0.0, lo = 0.0, hi = 0.0;
+  while (std::getline(band, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream(line) >> g >> mean >> sd >> lo >> hi;
+    ++rows;
+    const double ratio = test_fixture::synthetic_stress_ratio(g);
+    EXPECT_NEAR(mean, ratio, 2e-4) << g;
+    EXPECT_NEAR(lo, 0.9 * ratio, 2e-4) << g;
+    EXPECT_NEAR(hi, 1.1 * ratio, 2e-4) << g;
+  }
+  EXPECT_EQ(rows, 200u);
+  EXPECT_DOUBLE_EQ(g, 8.0) << "the grid ends where the shorter seed did";
+
+  const std::string html = slurp(r.html_path);
+  EXPECT_NE(html.find("seed-band-stress-ratio.svg"), std::string::npos);
+  EXPECT_NE(html.find("seed-band-volumetric.svg"), std::string::npos);
+  EXPECT_NE(html.find("2 seeds (1, 2)"), std::string::npos);
+  EXPECT_EQ(count(html, "<img"), r.figures.size() / 2);
+}
+
 int run_cli(const std::string& args, const fs::path& err) {
   const std::string cmd = std::string(DSSDEM_BINARY) + " " + args + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ReportCommand, ASweepOverSeedsIsReportedAsOneGroup) {
+  // The folders as dssdem sweep --seeds really writes them (the tiny case runs in about a second).
+  Fixture fx;
+  const fs::path err = fx.root / "stderr.txt";
+  const std::string tiny = std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_case.toml";
+  ASSERT_EQ(run_cli("sweep " + tiny + " --seeds 2 --jobs 2 --out " + (fx.root / "s").string(), err),
+            0)
+      << slurp(err);
+  const fs::path group = fx.root / "s/reliability-tiny";
+  ASSERT_EQ(run_cli("report " + group.string(), err), 0) << slurp(err);
+  for (const char* f : {"seed-band-stress-ratio.png", "seed-band-stress-ratio.svg",
+                        "seed-band-volumetric.png", "seed-band-volumetric.svg"}) {
+    EXPECT_TRUE(fs::exists(group / "figures" / f)) << f;
+  }
+  const std::string html = slurp(group / "figures/report.html");
+  EXPECT_NE(html.find("seed-band-volumetric.svg"), std::string::npos);
+  EXPECT_NE(html.find("reliability-tiny: 2 seeds"), std::string::npos);
 }
 
 TEST(ReportCommand, BadInputExitsWithCode2AndWritesNothing) {
@@ -150,6 +232,15 @@ TEST(ReportCommand, BadInputExitsWithCode2AndWritesNothing) {
               err),
       2);
   EXPECT_NE(slurp(err).find("history.csv"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("seed-1/"), std::string::npos) << "the other form: " << slurp(err);
+  EXPECT_FALSE(fs::exists(fx.root / "o1"));
+  // seed-* folders that hold no run do not make a seed group.
+  fs::create_directories(fx.root / "not_run/seed-1");
+  EXPECT_EQ(
+      run_cli("report " + (fx.root / "not_run").string() + " --out " + (fx.root / "o1").string(),
+              err),
+      2);
+  EXPECT_NE(slurp(err).find("no seed-<N> run folders"), std::string::npos) << slurp(err);
   EXPECT_FALSE(fs::exists(fx.root / "o1"));
 
   std::ofstream(fx.root / "bad_lab.csv") << "# test_id = X\n";

@@ -181,6 +181,37 @@ TEST(RunData, LabelsStayUniqueWhenACaseAppearsTwice) {
   EXPECT_EQ(runs[2].label, "B");
 }
 
+TEST(RunData, ASeedGroupIsReadInSeedOrder) {
+  // As dssdem sweep --seeds leaves it: seed-<S>/ run folders and seed-<S>.out logs beside them.
+  const fs::path dir = fresh_dir("seeds");
+  for (int seed : {10, 2, 1})
+    test_fixture::write_synthetic_run((dir / ("seed-" + std::to_string(seed))).string());
+  fs::create_directories(dir / "seed-3");  // not run yet: left out, with a note
+  fs::create_directories(dir / "seed-x");  // not a seed's name: ignored
+  std::ofstream(dir / "seed-4.out") << "a log, not a run folder\n";
+  EXPECT_TRUE(report::is_seed_group(dir.string()));
+  EXPECT_FALSE(report::is_seed_group((dir / "seed-1").string())) << "a run, not a group";
+  const report::SeedGroup g = report::read_seed_group(dir.string());
+  EXPECT_EQ(g.seeds, (std::vector<long long>{1, 2, 10})) << "by number, not by name";
+  ASSERT_EQ(g.runs.size(), 3u);
+  EXPECT_EQ(fs::path(g.runs[2].dir).filename(), "seed-10");
+  EXPECT_EQ(g.runs[0].shear.size(), 400u);
+  EXPECT_EQ(g.label, "K5e5-F0.2-100-D-M");
+  ASSERT_EQ(g.notes.size(), 1u);
+  EXPECT_NE(g.notes.front().find("seed-3"), std::string::npos) << g.notes.front();
+
+  // Runs that do not say their case are labelled by the group's folder, not by "seed-1".
+  const fs::path bare = fresh_dir("bare_seeds");
+  test_fixture::write_synthetic_run((bare / "seed-1").string());
+  fs::remove(bare / "seed-1/case.toml");
+  fs::remove(bare / "seed-1/summary.json");
+  EXPECT_EQ(report::read_seed_group(bare.string()).label, bare.filename().string());
+
+  fs::create_directories(dir / "empty/seed-1");
+  EXPECT_FALSE(report::is_seed_group((dir / "empty").string())) << "no seed folder holds a run";
+  EXPECT_FALSE(report::is_seed_group((dir / "missing").string()));
+}
+
 TEST(PageHelpers, Base64MatchesRfc4648TestVectors) {
   EXPECT_EQ(report::base64_encode(""), "");
   EXPECT_EQ(report::base64_encode("f"), "Zg==");
