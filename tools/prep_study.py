@@ -131,7 +131,7 @@ def draw_figure(stats, variants, out_dir):
     body = f"""
 set ylabel 'void ratio after consolidation'
 set xtics rotate by -40 left noenhanced
-set key top left
+set key outside top center horizontal
 set grid ytics
 set xrange [-0.6:{len(rows) - 0.4}]
 set bmargin 8

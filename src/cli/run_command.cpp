@@ -186,6 +186,8 @@ int run_case(const RunOptions& o) {
   observer.on_message(fmt::format(
       "dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}", dssdem::kVersion,
       o.case_file, spec.id, spec.specimen.n_balls, spec.scale, omp_get_max_threads(), dir));
+  for (const std::string& w : results::time_step_warnings(spec))
+    observer.on_message("warning: " + w);
   dss::DssRun run(spec, observer);
   return drive(run, observer, dir, o.stop_after.value_or(dss::Stage::shear));
 }
@@ -215,22 +217,20 @@ int resume_run(const ResumeOptions& o) {
 int check_case(const RunOptions& o) {
   // Reads and checks only: it opens nothing for writing.
   const dss::CaseSpec spec = load_case(o);
-  const double r = 0.5 * spec.specimen.ball_diameter_m;
-  const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
-  const dem::CriticalTimeStep crit_gen =
-      dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
   fmt::print(
       "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
       "multiplier {:.4f}\n",
       spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
       dss::radius_multiplier(spec));
-  fmt::print(
-      "  dt: generation {:.3g} s = {:.3f} x critical, consolidation {:.3g} s = {:.3f} x, "
-      "shear {:.3g} s = {:.3f} x (critical {:.3g} s, {})\n",
-      spec.generation.dt_s, spec.generation.dt_s / crit_gen.dt_s, spec.consolidation.dt_s,
-      spec.consolidation.dt_s / crit.dt_s, spec.shear.dt_s, spec.shear.dt_s / crit.dt_s, crit.dt_s,
-      crit.mode);
+  for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
+    fmt::print(
+        "  dt {}: {:.3g} s = {:.3f} x the assembly bound {:.3g} s ({}), {:.3f} x the "
+        "single-contact bound {:.3g} s\n",
+        s.section, s.dt_s, s.dt_s / s.assembly.dt_s, s.assembly.dt_s, s.assembly.mode,
+        s.dt_s / s.single_contact.dt_s, s.single_contact.dt_s);
+  }
+  for (const std::string& w : results::time_step_warnings(spec)) fmt::print("  warning: {}\n", w);
   return 0;
 }
 

@@ -47,14 +47,40 @@ CaseSpec generation_stage_spec(const CaseSpec& spec) {
   return g;
 }
 
-dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m) {
-  dem::Particles one;
-  one.add(0, {}, ball_radius_m, spec.specimen.density_kg_m3(), 0);
+namespace {
+// The lightest ball of the stage and the case's wall: all the bounds need.
+struct OneBall {
+  dem::Particles ball;
   dem::Wall wall;
-  wall.normal_stiffness_N_per_m = spec.walls.normal_stiffness_N_per_m;
-  wall.shear_stiffness_N_per_m = spec.walls.shear_stiffness_N_per_m;
-  return dem::assembly_time_step(one, ball_materials(spec, spec.contact.friction), {wall},
+  OneBall(const CaseSpec& spec, double ball_radius_m) {
+    ball.add(0, {}, ball_radius_m, spec.specimen.density_kg_m3(), 0);
+    wall.normal_stiffness_N_per_m = spec.walls.normal_stiffness_N_per_m;
+    wall.shear_stiffness_N_per_m = spec.walls.shear_stiffness_N_per_m;
+  }
+};
+}  // namespace
+
+dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m) {
+  const OneBall one(spec, ball_radius_m);
+  return dem::assembly_time_step(one.ball, ball_materials(spec, spec.contact.friction), {one.wall},
                                  dem::kDesignCoordination);
+}
+
+dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball_radius_m) {
+  const OneBall one(spec, ball_radius_m);
+  return dem::critical_time_step(one.ball, ball_materials(spec, spec.contact.friction), {one.wall});
+}
+
+std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
+  const double r = 0.5 * spec.specimen.ball_diameter_m;
+  const CaseSpec g = generation_stage_spec(spec);
+  const double rg = r / radius_multiplier(spec);
+  return {
+      {"generation", spec.generation.dt_s, critical_time_step(g, rg),
+       single_contact_time_step(g, rg)},
+      {"consolidation", spec.consolidation.dt_s, critical_time_step(spec, r),
+       single_contact_time_step(spec, r)},
+      {"shear", spec.shear.dt_s, critical_time_step(spec, r), single_contact_time_step(spec, r)}};
 }
 
 }  // namespace dss

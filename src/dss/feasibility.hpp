@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "dem/time_step.hpp"
 #include "dss/case_spec.hpp"
@@ -37,6 +38,21 @@ CaseSpec generation_stage_spec(const CaseSpec& spec);
 
 // Critical time step for balls of the given radius against each other and the case's walls, in
 // an assembly (dem::assembly_time_step with the design coordination): a DSS specimen is dense.
+// An upper bound on the frequency, so a step above it may still run stably (docs/PHYSICS.md
+// gives the limits measured on consolidated specimens).
 dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radius_m);
+
+// The bound of one contact of the stiffest kind alone (dem::critical_time_step): every
+// consolidated specimen has such contacts, so a step above it is certainly unstable.
+dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball_radius_m);
+
+// Each stage's time step and both bounds, for the ball radius that sets its fastest mode (the
+// placement radius while generating) and the stage's stiffness (generation_stage_spec).
+struct StageTimeStep {
+  const char* section;  // "generation", "consolidation", "shear"
+  double dt_s;
+  dem::CriticalTimeStep assembly, single_contact;
+};
+std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec);
 
 }  // namespace dss

@@ -94,26 +94,17 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
           spec.shear.gamma_max / pct));
     }
   }
-  struct Stage {
-    const char* section;
-    double dt;
-    double ball_radius_m;  // the lightest ball of the stage sets its fastest mode
-  };
-  const Stage stages[] = {
-      {"generation", spec.generation.dt_s, r / m},
-      {"consolidation", spec.consolidation.dt_s, r},
-      {"shear", spec.shear.dt_s, r},
-  };
-  for (const Stage& s : stages) {
-    const dem::CriticalTimeStep crit = dss::critical_time_step(
-        s.section == std::string("generation") ? dss::generation_stage_spec(spec) : spec,
-        s.ball_radius_m);
-    if (s.dt > crit.dt_s) {
+  // Only a step that is certainly unstable is refused: one above the bound of a single contact of
+  // the stiffest kind, which every consolidated specimen has. Above the assembly bound (an upper
+  // bound on the frequency) a case is warned about (time_step_warnings) and the run's own
+  // instability check stops it if it does go unstable.
+  for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
+    if (s.dt_s > s.single_contact.dt_s) {
       throw io::InputError(fmt::format(
-          "{}: found {:.4g} s, expected at most the critical time step {:.4g} s (set by the {} "
-          "mode with these stiffnesses and damping ratios); use a smaller dt_s or smaller damping "
-          "ratios",
-          at(s.section, "dt_s"), s.dt, crit.dt_s, crit.mode));
+          "{}: found {:.4g} s, expected at most {:.4g} s, the critical time step of a single "
+          "{} contact with these stiffnesses and damping ratios (above it even one contact is "
+          "unstable); use a smaller dt_s or smaller damping ratios",
+          at(s.section, "dt_s"), s.dt_s, s.single_contact.dt_s, s.single_contact.mode));
     }
   }
 }
@@ -152,6 +143,20 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) 
 
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
   check_physics(spec, KeyLocator(path, nullptr));
+}
+
+std::vector<std::string> time_step_warnings(const dss::CaseSpec& spec) {
+  std::vector<std::string> out;
+  for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
+    if (s.dt_s <= s.assembly.dt_s) continue;
+    out.push_back(fmt::format(
+        "[{}] dt_s {:.4g} s is above the assembly bound {:.4g} s ({} mode, {} contacts a ball): "
+        "that bound is an upper bound on the frequency, so the run may well be stable "
+        "(docs/PHYSICS.md has the limits measured on consolidated specimens); if it is not, its "
+        "own check stops it with exit code 3",
+        s.section, s.dt_s, s.assembly.dt_s, s.assembly.mode, dem::kDesignCoordination));
+  }
+  return out;
 }
 
 std::string case_to_toml(const dss::CaseSpec& c) {

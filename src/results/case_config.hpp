@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "dss/case_spec.hpp"
 
@@ -19,6 +20,10 @@ dss::CaseSpec read_case_text(const std::string& text, const std::string& name);
 
 // Re-checks the physical constraints after overrides such as --scale or --gamma-max.
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path);
+
+// What a valid case may still get wrong, as lines for the log: each stage whose time step is
+// above the assembly bound (refused only above the single-contact bound).
+std::vector<std::string> time_step_warnings(const dss::CaseSpec& spec);
 
 // The fully resolved case as TOML (every key, with its value in the file's units).
 std::string case_to_toml(const dss::CaseSpec& spec);
