@@ -4,9 +4,10 @@
 For each configuration (contact stiffness K and shear dashpot ratio, on the reference case), the
 consolidation stage is run with time steps between the assembly bound and the single-contact bound
 (`dssdem check` prints both), and the largest stable one is found by bisection on a logarithmic
-scale. A consolidation is stable when the run ends with exit code 0, reaches equilibrium, and its
-kinetic energy at the end is below KE_UNSTABLE_J (the stable half-size runs end near 1e-9 to 1e-8
-J; an unstable one heats up by orders of magnitude, or its own check stops it with exit code 3).
+scale. A consolidation is stable when the run ends with exit code 0 and reaches equilibrium (the
+case's unbalanced-force ratio of 1e-3 with both caps within 0.5 kPa): an unstable one either heats
+up and never gets quiet, or its own check stops it with exit code 3. The kinetic energy at the end
+is reported beside.
 
 usage: tools/dt_stability.py [--out DIR] [--scale S] [--iterations N] [--seed S] [--dssdem BIN]
 Writes DIR/dt-stability.md (the table). Debian's /usr/bin/python3, standard library only.
@@ -36,13 +37,11 @@ CONFIGS = [
     ("K5e5-local0.7", 5.0e5, "local", 0.7, None),
 ]
 
-KE_UNSTABLE_J = 1.0e-6  # far above the stable runs' 1e-9..1e-8 J at this size (see the table)
-
-
 def bounds(dssdem, case):
-    out = subprocess.run([dssdem, "check", case], capture_output=True, text=True)
+    out = subprocess.run([dssdem, "check", case, "--unchecked-time-step"], capture_output=True,
+                         text=True)
     m = re.search(r"dt consolidation: .*?assembly bound ([0-9.e+-]+) s.*?single-contact bound "
-                  r"([0-9.e+-]+) s", out.stdout)
+                  r"([0-9.e+-]+) s", out.stdout + out.stderr)
     if not m:
         sys.exit(f"dt_stability: cannot read the bounds of {case}:\n{out.stdout}{out.stderr}")
     return float(m.group(1)), float(m.group(2))
@@ -50,7 +49,7 @@ def bounds(dssdem, case):
 
 def consolidate(dssdem, case, out_dir, scale):
     cmd = [dssdem, "run", case, "--out", out_dir, "--force", "--quiet", "--threads", "1",
-           "--stop-after", "consolidate"]
+           "--stop-after", "consolidate", "--unchecked-time-step"]
     if scale != "1":
         cmd += ["--scale", scale]
     code = subprocess.run(cmd, capture_output=True, text=True).returncode
@@ -63,8 +62,7 @@ def consolidate(dssdem, case, out_dir, scale):
         rows = list(csv.DictReader(open(hist)))
         if rows:
             ke = float(rows[-1]["kinetic_energy_J"])
-    stable = (code == 0 and s.get("consolidation_equilibrium_reached") is True and ke is not None
-              and ke < KE_UNSTABLE_J)
+    stable = code == 0 and s.get("consolidation_equilibrium_reached") is True
     return stable, code, ke, s.get("consolidation_unbalanced_ratio")
 
 
@@ -125,8 +123,7 @@ def main():
         rows.append((name, k, kind, ratio, shear, lo_bound, hi_bound, limit, hi if limit != hi else None))
     with open(os.path.join(a.out, "dt-stability.md"), "w") as f:
         f.write(f"Consolidation of the reference case at scale {a.scale}, seed {a.seed}, to "
-                f"equilibrium at 100 kPa; stable: exit 0, equilibrium reached, kinetic energy "
-                f"below {KE_UNSTABLE_J:g} J at the end.\n\n")
+                f"equilibrium at 100 kPa; stable: exit 0 and equilibrium reached.\n\n")
         f.write("| configuration | K N/m | damping | β_n | β_s | assembly bound s | single-contact "
                 "bound s | largest stable dt s | first unstable dt s | stable / assembly bound |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|\n")

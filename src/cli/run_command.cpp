@@ -24,7 +24,7 @@
 namespace cli {
 
 dss::CaseSpec load_case(const RunOptions& o) {
-  dss::CaseSpec spec = results::read_case(o.case_file);
+  dss::CaseSpec spec = results::read_case(o.case_file, !o.unchecked_time_step);
   if (o.scale) {
     if (!(*o.scale > 0.0) || !std::isfinite(*o.scale)) {
       throw io::InputError(fmt::format("--scale: found {}, expected a number > 0", *o.scale));
@@ -47,7 +47,8 @@ dss::CaseSpec load_case(const RunOptions& o) {
   }
   if (o.seed) spec.specimen.seed = *o.seed;
   if (o.scale || o.gamma_max_pct)
-    results::check_case_physics(spec, o.case_file + " (with command-line overrides)");
+    results::check_case_physics(spec, o.case_file + " (with command-line overrides)",
+                                !o.unchecked_time_step);
   return spec;
 }
 
@@ -225,10 +226,10 @@ int check_case(const RunOptions& o) {
       dss::radius_multiplier(spec));
   for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
     fmt::print(
-        "  dt {}: {:.3g} s = {:.3f} x the assembly bound {:.3g} s ({}), {:.3f} x the "
-        "single-contact bound {:.3g} s\n",
+        "  dt {}: {:.3g} s = {:.3f} x the assembly bound {:.3g} s ({}); refused above {:.3g} s "
+        "({}); single-contact bound {:.3g} s\n",
         s.section, s.dt_s, s.dt_s / s.assembly.dt_s, s.assembly.dt_s, s.assembly.mode,
-        s.dt_s / s.single_contact.dt_s, s.single_contact.dt_s);
+        s.refusal.dt_s, s.refusal.mode, s.single_contact.dt_s);
   }
   for (const std::string& w : results::time_step_warnings(spec)) fmt::print("  warning: {}\n", w);
   return 0;
@@ -257,6 +258,9 @@ void add_case_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--gamma-max", o.gamma_max_pct, "Final shear strain, % (overrides the case)");
   cmd->add_option("--seed", o.seed, "Seed of the specimen's placement (overrides [specimen] seed)")
       ->check(integer_in(0));
+  cmd->add_flag("--unchecked-time-step", o.unchecked_time_step,
+                "Accept a stage's dt_s above its refusal limit (for measuring the stability "
+                "limits, tools/dt_stability.py; such a run may go unstable)");
 }
 }  // namespace
 

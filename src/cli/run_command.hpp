@@ -20,9 +20,10 @@ struct RunOptions {
   std::optional<std::int64_t> seed;      // overrides [specimen] seed
   std::optional<dss::Stage> stop_after;  // stop at this stage's end (resume goes on from there)
   bool force = false;
-  bool quiet = false;               // no progress line (sweep children)
-  bool notes = true;                // say what load_case adjusted (off for calibrate's checks)
-  double checkpoint_every_s = 300;  // wall seconds between checkpoints (0: stage ends only)
+  bool unchecked_time_step = false;  // run even above the time-step refusal limit (measuring it)
+  bool quiet = false;                // no progress line (sweep children)
+  bool notes = true;                 // say what load_case adjusted (off for calibrate's checks)
+  double checkpoint_every_s = 300;   // wall seconds between checkpoints (0: stage ends only)
 };
 
 struct ResumeOptions {

@@ -71,16 +71,27 @@ dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball
   return dem::critical_time_step(one.ball, ball_materials(spec, spec.contact.friction), {one.wall});
 }
 
+namespace {
+dem::CriticalTimeStep measured_limit(const CaseSpec& spec, double ball_radius_m) {
+  const OneBall one(spec, ball_radius_m);
+  dem::CriticalTimeStep c = dem::assembly_time_step(
+      one.ball, ball_materials(spec, spec.contact.friction), {one.wall}, kMeasuredCoordination);
+  c.mode = "measured limit of a consolidated specimen";
+  return c;
+}
+}  // namespace
+
 std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const CaseSpec g = generation_stage_spec(spec);
   const double rg = r / radius_multiplier(spec);
-  return {
-      {"generation", spec.generation.dt_s, critical_time_step(g, rg),
-       single_contact_time_step(g, rg)},
-      {"consolidation", spec.consolidation.dt_s, critical_time_step(spec, r),
-       single_contact_time_step(spec, r)},
-      {"shear", spec.shear.dt_s, critical_time_step(spec, r), single_contact_time_step(spec, r)}};
+  const dem::CriticalTimeStep pair = single_contact_time_step(g, rg), dense = measured_limit(g, r);
+  const dem::CriticalTimeStep single = single_contact_time_step(spec, r);
+  return {{"generation", spec.generation.dt_s, critical_time_step(g, rg),
+           pair.dt_s < dense.dt_s ? pair : dense, pair},
+          {"consolidation", spec.consolidation.dt_s, critical_time_step(spec, r),
+           measured_limit(spec, r), single},
+          {"shear", spec.shear.dt_s, critical_time_step(spec, r), measured_limit(spec, r), single}};
 }
 
 }  // namespace dss

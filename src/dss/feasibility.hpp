@@ -46,12 +46,23 @@ dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radiu
 // consolidated specimen has such contacts, so a step above it is certainly unstable.
 dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball_radius_m);
 
-// Each stage's time step and both bounds, for the ball radius that sets its fastest mode (the
-// placement radius while generating) and the stage's stiffness (generation_stage_spec).
+// The coordination at which the assembly bound meets the stability limits measured on
+// consolidated specimens of the reference case (tools/dt_stability.py, docs/PHYSICS.md: the
+// measured limits lie at effective coordinations of 2.9 to 3.4, whatever the damping). A step
+// above the bound at this coordination, the most permissive of the measured ones, is unstable.
+inline constexpr double kMeasuredCoordination = 2.9;
+
+// Each stage's time step and its bounds: the assembly bound at the design coordination (above it
+// a case is warned about) and the refusal limit (above it the stage is unstable). Consolidation
+// and shear: the refusal limit is the assembly bound at kMeasuredCoordination. Generation: the
+// balls are only dense at the end of growth, at the final radius, while a pair may collide at the
+// placement radius at any time: the smaller of the single-contact bound at the placement radius
+// and the measured assembly bound at the final radius; the warning uses the placement radius.
 struct StageTimeStep {
   const char* section;  // "generation", "consolidation", "shear"
   double dt_s;
-  dem::CriticalTimeStep assembly, single_contact;
+  dem::CriticalTimeStep assembly, refusal;
+  dem::CriticalTimeStep single_contact;  // of the stage's lightest ball, for reference
 };
 std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec);
 

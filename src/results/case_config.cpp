@@ -39,7 +39,7 @@ class KeyLocator {
   const toml::table* root_;
 };
 
-void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
+void check_physics(const dss::CaseSpec& spec, const KeyLocator& at, bool check_time_steps) {
   const dss::SpecimenSpec& sp = spec.specimen;
   const double r = 0.5 * sp.ball_diameter_m;
   if (sp.ball_diameter_m >= sp.height_m || sp.ball_diameter_m >= sp.diameter_m) {
@@ -94,28 +94,29 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
           spec.shear.gamma_max / pct));
     }
   }
-  // Only a step that is certainly unstable is refused: one above the bound of a single contact of
-  // the stiffest kind, which every consolidated specimen has. Above the assembly bound (an upper
-  // bound on the frequency) a case is warned about (time_step_warnings) and the run's own
-  // instability check stops it if it does go unstable.
+  // Only a step shown to be unstable is refused (the stage's refusal limit, from the limits
+  // measured on consolidated specimens); above the assembly bound, an upper bound on the
+  // frequency, a case is warned about (time_step_warnings), and the run's own instability check
+  // stops it if it does go unstable.
   for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
-    if (s.dt_s > s.single_contact.dt_s) {
+    if (check_time_steps && s.dt_s > s.refusal.dt_s) {
       throw io::InputError(fmt::format(
-          "{}: found {:.4g} s, expected at most {:.4g} s, the critical time step of a single "
-          "{} contact with these stiffnesses and damping ratios (above it even one contact is "
-          "unstable); use a smaller dt_s or smaller damping ratios",
-          at(s.section, "dt_s"), s.dt_s, s.single_contact.dt_s, s.single_contact.mode));
+          "{}: found {:.4g} s, expected at most the critical time step {:.4g} s ({}, with these "
+          "stiffnesses and damping ratios; docs/PHYSICS.md); use a smaller dt_s or smaller "
+          "damping ratios",
+          at(s.section, "dt_s"), s.dt_s, s.refusal.dt_s, s.refusal.mode));
     }
   }
 }
 }  // namespace
 
 namespace {
-dss::CaseSpec read_case_table(const toml::table& root, const std::string& path);
+dss::CaseSpec read_case_table(const toml::table& root, const std::string& path,
+                              bool check_time_steps = true);
 }  // namespace
 
-dss::CaseSpec read_case(const std::string& path) {
-  return read_case_table(io::parse_toml_file(path), path);
+dss::CaseSpec read_case(const std::string& path, bool check_time_steps) {
+  return read_case_table(io::parse_toml_file(path), path, check_time_steps);
 }
 
 dss::CaseSpec read_case_text(const std::string& text, const std::string& name) {
@@ -123,7 +124,8 @@ dss::CaseSpec read_case_text(const std::string& text, const std::string& name) {
 }
 
 namespace {
-dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) {
+dss::CaseSpec read_case_table(const toml::table& root, const std::string& path,
+                              bool check_time_steps) {
   io::TableReader top(root, path, "");
   dss::CaseSpec spec;
   for (const CaseSection& section : case_sections()) {
@@ -136,13 +138,13 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) 
     t.finish();
   }
   top.finish();
-  check_physics(spec, KeyLocator(path, &root));
+  check_physics(spec, KeyLocator(path, &root), check_time_steps);
   return spec;
 }
 }  // namespace
 
-void check_case_physics(const dss::CaseSpec& spec, const std::string& path) {
-  check_physics(spec, KeyLocator(path, nullptr));
+void check_case_physics(const dss::CaseSpec& spec, const std::string& path, bool check_time_steps) {
+  check_physics(spec, KeyLocator(path, nullptr), check_time_steps);
 }
 
 std::vector<std::string> time_step_warnings(const dss::CaseSpec& spec) {
