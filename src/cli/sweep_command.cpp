@@ -19,6 +19,7 @@
 #include "io/input_error.hpp"
 #include "io/output_dir.hpp"
 #include "results/case_config.hpp"
+#include "results/checkpoint.hpp"
 #include "results/run_outputs.hpp"
 #include "study/child_runs.hpp"
 #include "study/mpi_session.hpp"
@@ -161,7 +162,9 @@ int run_sweep(const SweepOptions& o) {
       ++kept;
       continue;
     }
-    requests[k].resume = ledger.started(requests[k]);
+    // Entered as started: it goes on from its checkpoint where it wrote one, else starts over.
+    requests[k].resume =
+        ledger.started(requests[k]) && results::has_checkpoint(requests[k].out_dir);
     resumed += requests[k].resume ? 1 : 0;
     to_run.push_back(k);
   }

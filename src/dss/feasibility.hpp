@@ -47,10 +47,12 @@ dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radiu
 dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball_radius_m);
 
 // The coordination at which the assembly bound meets the stability limits measured on
-// consolidated specimens of the reference case (tools/dt_stability.py, docs/PHYSICS.md: the
-// measured limits lie at effective coordinations of 2.9 to 3.4, whatever the damping). A step
-// above the bound at this coordination, the most permissive of the measured ones, is unstable.
-inline constexpr double kMeasuredCoordination = 2.9;
+// consolidated specimens of the reference case (tools/dt_stability.py, docs/PHYSICS.md): with
+// the shear dashpot at 0, 0.35 and 0.7, the largest stable step lies at an effective
+// coordination of 3.1 to 3.2 and the smallest unstable one at 2.79 to 2.85. A step above the
+// bound at 2.75 is refused: in each configuration measured, a step at most that large (relative
+// to its bound) was shown to be unstable.
+inline constexpr double kMeasuredCoordination = 2.75;
 
 // Each stage's time step and its bounds: the assembly bound at the design coordination (above it
 // a case is warned about) and the refusal limit (above it the stage is unstable). Consolidation

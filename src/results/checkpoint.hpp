@@ -51,6 +51,8 @@ Checkpoint decode_checkpoint(const std::vector<char>& payload);
 // Files (checkpoint_store.cpp). write_checkpoint returns the file's path; it throws
 // io::OutputError (output_dir.hpp) when the file cannot be written.
 std::string checkpoint_dir(const std::string& run_dir);
+// DIR holds at least one checkpoint file (of any version; reading it is another matter).
+bool has_checkpoint(const std::string& run_dir);
 std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
                              const std::vector<char>& payload);
 // The newest checkpoint of DIR that reads back whole; the files passed over (damaged,

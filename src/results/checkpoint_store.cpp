@@ -72,6 +72,14 @@ std::string checkpoint_dir(const std::string& run_dir) {
   return run_dir + "/checkpoint";
 }
 
+bool has_checkpoint(const std::string& run_dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(checkpoint_dir(run_dir), ec)) {
+    if (e.path().extension() == ".ckpt") return true;
+  }
+  return false;
+}
+
 std::string write_checkpoint(const std::string& run_dir, std::int64_t step,
                              const std::vector<char>& payload) {
   const std::string dir = checkpoint_dir(run_dir);

@@ -52,8 +52,7 @@ void ChildRuns::start(std::size_t tag, const RunRequest& r) {
   if (!parent.empty()) fs::create_directories(parent, ec);
   const std::string threads = std::to_string(threads_per_run_);
   std::vector<std::string> args;
-  const std::string checkpoints = results::checkpoint_dir(r.out_dir);
-  if (r.resume && fs::is_directory(checkpoints, ec) && !fs::is_empty(checkpoints, ec)) {
+  if (r.resume && results::has_checkpoint(r.out_dir)) {
     args = {"/proc/self/exe", "resume", r.out_dir, "--threads", threads, "--quiet"};
     args.insert(args.end(), r.resume_args.begin(), r.resume_args.end());
   } else {
