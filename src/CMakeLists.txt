@@ -37,6 +37,7 @@ add_library(dssdem_dss
   dss/scale.cpp
   dss/feasibility.cpp
   dss/specimen.cpp
+  dss/fabric.cpp
   dss/measurement_sphere.cpp
   dss/apparatus.cpp
   dss/cyclic.cpp
