@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dss/fabric.hpp"
+
 namespace report {
 
 double mean_branch_length_m(const std::vector<results::ForceChainContact>& contacts) {
@@ -48,32 +50,32 @@ Rose strong_contact_rose(const std::vector<results::ForceChainContact>& contacts
   rose.bin_deg = bin_deg;
   rose.percent.assign(bins, 0.0);
   if (contacts.empty()) return rose;
-  for (const results::ForceChainContact& c : contacts) rose.mean_fn_N += c.fn_N;
-  rose.mean_fn_N /= static_cast<double>(contacts.size());
-
-  double fxx = 0.0, fxz = 0.0, fzz = 0.0;
+  // The strong contacts and their fabric tensor F = <m m^T> as the DSS run's measurement sphere
+  // takes them (dss/fabric.hpp), here with m the unit branch vector projected on x-z; a branch
+  // along y has no x-z orientation (m = 0: not binned, nothing added to F).
+  std::vector<dss::FabricContact> projected;
+  projected.reserve(contacts.size());
   for (const results::ForceChainContact& c : contacts) {
-    if (c.fn_N <= rose.mean_fn_N) continue;
     const double dx = c.second_m.x - c.first_m.x, dz = c.second_m.z - c.first_m.z;
     const double len = std::hypot(dx, dz);
-    if (len == 0.0) continue;  // a branch along y has no x-z orientation
+    projected.push_back({len == 0.0 ? dem::Vec3{} : dem::Vec3{dx / len, 0.0, dz / len}, c.fn_N});
+  }
+  const dss::StrongFabric fabric = dss::strong_contact_fabric(projected);
+  rose.mean_fn_N = fabric.mean_normal_force_N;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    if (!fabric.is_strong(contacts[k].fn_N) || dem::norm2(projected[k].normal) == 0.0) continue;
     ++rose.strong_count;
     const std::size_t bin =
-        std::min(bins - 1, static_cast<std::size_t>(xz_orientation_deg(c) / bin_deg));
+        std::min(bins - 1, static_cast<std::size_t>(xz_orientation_deg(contacts[k]) / bin_deg));
     rose.percent[bin] += 1.0;
-    const double mx = dx / len, mz = dz / len;
-    fxx += mx * mx;
-    fxz += mx * mz;
-    fzz += mz * mz;
   }
   if (rose.strong_count == 0) return rose;
   for (double& p : rose.percent) p *= 100.0 / static_cast<double>(rose.strong_count);
-  // Major eigenvector of the symmetric 2x2 tensor [[fxx, fxz], [fxz, fzz]]: angle
-  // 0.5 atan2(2 fxz, fxx - fzz) from x (the tensor's trace is the strong count, so no need to
-  // normalise first).
-  double deg = 0.5 * std::atan2(2.0 * fxz, fxx - fzz) * 180.0 / std::numbers::pi;
-  if (deg < 0.0) deg += 180.0;
+  // The major direction from +z toward -x, turned to this figure's angle from +x toward +z and
+  // folded to [0, 180).
+  const double deg = fabric.angle_rad() * 180.0 / std::numbers::pi + 90.0;
   rose.principal_deg = deg >= 180.0 ? deg - 180.0 : deg;
+  const double fxx = fabric.tensor[0][0], fzz = fabric.tensor[2][2], fxz = fabric.tensor[0][2];
   const double half_diff = std::hypot(0.5 * (fxx - fzz), fxz), mean = 0.5 * (fxx + fzz);
   rose.anisotropy = mean > 0.0 ? half_diff / mean : 0.0;
   return rose;

@@ -27,14 +27,16 @@ std::vector<std::size_t> slab_contacts(const std::vector<results::ForceChainCont
 // direction. Vertical is 90.
 double xz_orientation_deg(const results::ForceChainContact& c);
 
-// Rose of the strong contacts (fn above the mean fn of all contacts).
+// Rose of the strong contacts (fn above the mean fn of all contacts: dss::StrongFabric, which the
+// DSS run's fabric_angle_deg takes from the contacts inside its measurement sphere).
 struct Rose {
   double bin_deg = 10.0;
   std::vector<double> percent;  // share of strong contacts per bin over [0, 180), %; sums to 100
   std::size_t strong_count = 0;
   double mean_fn_N = 0.0;
   // Major direction of the strong contacts' x-z fabric tensor F = <m m^T> (m the unit projected
-  // branch vector), degrees in [0, 180): 90 is vertical chains.
+  // branch vector), degrees from +x toward +z in [0, 180): 90 is vertical chains (90 plus
+  // dss::principal_angle_rad in degrees).
   double principal_deg = 90.0;
   double anisotropy = 0.0;  // (F1 - F2) / (F1 + F2), 0 isotropic, 1 all along one line
 };
