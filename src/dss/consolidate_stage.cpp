@@ -146,6 +146,8 @@ void ConsolidateStage::finish() {
   r.height_m = end.height_m;
   r.unbalanced_ratio = end.unbalanced_ratio;
   r.equilibrium_reached = run_.pos_.equilibrium;
+  r.sigma1_angle_rad = end.sigma1_angle_rad;
+  r.fabric_angle_rad = end.fabric_angle_rad;
   run_.observer_.on_message(fmt::format(
       "consolidate: {} after {} servo steps: caps {:.2f} kPa (top {:.2f}, bottom {:.2f}), sphere "
       "sigma_zz {:.2f} kPa, e_c {:.4f} (global {:.4f}), k0 {:.3f} (wall {:.3f}), height {:.4f} mm, "

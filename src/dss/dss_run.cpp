@@ -105,6 +105,8 @@ Sample DssRun::take_sample(Stage stage) const {
   s.sigma_zz_ms_Pa = ms.stress_Pa[2][2];
   s.tau_xz_ms_Pa = ms.stress_Pa[0][2];
   s.k_ms = s.sigma_zz_ms_Pa > 0.0 ? s.sigma_xx_ms_Pa / s.sigma_zz_ms_Pa : 0.0;
+  s.sigma1_angle_rad = ms.sigma1_angle_rad();
+  s.fabric_angle_rad = ms.strong_fabric.angle_rad();
   s.k_wall = b.sigma_zz_Pa > 0.0 ? b.lateral_pressure_Pa / b.sigma_zz_Pa : 0.0;
   s.coordination = dem::contact_counts(sim).coordination();
   s.unbalanced_ratio = dem::unbalanced_force_ratio(sim);

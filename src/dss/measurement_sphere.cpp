@@ -37,10 +37,12 @@ SphereMeasurement measure_sphere(const dem::Simulation& sim, const dem::Vec3& c,
   // The balls' mutual overlaps would be counted twice: subtract each lens whose contact point
   // lies inside (lenses are tiny against a ball, so this is exact to their straddling part).
   double sum[3][3] = {};
+  std::vector<FabricContact> contacts_inside;
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& k) {
     if (dem::norm(k.point_m - c) < R) {
       solid -= sphere_intersection_volume(p.radius_m[k.i], p.radius_m[k.j],
                                           p.radius_m[k.i] + p.radius_m[k.j] - k.overlap_m);
+      contacts_inside.push_back({k.normal, k.normal_force_N});
     }
     // Ball i receives force_on_i at k.point; ball j receives the opposite.
     if (inside[k.i]) {
@@ -67,6 +69,7 @@ SphereMeasurement measure_sphere(const dem::Simulation& sim, const dem::Vec3& c,
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) m.stress_Pa[a][b] = 0.5 * factor * (sum[a][b] + sum[b][a]);
   }
+  m.strong_fabric = strong_contact_fabric(contacts_inside);
   return m;
 }
 

@@ -28,6 +28,10 @@ struct ConsolidationResult {
   double height_m = 0.0;
   double unbalanced_ratio = 0.0;
   bool equilibrium_reached = false;
+  // The measurement sphere's major principal stress and strong-contact fabric directions
+  // (Sample::sigma1_angle_rad, fabric_angle_rad).
+  double sigma1_angle_rad = 0.0;
+  double fabric_angle_rad = 0.0;
 };
 
 // Where a run is, to the step: the stage, the phase within it, and the loop variables of that

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <iterator>
+#include <numbers>
 #include <stdexcept>
 
 namespace dss {
@@ -20,7 +21,7 @@ const char* stage_name(Stage s) {
 }
 
 namespace {
-constexpr double kPct = 100.0, kKPa = 1e-3, kMm = 1e3;
+constexpr double kPct = 100.0, kKPa = 1e-3, kMm = 1e3, kDeg = 180.0 / std::numbers::pi;
 constexpr HistoryColumn kColumns[] = {
     {"time_s", &Sample::time_s, 1.0, 9},
     {"gamma_pct", &Sample::gamma, kPct, 6},
@@ -47,6 +48,9 @@ constexpr HistoryColumn kColumns[] = {
     {"r_u", &Sample::r_u, 1.0, 6},
     {"cycles", &Sample::cycles, 1.0, 6},
     {"tau_target_kPa", &Sample::tau_target_Pa, kKPa, 6},
+    // Appended after every older column, so that those keep their places.
+    {"sigma1_angle_deg", &Sample::sigma1_angle_rad, kDeg, 6},
+    {"fabric_angle_deg", &Sample::fabric_angle_rad, kDeg, 6},
 };
 }  // namespace
 

@@ -41,6 +41,10 @@ struct Sample {
   double r_u = 0.0;            // delta_u / sigma'_zz0
   double cycles = 0.0;         // cyclic: cycles applied, f t
   double tau_target_Pa = 0.0;  // stress-controlled cyclic: the controller's target
+  // Directions in the x-z plane, from +z, positive toward -x (where shearing in +x turns them),
+  // radians in (-pi/2, pi/2] (dss/fabric.hpp; 0 where undefined: no stress, no strong contact):
+  double sigma1_angle_rad = 0.0;  // major principal stress of the measurement sphere
+  double fabric_angle_rad = 0.0;  // major direction of its strong contacts' fabric tensor
 };
 
 // history.csv's schema: the columns "stage" (stage_name) and "step", then one real-valued column

@@ -23,8 +23,9 @@
 
 namespace results {
 
-// Bumped whenever the payload's layout changes; a reader refuses other versions.
-inline constexpr std::uint32_t kCheckpointFormat = 2;
+// Bumped whenever the payload's layout changes; a reader refuses other versions. 3: the
+// samples' and the consolidation's principal stress and fabric angles.
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 // Checkpoints kept in DIR/checkpoint (the newest ones): one spare if the newest is damaged.
 inline constexpr int kKeptCheckpoints = 2;
 

@@ -237,9 +237,9 @@ std::unique_ptr<dem::Simulation> decode_sim(io::ByteReader& r) {
 }
 
 // --- the run --------------------------------------------------------------------------------
-static_assert(sizeof(dss::Sample) == 216 && sizeof(dss::RunPosition) == 72 &&
+static_assert(sizeof(dss::Sample) == 232 && sizeof(dss::RunPosition) == 72 &&
                   sizeof(dss::ShearState) == 176 && sizeof(dss::CapServo) == 8 &&
-                  sizeof(dss::ConsolidationResult) == 72 && sizeof(dss::RunState) == 408,
+                  sizeof(dss::ConsolidationResult) == 88 && sizeof(dss::RunState) == 424,
               "a run state field was added: encode it in run_fields / sample_fields");
 
 template <class Stream, class S>
@@ -251,7 +251,7 @@ void sample_fields(Stream& s, S& x) {
   s.value(x.sigma_zz_ms_Pa), s.value(x.sigma_top_Pa), s.value(x.sigma_bottom_Pa);
   s.value(x.lateral_pressure_Pa), s.value(x.height_m), s.value(x.void_ratio_global);
   s.value(x.kinetic_energy_J), s.value(x.delta_u_Pa), s.value(x.r_u), s.value(x.cycles);
-  s.value(x.tau_target_Pa);
+  s.value(x.tau_target_Pa), s.value(x.sigma1_angle_rad), s.value(x.fabric_angle_rad);
 }
 
 template <class Stream, class R>
@@ -263,7 +263,7 @@ void run_fields(Stream& s, R& st) {
   auto& c = st.consolidation;
   s.value(c.e_c), s.value(c.e_c_global), s.value(c.sigma_zz_c_Pa), s.value(c.sigma_zz_caps_Pa);
   s.value(c.k0), s.value(c.k0_wall), s.value(c.height_m), s.value(c.unbalanced_ratio);
-  s.value(c.equilibrium_reached);
+  s.value(c.equilibrium_reached), s.value(c.sigma1_angle_rad), s.value(c.fabric_angle_rad);
   s.value(st.cap_area_m2), s.value(st.radius_m), s.value(st.initial_height_m),
       s.value(st.height_ref_m);
   s.value(st.solid_volume_m3), s.value(st.wall_dashpot), s.value(st.servo_max_error_Pa);

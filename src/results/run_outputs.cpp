@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <stdexcept>
 
 #include "dss/summary.hpp"
@@ -100,6 +101,18 @@ nlohmann::json summary_json(const dss::DssRun& run, const RunStats& stats) {
   j["shear_servo_max_error_kPa"] = run.servo_max_error_Pa() * 1e-3;
   j["shear_servo_samples_outside_tolerance"] = run.servo_samples_outside_tolerance();
   j["gamma_max_pct"] = 100.0 * run.spec().shear.gamma_max;
+  // Directions of the sphere's major principal stress and strong-contact fabric, degrees from +z,
+  // positive toward -x (docs/PHYSICS.md): at the end of consolidation (null if the run stopped
+  // before it) and at 5 % (null if the run stopped short of it).
+  constexpr double deg = 180.0 / std::numbers::pi;
+  const bool consolidated = run.position().stage == dss::Stage::shear;
+  const auto if_consolidated = [&](double v) {
+    return consolidated ? nlohmann::json(v * deg) : nlohmann::json(nullptr);
+  };
+  j["sigma1_angle_c_deg"] = if_consolidated(c.sigma1_angle_rad);
+  j["fabric_angle_c_deg"] = if_consolidated(c.fabric_angle_rad);
+  j["sigma1_angle_at_5pct_deg"] = opt(p.sigma1_angle_at_5pct, deg);
+  j["fabric_angle_at_5pct_deg"] = opt(p.fabric_angle_at_5pct, deg);
   add_mode_keys(run, j);
   return j;
 }

@@ -62,6 +62,12 @@ TEST(MeasurementSphere, LatticeStressAndPorosity) {
   EXPECT_NEAR(ms.stress_Pa[0][2] / expected, 0.0, 1e-9);
   // Simple cubic packing: porosity 1 - pi/6 (overlaps are 1e-6 of a radius).
   EXPECT_NEAR(ms.porosity, 1.0 - pi / 6.0, 0.01) << "porosity within 0.01";
+  // Every contact is vertical: the major principal stress and the (strong) fabric point along z.
+  EXPECT_NEAR(ms.sigma1_angle_rad(), 0.0, 1e-9);
+  // About one vertical contact per ball inside: (4/3) pi 10^3 / 2^3, some 520.
+  EXPECT_GT(ms.strong_fabric.contacts, 400u) << "the vertical contacts inside the sphere";
+  EXPECT_NEAR(ms.strong_fabric.angle_rad(), 0.0, 1e-9);
+  EXPECT_NEAR(ms.strong_fabric.tensor[2][2], ms.strong_fabric.strong > 0 ? 1.0 : 0.0, 1e-12);
 }
 
 }  // namespace

@@ -7,6 +7,14 @@
 // physics, not of rounding. The sphere's k0 and sigma_zz are not asserted at this size: a 4 mm
 // sphere holds ~40 balls, and over the three seeds its k0 spans 0.47-0.97 and its sigma_zz
 // 68-155 kPa while both caps sit at 100 kPa. The servo's tolerance is the case's own.
+// The directions of the sphere's major principal stress and strong-contact fabric (degrees from
+// vertical, positive toward -x, docs/PHYSICS.md) are as noisy, measured over seeds 1-5 at this
+// size: at the end of consolidation the stress's -13.8 / 8.9 / -1.5 / 11.4 / -0.6 and the
+// fabric's -19.6 / 12.1 / -1.2 / -2.7 / -12.5; at 1 % the stress's 70.5 / 23.6 / 15.2 / 29.0 /
+// 16.1 (seed 1's sphere is nearly isotropic at the start, k0 0.95, and turns furthest) and the
+// fabric's 64.5 / 21.7 / 25.8 / 20.8 / 4.1. The bounds say what held for every seed, loosely:
+// near vertical at the start (stress within 25, fabric within 30 degrees), turned by the shear
+// (stress above 5 degrees at 1 % and above its start, fabric above its start).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,6 +58,12 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
   EXPECT_NEAR(s["k0_wall"].get<double>(), 0.666, 0.1);
   EXPECT_NEAR(s["peak_stress_ratio"].get<double>(), 0.144, 0.02) << "largest tau/sigma up to 1 %";
   EXPECT_TRUE(s["stress_ratio_at_5pct"].is_null()) << "the run stops at 1 %";
+  EXPECT_TRUE(s["sigma1_angle_at_5pct_deg"].is_null()) << "the run stops at 1 %";
+  EXPECT_TRUE(s["fabric_angle_at_5pct_deg"].is_null()) << "the run stops at 1 %";
+  const double sigma1_c = s["sigma1_angle_c_deg"].get<double>(),
+               fabric_c = s["fabric_angle_c_deg"].get<double>();
+  EXPECT_LT(std::abs(sigma1_c), 25.0) << "major principal stress near vertical after consolidation";
+  EXPECT_LT(std::abs(fabric_c), 30.0) << "strong contacts near vertical after consolidation";
 
   // The history keeps to the output contract.
   std::ifstream h(dir + "/history.csv");
@@ -59,8 +73,12 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
       "stage,step,time_s,gamma_pct,tau_xz_kPa,sigma_zz_kPa,stress_ratio,eps_v_pct,void_ratio,k_ms,"
       "k_wall,coordination,unbalanced_ratio";
   EXPECT_EQ(header.substr(0, contract.size()), contract);
+  // The directions come last, after every older column.
+  const std::string angles = ",sigma1_angle_deg,fabric_angle_deg";
+  ASSERT_GE(header.size(), angles.size());
+  EXPECT_EQ(header.substr(header.size() - angles.size()), angles);
   std::string line, last_stage;
-  double last_gamma = -1.0;
+  double last_gamma = -1.0, last_sigma1 = 0.0, last_fabric = 0.0, first_sigma1 = 0.0;
   int shear_rows = 0;
   while (std::getline(h, line)) {
     const std::string stage = line.substr(0, line.find(','));
@@ -76,12 +94,21 @@ TEST(RegressionDss, HalfScaleReferenceCase) {
       if (last_gamma >= 0.0) {
         EXPECT_LE(gamma - last_gamma, 0.05 + 1e-6) << "a row at least every 0.05 % of strain";
       }
+      if (shear_rows == 0) first_sigma1 = v[v.size() - 2];
       last_gamma = gamma;
+      last_sigma1 = v[v.size() - 2];
+      last_fabric = v.back();
       ++shear_rows;
     }
   }
   EXPECT_GE(shear_rows, 20);
   EXPECT_NEAR(last_gamma, 1.0, 0.01);
+  // The first shear row is the consolidated specimen; by 1 % the shear has turned both directions
+  // toward -x.
+  EXPECT_NEAR(first_sigma1, sigma1_c, 1e-4);
+  EXPECT_GT(last_sigma1, 5.0);
+  EXPECT_GT(last_sigma1, sigma1_c);
+  EXPECT_GT(last_fabric, fabric_c);
 }
 
 TEST(RegressionDss, SameResultsAtOneAndTwoThreads) {

@@ -53,6 +53,8 @@ dss::RunState some_run_state() {
   st.position.phase_steps = 1234;
   st.position.unbalanced_ratio = 0.0123;
   st.consolidation.e_c = 0.61;
+  st.consolidation.sigma1_angle_rad = 0.05;
+  st.consolidation.fabric_angle_rad = -0.07;
   st.height_ref_m = 0.0193;
   st.servo_outside = 7;
   for (int k = 0; k < 3; ++k) {
@@ -61,6 +63,8 @@ dss::RunState some_run_state() {
     x.step = 100 * k;
     x.sigma_zz_Pa = 1e3 * k;
     x.kinetic_energy_J = 1e-9 * k;
+    x.sigma1_angle_rad = 0.1 * k;
+    x.fabric_angle_rad = -0.2 * k;
     st.samples.push_back(x);
   }
   return st;
@@ -95,6 +99,9 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
   EXPECT_EQ(back.spec.id, "round-trip");
   EXPECT_EQ(back.spec.scale, 0.5);
   EXPECT_EQ(back.run.samples.size(), 3u);
+  EXPECT_EQ(back.run.samples[2].sigma1_angle_rad, 0.2);
+  EXPECT_EQ(back.run.samples[2].fabric_angle_rad, -0.4);
+  EXPECT_EQ(back.run.consolidation.fabric_angle_rad, -0.07);
   EXPECT_EQ(back.run.position.phase_steps, 1234);
   EXPECT_EQ(back.results.history_bytes, 12345u);
   EXPECT_EQ(back.results.sessions, 3u);

@@ -1,6 +1,7 @@
 // The direction of a tensor's major principal axis in x-z and the strong-contact fabric
 // (dss/fabric.hpp) on hand-built tensors and contact sets whose answers are known: the angle from
-// +z, positive toward -x, in (-90, 90] degrees.
+// +z, positive toward -x, in (-90, 90] degrees; and such a direction interpolated at a strain
+// (dss/summary.hpp, summary.json's *_angle_at_5pct_deg).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "dss/fabric.hpp"
+#include "dss/summary.hpp"
 
 namespace {
 
@@ -110,6 +112,36 @@ TEST(StrongFabric, NoStrongContactGivesAZeroTensor) {
   EXPECT_EQ(none.contacts, 0u);
   EXPECT_DOUBLE_EQ(none.mean_normal_force_N, 0.0);
   EXPECT_DOUBLE_EQ(none.angle_rad(), 0.0);
+}
+
+std::vector<dss::Sample> two_shear_samples(double deg_at_4pct, double deg_at_6pct) {
+  std::vector<dss::Sample> s(3);
+  s[0].stage = dss::Stage::consolidate;  // not a shear sample: never interpolated from
+  s[0].sigma1_angle_rad = 1.0;
+  s[1].stage = s[2].stage = dss::Stage::shear;
+  s[1].gamma = 0.04;
+  s[2].gamma = 0.06;
+  s[1].sigma1_angle_rad = deg_at_4pct / kDeg;
+  s[2].sigma1_angle_rad = deg_at_6pct / kDeg;
+  return s;
+}
+
+double axis_deg(const std::vector<dss::Sample>& s, double gamma) {
+  return dss::axis_at_gamma(s, gamma, &dss::Sample::sigma1_angle_rad).value() * kDeg;
+}
+
+TEST(AxisAtGamma, InterpolatesTheShortWayRound) {
+  const std::vector<dss::Sample> plain = two_shear_samples(10.0, 20.0);
+  EXPECT_NEAR(axis_deg(plain, 0.05), 15.0, 1e-12);
+  EXPECT_NEAR(axis_deg(plain, 0.04), 10.0, 1e-12);
+  // 89 and -89 degrees are 2 degrees apart, across the horizontal.
+  const std::vector<dss::Sample> across = two_shear_samples(89.0, -89.0);
+  EXPECT_NEAR(axis_deg(across, 0.05), 90.0, 1e-12);
+  EXPECT_NEAR(axis_deg(across, 0.045), 89.5, 1e-12);
+  EXPECT_NEAR(axis_deg(across, 0.055), -89.5, 1e-12);
+  EXPECT_NEAR(axis_deg(two_shear_samples(-89.0, 89.0), 0.055), 89.5, 1e-12);
+  // Past the last sample: nothing.
+  EXPECT_FALSE(dss::axis_at_gamma(plain, 0.07, &dss::Sample::sigma1_angle_rad));
 }
 
 }  // namespace
