@@ -1,4 +1,5 @@
-// The four curve figures against shear strain (the paper's Figs. 5-8): runs and lab tests overlaid.
+// The four curve figures against shear strain (the paper's Figs. 5-8): runs and lab tests overlaid;
+// and the rotation of the major principal stress and of the strong-contact fabric against strain.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -122,6 +123,55 @@ void add_curve_figures(const std::vector<RunData>& runs, const std::vector<resul
     jobs.push_back({c.base, 800, 600, body});
     set.curves.push_back({c.base + ".png", c.base + ".svg", c.caption});
   }
+}
+
+void add_rotation_figure(const std::vector<RunData>& runs, const std::filesystem::path& gp_dir,
+                         const FigureOptions& options, std::vector<PlotJob>& jobs, FigureSet& set) {
+  // --- run k -> rotation<k>.dat (gamma sigma1_angle fabric_angle), for the runs whose history has
+  // the direction columns (older ones do not)
+  std::vector<std::string> plots;
+  bool any_cyclic = false;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::vector<ShearSample>& s = runs[k].shear;
+    if (s.empty() || !runs[k].has_principal_angles) continue;
+    const bool cyclic = runs[k].shear_mode == dss::ShearMode::cyclic;
+    any_cyclic = any_cyclic || cyclic;
+    DataFile f((gp_dir / fmt::format("rotation{}.dat", k)).string());
+    f.line("# {}: shear stage of {}/history.csv", runs[k].label, runs[k].dir);
+    f.line("# gamma_pct sigma1_angle_deg fabric_angle_deg");
+    // Cyclic loops need every sample to close; monotonic curves are thinned as the others, the
+    // last point kept.
+    const std::size_t stride =
+        cyclic ? 1
+               : std::max<std::size_t>(
+                     1, (s.size() + options.max_curve_points - 1) / options.max_curve_points);
+    const auto row = [&](const ShearSample& r) {
+      f.line("{} {} {}", fmt_value(r.gamma_pct), fmt_value(r.sigma1_angle_deg),
+             fmt_value(r.fabric_angle_deg));
+    };
+    for (std::size_t i = 0; i < s.size(); i += stride) row(s[i]);
+    if ((s.size() - 1) % stride != 0) row(s.back());
+    f.close();
+    plots.push_back(
+        fmt::format("'rotation{}.dat' using 1:2 with lines lw 2 lc rgb '{}' title {} noenhanced", k,
+                    run_colour(k), gnuplot_quote(runs[k].label + " (stress)")));
+    plots.push_back(fmt::format(
+        "'rotation{}.dat' using 1:3 with lines lw 2 dt 2 lc rgb '{}' title {} noenhanced", k,
+        run_colour(k), gnuplot_quote(runs[k].label + " (fabric)")));
+  }
+  if (plots.empty()) return;  // no run has the columns: no figure
+  std::string body = strain_axes("Angle from vertical, θ (°)  (+: the sense shear turns it)") +
+                     "set yrange [-90:90]\nset ytics 30\nset mytics 3\n";
+  if (any_cyclic) body += "set xrange [*:*]\n";  // cyclic strains go negative
+  body += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\n";
+  jobs.push_back({"principal-rotation", 800, 600, body});
+  set.curves.push_back(
+      {"principal-rotation.png", "principal-rotation.svg",
+       "Rotation of the major principal stress (solid) and of the strong contacts' fabric "
+       "(dashed) in the measurement sphere against shear strain: each direction's angle from the "
+       "vertical in the x-z plane, positive toward −x, the sense in which shearing the top cap in "
+       "+x turns it (docs/PHYSICS.md). Strong contacts: the ball-ball contacts inside the sphere "
+       "whose normal force exceeds their mean."});
 }
 
 }  // namespace report::figure_parts

@@ -1,7 +1,7 @@
 // The pieces that the report's figures share (report/figures.cpp puts them together): the runs'
 // colours, file-name slugs, the data files that gnuplot reads, one figure's gnuplot job, and the
-// families of figures: curves against strain, the seed groups' bands, the shear modes' figures,
-// and each run's force chains and rose.
+// families of figures: curves against strain (and the principal directions' rotation), the seed
+// groups' bands, the shear modes' figures, and each run's force chains and rose.
 #pragma once
 
 #include <fmt/format.h>
@@ -65,6 +65,10 @@ std::string strain_axes(const std::string& ylabel);
 void add_curve_figures(const std::vector<RunData>& runs, const std::vector<results::LabTest>& labs,
                        const std::filesystem::path& gp_dir, const FigureOptions& options,
                        std::vector<PlotJob>& jobs, FigureSet& set);
+// The directions of the major principal stress (solid) and the strong-contact fabric (dashed)
+// against strain, for every run whose history.csv has them; no figure when none has.
+void add_rotation_figure(const std::vector<RunData>& runs, const std::filesystem::path& gp_dir,
+                         const FigureOptions& options, std::vector<PlotJob>& jobs, FigureSet& set);
 // Per seed group with monotonic shear data: the stress ratio and the volumetric strain against
 // strain, mean and min-max band over the seeds, groups overlaid.
 void add_seed_band_figures(const std::vector<SeedGroup>& groups,

@@ -1,7 +1,8 @@
 // The report's figures, drawn by gnuplot from the runs' data: the four curve figures of the
-// paper's Figs. 5-8 (runs and lab tests overlaid), the spread over the seeds of each seed group,
-// and per run the force chains of a central x-z slab (Fig. 9) at each saved strain and the rose
-// of strong-contact orientations.
+// paper's Figs. 5-8 (runs and lab tests overlaid), the rotation of the major principal stress and
+// of the strong-contact fabric, the spread over the seeds of each seed group, and per run the
+// force chains of a central x-z slab (Fig. 9) at each saved strain and the rose of
+// strong-contact orientations.
 #pragma once
 
 #include <optional>
@@ -36,7 +37,8 @@ struct RunFigures {
 };
 
 struct FigureSet {
-  // Shear stress, stress ratio, volumetric strain, k; the seed bands; the shear modes' figures.
+  // Shear stress, stress ratio, volumetric strain, k; the principal directions' rotation; the seed
+  // bands; the shear modes' figures.
   std::vector<FigureFile> curves;
   std::vector<RunFigures> runs;  // same order as the runs
 };

@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string_view>
 
@@ -44,6 +45,12 @@ constexpr PlottedColumn kModeColumns[] = {
     {&dss::Sample::delta_u_Pa, &ShearSample::delta_u_kPa},
     {&dss::Sample::r_u, &ShearSample::r_u},
     {&dss::Sample::cycles, &ShearSample::cycles},
+};
+// The directions of the major principal stress and the strong-contact fabric, absent from older
+// histories.
+constexpr PlottedColumn kAngleColumns[] = {
+    {&dss::Sample::sigma1_angle_rad, &ShearSample::sigma1_angle_deg},
+    {&dss::Sample::fabric_angle_rad, &ShearSample::fabric_angle_deg},
 };
 
 // Where each column is in the file (index into a row), -1 when absent.
@@ -111,11 +118,22 @@ void read_history(RunData& run, const std::string& path) {
     found.push_back({name, column_index(header, name), c.target});
     if (found.back().index < 0) missing(name);
   }
-  for (const PlottedColumn& c : kModeColumns) {
-    const char* name = dss::history_column(c.source).name;
-    const std::ptrdiff_t index = column_index(header, name);
-    if (index >= 0) found.push_back({name, index, c.target});
-  }
+  // Columns an older history may lack: read where present; true when all of them are.
+  const auto optional_columns = [&](std::span<const PlottedColumn> columns) {
+    bool all = true;
+    for (const PlottedColumn& c : columns) {
+      const char* name = dss::history_column(c.source).name;
+      const std::ptrdiff_t index = column_index(header, name);
+      if (index >= 0) {
+        found.push_back({name, index, c.target});
+      } else {
+        all = false;
+      }
+    }
+    return all;
+  };
+  optional_columns(kModeColumns);
+  run.has_principal_angles = optional_columns(kAngleColumns);
   for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
     if (line.find_first_not_of(" \r") == std::string::npos) continue;
     const std::vector<std::string> cells = split_csv(line);

@@ -25,6 +25,10 @@ struct ShearSample {
   double delta_u_kPa = std::numeric_limits<double>::quiet_NaN();
   double r_u = std::numeric_limits<double>::quiet_NaN();
   double cycles = std::numeric_limits<double>::quiet_NaN();
+  // The measurement sphere's major principal stress and strong-contact fabric directions,
+  // degrees from +z, positive toward -x; NaN in a history written before they existed.
+  double sigma1_angle_deg = std::numeric_limits<double>::quiet_NaN();
+  double fabric_angle_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ForceChainSnapshot {
@@ -41,6 +45,9 @@ struct RunData {
   // summary.json's shear_mode, else case.toml's [shear] mode.
   dss::ShearMode shear_mode = dss::ShearMode::drained;
   std::size_t history_rows = 0;  // all stages
+  // Whether history.csv has the direction columns (sigma1_angle_deg, fabric_angle_deg): older
+  // histories lack them, and the rotation figure then leaves the run out.
+  bool has_principal_angles = false;
   std::optional<nlohmann::json> summary;
   std::string case_toml;                         // the resolved case file's text, empty when absent
   std::optional<dss::CaseSpec> spec;             // case.toml as results::read_case reads it

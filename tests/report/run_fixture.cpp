@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "dss/sample.hpp"
 #include "results/force_chains.hpp"
@@ -71,6 +72,10 @@ double synthetic_stress_ratio(double gamma_pct) {
   return ratio_at(gamma_pct);
 }
 
+double synthetic_sigma1_angle_deg(double gamma_pct) {
+  return 45.0 * (1.0 - std::exp(-gamma_pct / 1.5));
+}
+
 double synthetic_chain_direction_deg(double gamma_pct) {
   return 90.0 + 45.0 * (1.0 - std::exp(-gamma_pct / 3.0));
 }
@@ -125,11 +130,24 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec) {
       row.void_ratio = 0.614 - 0.01 * eps_v_at(g);
       row.k_ms = k - 0.03;
       row.k_wall = k;
+      row.sigma1_angle_rad = synthetic_sigma1_angle_deg(g) * std::numbers::pi / 180.0;
+      row.fabric_angle_rad = (synthetic_chain_direction_deg(g) - 90.0) * std::numbers::pi / 180.0;
       row.coordination = 5.4;
       row.unbalanced_ratio = 2e-3;
       row.kinetic_energy_J = 1e-5;
       f << dss::history_row(row);
     }
+  }
+  if (!spec.angle_columns) {
+    // The two direction columns are the schema's last: cut them off every line.
+    std::ifstream in(root / "history.csv");
+    std::string text, line;
+    while (std::getline(in, line)) {
+      for (int k = 0; k < 2; ++k) line.erase(line.rfind(','));
+      text += line + "\n";
+    }
+    in.close();
+    open(root / "history.csv") << text;
   }
   if (spec.write_summary) {
     std::ofstream f = open(root / "summary.json");

@@ -20,6 +20,9 @@ struct SyntheticRun {
   double response_scale = 1.0;
   std::vector<double> chain_strains_pct = {0.0, 4.0};
   bool write_summary = true;
+  // false: a history.csv as written before the direction columns (sigma1_angle_deg,
+  // fabric_angle_deg) were added at its end.
+  bool angle_columns = true;
 };
 
 // Writes the folder (created if needed).
@@ -27,6 +30,11 @@ void write_synthetic_run(const std::string& dir, const SyntheticRun& spec = {});
 
 // The synthetic stress ratio at a strain, for response_scale 1 (the history multiplies it).
 double synthetic_stress_ratio(double gamma_pct);
+
+// The synthetic direction of the major principal stress at a strain, degrees from +z toward -x (0
+// at 0 %, turning toward 45); the history's fabric direction is synthetic_chain_direction_deg
+// less 90.
+double synthetic_sigma1_angle_deg(double gamma_pct);
 
 // The synthetic strong-chain direction at a strain, degrees from +x (90 at 0 %, tilting toward
 // 135 as gamma grows), which the rose must recover.

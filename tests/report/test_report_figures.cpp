@@ -72,8 +72,9 @@ TEST(Report, TwoRunsAndLabDataGiveEveryFigureAndAPageThatEmbedsThem) {
   o.out_dir = (fx.root / "out").string();
   const report::ReportResult r = report::make_report(o);
 
-  // 4 curve figures; per run 2 force-chain snapshots and 1 rose; each as PNG and SVG.
-  ASSERT_EQ(r.figures.size(), 2u * (4 + 2 * 3));
+  // 4 curve figures and the principal directions' rotation; per run 2 force-chain snapshots and 1
+  // rose; each as PNG and SVG.
+  ASSERT_EQ(r.figures.size(), 2u * (4 + 1 + 2 * 3));
   for (const std::string& f : r.figures) {
     const std::string bytes = slurp(f);
     if (fs::path(f).extension() == ".png") {
@@ -159,9 +160,9 @@ TEST(Report, ASeedGroupGetsItsBandFiguresBesideItsFirstSeedsFigures) {
                 (fx.root / "cyclic").string()};
   o.out_dir = (fx.root / "out").string();
   const report::ReportResult r = report::make_report(o);
-  // 4 curve figures, 2 band figures, 4 of the cyclic mode; for the group's first seed and the
-  // other run 2 snapshots and a rose each; PNG and SVG of every one.
-  EXPECT_EQ(r.figures.size(), 2u * (4 + 2 + 4 + 2 * 3));
+  // 4 curve figures, the rotation, 2 band figures, 4 of the cyclic mode; for the group's first
+  // seed and the other run 2 snapshots and a rose each; PNG and SVG of every one.
+  EXPECT_EQ(r.figures.size(), 2u * (4 + 1 + 2 + 4 + 2 * 3));
 
   for (const char* base : {"seed-band-stress-ratio", "seed-band-volumetric"}) {
     const std::string svg = slurp(fx.root / "out" / (std::string(base) + ".svg"));
@@ -196,6 +197,50 @@ TEST(Report, ASeedGroupGetsItsBandFiguresBesideItsFirstSeedsFigures) {
   EXPECT_NE(html.find("seed-band-volumetric.svg"), std::string::npos);
   EXPECT_NE(html.find("2 seeds (1, 2)"), std::string::npos);
   EXPECT_EQ(count(html, "<img"), r.figures.size() / 2);
+}
+
+TEST(Report, TheRotationFigureDrawsBothDirectionsOfEveryRunThatHasThem) {
+  // run100 and run200 have the direction columns; an older history (written before them) has
+  // none, and is left out of the figure; a report of older histories alone has no such figure.
+  Fixture fx;
+  test_fixture::SyntheticRun old;
+  old.case_id = "OLD-RUN";
+  old.angle_columns = false;
+  test_fixture::write_synthetic_run((fx.root / "old").string(), old);
+  report::ReportOptions o;
+  o.run_dirs = {(fx.root / "run100").string(), (fx.root / "old").string(),
+                (fx.root / "run200").string()};
+  o.out_dir = (fx.root / "out").string();
+  const report::ReportResult r = report::make_report(o);
+  const std::string svg = slurp(fx.root / "out/principal-rotation.svg");
+  for (const char* label : {"K5e5-F0.2-100-D-M (stress)", "K5e5-F0.2-100-D-M (fabric)",
+                            "K5e5-F0.2-200-D-M (stress)", "K5e5-F0.2-200-D-M (fabric)"}) {
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+  }
+  EXPECT_EQ(svg.find("OLD-RUN"), std::string::npos) << "no directions in its history";
+  EXPECT_NE(svg.find("Angle from vertical"), std::string::npos);
+  EXPECT_GT(slurp(fx.root / "out/principal-rotation.png").size(), 5000u);
+  EXPECT_FALSE(fs::exists(fx.root / "out/gnuplot/rotation1.dat")) << "run 1 is the old one";
+  const std::string html = slurp(r.html_path);
+  EXPECT_NE(html.find("principal-rotation.svg"), std::string::npos);
+
+  // The data are the history's columns, in degrees: at the last strain (10 %) the fixture's
+  // directions.
+  std::istringstream data(slurp(fx.root / "out/gnuplot/rotation0.dat"));
+  std::string line, last;
+  while (std::getline(data, line))
+    if (!line.empty() && line[0] != '#') last = line;
+  double g = 0.0, sigma1 = 0.0, fabric = 0.0;
+  std::istringstream(last) >> g >> sigma1 >> fabric;
+  EXPECT_DOUBLE_EQ(g, 10.0);
+  EXPECT_NEAR(sigma1, test_fixture::synthetic_sigma1_angle_deg(10.0), 1e-4);
+  EXPECT_NEAR(fabric, test_fixture::synthetic_chain_direction_deg(10.0) - 90.0, 1e-4);
+
+  o.run_dirs = {(fx.root / "old").string()};
+  o.out_dir = (fx.root / "out-old").string();
+  const report::ReportResult r_old = report::make_report(o);
+  EXPECT_EQ(r_old.figures.size(), 2u * (4 + 2 * 1 + 1));  // no rotation figure
+  EXPECT_FALSE(fs::exists(fx.root / "out-old/principal-rotation.png"));
 }
 
 int run_cli(const std::string& args, const fs::path& err) {

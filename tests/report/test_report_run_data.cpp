@@ -3,8 +3,10 @@
 // stay unique, and base64 / HTML / gnuplot quoting give the textbook answers.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "dss/sample.hpp"
 #include "io/input_error.hpp"
@@ -64,6 +66,8 @@ TEST(RunData, ReadsTheColumnsARunWrites) {
   s.delta_u_Pa = 4.5e3;
   s.r_u = 0.045;
   s.cycles = 1.5;
+  s.sigma1_angle_rad = std::numbers::pi / 6.0;
+  s.fabric_angle_rad = -std::numbers::pi / 4.0;
   {
     std::ofstream f(dir / "history.csv");
     f << dss::history_header() << dss::history_row(s);
@@ -84,7 +88,25 @@ TEST(RunData, ReadsTheColumnsARunWrites) {
   EXPECT_DOUBLE_EQ(r.delta_u_kPa, 4.5);
   EXPECT_DOUBLE_EQ(r.r_u, 0.045);
   EXPECT_DOUBLE_EQ(r.cycles, 1.5);
+  EXPECT_TRUE(run.has_principal_angles);
+  EXPECT_NEAR(r.sigma1_angle_deg, 30.0, 1e-4) << "written in degrees, 6 digits";
+  EXPECT_NEAR(r.fabric_angle_deg, -45.0, 1e-4);
   EXPECT_EQ(run.shear_mode, dss::ShearMode::drained) << "no summary, no case.toml: the default";
+}
+
+TEST(RunData, AHistoryWithoutTheDirectionColumnsStillReads) {
+  // As written before sigma1_angle_deg and fabric_angle_deg were added: the rest reads as ever,
+  // the directions are NaN and the run is marked as having none.
+  const fs::path dir = fresh_dir("no_angles");
+  test_fixture::SyntheticRun old;
+  old.angle_columns = false;
+  test_fixture::write_synthetic_run(dir.string(), old);
+  const report::RunData run = report::read_run(dir.string());
+  EXPECT_FALSE(run.has_principal_angles);
+  ASSERT_EQ(run.shear.size(), 400u);
+  EXPECT_NEAR(run.shear.back().gamma_pct, 10.0, 1e-9);
+  EXPECT_TRUE(std::isnan(run.shear.back().sigma1_angle_deg));
+  EXPECT_TRUE(std::isnan(run.shear.back().fabric_angle_deg));
 }
 
 TEST(RunData, ShearModeIsTyped) {
