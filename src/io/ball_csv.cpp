@@ -28,13 +28,15 @@ std::vector<std::string> split(const std::string& line) {
 }
 }  // namespace
 
-std::vector<BallRecord> read_ball_csv(const std::string& path) {
+std::vector<BallRecord> read_ball_csv(const std::string& path, BallColumns columns) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the ball file (does it exist?)", path));
-  return read_ball_csv(in, path);
+  return read_ball_csv(in, path, columns);
 }
 
-std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path) {
+std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path,
+                                      BallColumns columns) {
+  const bool velocities = columns == BallColumns::optional_velocity;
   std::string line;
   if (!std::getline(in, line))
     throw InputError(fmt::format("{}:1: empty file, expected a header", path));
@@ -45,7 +47,7 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
   for (int k = 0; k < 8; ++k) column[k] = -1;
   for (std::size_t c = 0; c < header.size(); ++c) {
     bool matched = false;
-    for (int k = 0; k < 8; ++k) {
+    for (int k = 0; k < (velocities ? 8 : 5); ++k) {
       const std::string& name = k < 5 ? required[k] : optional[k - 5];
       if (header[c] == name) {
         if (column[k] >= 0)
@@ -56,8 +58,8 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
     }
     if (!matched) {
       throw InputError(fmt::format(
-          "{}:1: unknown column \"{}\", expected id,x_m,y_m,z_m,radius_m[,vx_m_s,vy_m_s,vz_m_s]",
-          path, header[c]));
+          "{}:1: unknown column \"{}\", expected id,x_m,y_m,z_m,radius_m{}", path, header[c],
+          velocities ? "[,vx_m_s,vy_m_s,vz_m_s]" : " (no velocity columns)"));
     }
   }
   for (int k = 0; k < 5; ++k) {
@@ -95,6 +97,7 @@ std::vector<BallRecord> read_ball_csv(std::istream& in, const std::string& path)
       return v;
     };
     BallRecord b{};
+    b.line = line_no;
     const std::string& id_text = cells[column[0]];
     const auto r = std::from_chars(id_text.data(), id_text.data() + id_text.size(), b.id);
     if (r.ec != std::errc() || r.ptr != id_text.data() + id_text.size()) {

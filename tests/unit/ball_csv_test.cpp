@@ -65,6 +65,29 @@ TEST_F(BallCsv, VelocitiesDefaultToRest) {
   EXPECT_EQ(balls[0].velocity_m_s.z, 0.0);
 }
 
+TEST_F(BallCsv, RecordsEachBallsLine) {
+  test_files::write_text(path(), "id,x_m,y_m,z_m,radius_m\n1,0,0,0,0.001\n\n \n5,0,0,0.01,0.001\n");
+  const std::vector<io::BallRecord> balls = io::read_ball_csv(path());
+  ASSERT_EQ(balls.size(), 2u);
+  EXPECT_EQ(balls[0].line, 2u);
+  EXPECT_EQ(balls[1].line, 5u) << "blank lines count";
+}
+
+TEST_F(BallCsv, PositionsOnlyRefusesVelocityColumns) {
+  // A specimen's balls file ([specimen] balls_file) holds centres and radii only.
+  test_files::write_text(path(), "id,x_m,y_m,z_m,radius_m\n1,0,0,0,0.001\n");
+  EXPECT_EQ(io::read_ball_csv(path(), io::BallColumns::positions_only).size(), 1u);
+  test_files::write_text(path(),
+                         "id,x_m,y_m,z_m,radius_m,vx_m_s,vy_m_s,vz_m_s\n1,0,0,0,0.001,0,0,0\n");
+  try {
+    io::read_ball_csv(path(), io::BallColumns::positions_only);
+    FAIL() << "a velocity column was accepted";
+  } catch (const io::InputError& e) {
+    expect_parts(e.what(), {path() + ":1:", "unknown column \"vx_m_s\"",
+                            "expected id,x_m,y_m,z_m,radius_m (no velocity columns)"});
+  }
+}
+
 TEST_F(BallCsv, MissingColumn) {
   expect_parts(error_reading("id,x_m,y_m,z_m\n1,0,0,0\n"),
                {path() + ":1:", "missing column \"radius_m\""});
