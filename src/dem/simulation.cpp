@@ -195,6 +195,21 @@ void Simulation::scale_radii(double factor) {
   pass_->near.growth_m += growth;
 }
 
+void Simulation::grow_radii_towards(double target_m, double fraction) {
+  pass::sync_particles(particles_, *pass_);
+  pass_->state_current = false;
+  double growth = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const double r = particles_.radius_m[i];
+    const double density = particles_.mass_kg[i] / sphere_mass(r, 1.0);
+    const double r_new = fraction >= 1.0 ? target_m : r + (target_m - r) * fraction;
+    particles_.set_radius(i, r_new, density);
+    growth = std::max(growth, std::abs(r_new - r));
+  }
+  neighbors_.note_radius_growth(growth);
+  pass_->near.growth_m += growth;
+}
+
 std::size_t Simulation::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   const pass::PassState& s = *pass_;

@@ -57,6 +57,10 @@ class Simulation {
   const Particles& particles() const;
   // Changes every ball's radius by `factor`, keeping density (radius expansion).
   void scale_radii(double factor);
+  // Moves every ball's radius the given fraction of its way to `target_m` (1: to it exactly),
+  // keeping density: balls of different radii grown to one, each linearly from its own radius
+  // when the fraction of step s of n is 1 / (n - s + 1).
+  void grow_radii_towards(double target_m, double fraction);
 
   // --- Materials and walls.
   const MaterialTable& materials() const { return materials_; }
