@@ -14,6 +14,7 @@
 #include "dss/dss_run.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/scale.hpp"
+#include "dss/specimen.hpp"
 #include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "report/report.hpp"
@@ -218,13 +219,24 @@ int check_case(const RunOptions& o) {
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const dem::CriticalTimeStep crit = dss::critical_time_step(spec, r);
   const dem::CriticalTimeStep crit_gen =
-      dss::critical_time_step(dss::generation_stage_spec(spec), r / dss::radius_multiplier(spec));
+      dss::critical_time_step(dss::generation_stage_spec(spec), dss::start_radius_m(spec));
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
-  fmt::print(
-      "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
-      "multiplier {:.4f}\n",
-      spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
-      dss::radius_multiplier(spec));
+  if (spec.specimen.balls.empty()) {
+    fmt::print(
+        "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
+        "multiplier {:.4f}\n",
+        spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
+        dss::radius_multiplier(spec));
+  } else {
+    fmt::print(
+        "  {} balls from {} (smallest radius {:.4f} mm; {}), fill fraction {:.3f} at the final "
+        "radius (limit {:.2f})\n",
+        spec.specimen.n_balls, spec.specimen.balls_file, dss::start_radius_m(spec) * 1e3,
+        dss::given_at_final_radius(spec.specimen)
+            ? "all at the final radius: no growth, no settling"
+            : "grown to the final radius",
+        dss::fill_fraction(spec.specimen), dss::kMaxFillFraction);
+  }
   fmt::print(
       "  dt: generation {:.3g} s = {:.3f} x critical, consolidation {:.3g} s = {:.3f} x, "
       "shear {:.3g} s = {:.3f} x (critical {:.3g} s, {})\n",

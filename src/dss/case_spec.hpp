@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem/material.hpp"
+#include "dem/vec3.hpp"
 
 namespace dss {
 
@@ -17,6 +18,14 @@ namespace dss {
 // rigid horizontal rings each translating in x with its height (NGI wire-reinforced membrane,
 // ring-stack devices). Both are the same smooth cylinder until shearing starts.
 enum class LateralBoundary { cylinder, rings };
+
+// A ball of a specimen given ball by ball ([specimen] balls_file): its centre and its starting
+// radius; it grows from there to the final radius (ball_diameter_m / 2).
+struct GivenBall {
+  std::int64_t id;  // the file's, written to outputs as the ball's id
+  dem::Vec3 position_m;
+  double radius_m;
+};
 
 struct SpecimenSpec {
   double diameter_m = 0.070;
@@ -28,6 +37,11 @@ struct SpecimenSpec {
   LateralBoundary lateral = LateralBoundary::cylinder;
   double ring_height_m =
       0.002;  // rings: the consolidated height is split into rings about this high
+  // A specimen given ball by ball: the file the balls were read from, as found from the working
+  // folder ("": the balls are placed at random), and its balls, in the file's order (n_balls is
+  // their count). results/ reads and checks them; dss/ never opens the file.
+  std::string balls_file;
+  std::vector<GivenBall> balls;
   double density_kg_m3() const { return 1000.0 * specific_gravity; }
 };
 
@@ -132,6 +146,9 @@ struct MeasurementSpec {
 struct OutputSpec {
   std::vector<double> snapshot_gamma;  // strains (fractions) for force chains and VTK
   bool vtk = true;
+  // balls_generated.csv and balls_consolidated.csv (ball CSV: id, centre, radius) at the end of
+  // generation and of consolidation, each a specimen that [specimen] balls_file can start from.
+  bool balls_csv = false;
 };
 
 struct CaseSpec {
@@ -152,7 +169,8 @@ const char* shear_mode_name(ShearMode m);
 // The mode of such a name; nullopt for any other text.
 std::optional<ShearMode> shear_mode_from_name(const std::string& name);
 
-// Applies --scale S: diameter, height and measurement sphere radius times S, balls times S^3.
+// Applies --scale S: diameter, height and measurement sphere radius times S, balls times S^3
+// (scale_case refuses a given specimen, which cannot be scaled).
 void apply_scale(CaseSpec& spec, double scale);
 
 }  // namespace dss

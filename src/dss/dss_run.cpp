@@ -70,6 +70,7 @@ RunState DssRun::state() const {
 }
 
 void DssRun::next_stage(Stage stage) {
+  observer_.on_stage_end(*this, pos_.stage);
   const RunPosition done = pos_;
   pos_ = RunPosition{};
   pos_.stage = stage;

@@ -40,6 +40,9 @@ class RunObserver {
   virtual void on_progress(const RunProgress&) {}
   virtual void on_snapshot(const dem::Simulation&, double /*gamma*/) {}
   virtual void on_message(const std::string&) {}
+  // Called once a stage has ended, before the stage-end safe point (the engine holds the state
+  // the stage left).
+  virtual void on_stage_end(const DssRun&, Stage /*ended*/) {}
   // Called between two steps, where the run's state() is whole and a checkpoint of it resumes
   // to the same bits, and at each stage's end (stage_end). Called every step: keep it cheap. It
   // may throw to stop the run (an interrupt).

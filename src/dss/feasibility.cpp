@@ -29,6 +29,14 @@ double radius_multiplier(const CaseSpec& spec) {
   return std::max(1.0, std::cbrt(fill_fraction(spec.specimen) / kPlacementFillFraction));
 }
 
+double start_radius_m(const CaseSpec& spec) {
+  const std::vector<GivenBall>& balls = spec.specimen.balls;
+  if (balls.empty()) return 0.5 * spec.specimen.ball_diameter_m / radius_multiplier(spec);
+  double r = balls.front().radius_m;
+  for (const GivenBall& b : balls) r = std::min(r, b.radius_m);
+  return r;
+}
+
 dem::MaterialTable ball_materials(const CaseSpec& spec, double friction) {
   dem::Material m;
   m.density_kg_m3 = spec.specimen.density_kg_m3();

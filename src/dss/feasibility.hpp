@@ -28,6 +28,9 @@ std::int64_t max_balls(const SpecimenSpec& s);
 
 // The placement radius divisor: the case's, or the one giving kPlacementFillFraction.
 double radius_multiplier(const CaseSpec& spec);
+// The smallest radius the balls start the generation from (the lightest ball, which sets the
+// stage's critical time step): r / radius_multiplier, or a given specimen's smallest radius.
+double start_radius_m(const CaseSpec& spec);
 
 dem::MaterialTable ball_materials(const CaseSpec& spec, double friction);
 

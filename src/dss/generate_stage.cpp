@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <string>
 #include <utility>
 
 #include "dss/apparatus.hpp"
@@ -34,7 +35,7 @@ constexpr std::int64_t kCalmEvery = 100;
 void GenerateStage::run() {
   if (run_.pos_.phase == 0) place();
   if (run_.pos_.phase == 1) grow();
-  settle();
+  if (run_.pos_.phase == 2) settle();
   finish();
 }
 
@@ -51,9 +52,12 @@ void GenerateStage::sample_if_due(std::int64_t steps) {
 
 void GenerateStage::place() {
   const CaseSpec& spec = run_.spec_;
+  const bool given = !spec.specimen.balls.empty();
   const double r_final = 0.5 * spec.specimen.ball_diameter_m;
-  dem::Particles balls = place_balls(spec);
-  const double r0 = balls.radius_m.empty() ? r_final : balls.radius_m[0];
+  dem::Particles balls = given ? given_balls(spec) : place_balls(spec);
+  const double r0 = given                    ? start_radius_m(spec)
+                    : balls.radius_m.empty() ? r_final
+                                             : balls.radius_m[0];
   run_.solid_volume_m3_ = static_cast<double>(balls.size()) * 4.0 / 3.0 * std::numbers::pi *
                           r_final * r_final * r_final;
   dem::SimulationSettings settings;
@@ -64,15 +68,31 @@ void GenerateStage::place() {
       std::move(balls), ball_materials(generation_spec, spec.generation.friction),
       make_apparatus(spec), settings);
   const dem::CriticalTimeStep crit = critical_time_step(generation_spec, r0);
-  run_.observer_.on_message(fmt::format(
-      "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
-      "final radius {:.4f}; dt {:.3g} s = {:.3f} x critical {:.3g} s ({})",
-      std::as_const(*run_.sim_).particles().size(), r0 * 1e3, r_final / r0,
-      fill_fraction(spec.specimen), settings.dt_s, settings.dt_s / crit.dt_s, crit.dt_s,
-      crit.mode));
-  run_.record(run_.take_sample(Stage::generate));
+  const std::size_t n = std::as_const(*run_.sim_).particles().size();
+  const std::string time_step =
+      fmt::format("dt {:.3g} s = {:.3f} x critical {:.3g} s ({})", settings.dt_s,
+                  settings.dt_s / crit.dt_s, crit.dt_s, crit.mode);
   RunPosition& pos = run_.pos_;
-  pos.phase = 1;
+  const bool skip = given && given_at_final_radius(spec.specimen);
+  if (given) {
+    double r_max = 0.0;
+    for (const GivenBall& b : spec.specimen.balls) r_max = std::max(r_max, b.radius_m);
+    run_.observer_.on_message(fmt::format(
+        "generate: {} balls from {} (radius {:.4f} to {:.4f} mm; final radius {:.4f} mm), fill "
+        "fraction at the final radius {:.4f}; {}{}",
+        n, spec.specimen.balls_file, r0 * 1e3, r_max * 1e3, r_final * 1e3,
+        fill_fraction(spec.specimen), time_step,
+        skip ? "; growth skipped (the radii are already the final one) and settling too (the "
+               "balls start at rest): consolidation starts from the file's positions"
+             : ""));
+  } else {
+    run_.observer_.on_message(fmt::format(
+        "generate: {} balls placed at radius {:.4f} mm (multiplier {:.4f}), fill fraction at the "
+        "final radius {:.4f}; {}",
+        n, r0 * 1e3, r_final / r0, fill_fraction(spec.specimen), time_step));
+  }
+  run_.record(run_.take_sample(Stage::generate));
+  pos.phase = skip ? 3 : 1;
   pos.phase_steps = 0;
   pos.placement_radius_m = pos.radius_now_m = r0;
 }
@@ -83,12 +103,19 @@ void GenerateStage::grow() {
   dem::Simulation& sim = *run_.sim_;
   const double r0 = pos.placement_radius_m;
   const double r_final = 0.5 * run_.spec_.specimen.ball_diameter_m;
+  const bool given = !run_.spec_.specimen.balls.empty();
   while (pos.phase_steps < g.growth_steps) {
     const std::int64_t s = ++pos.phase_steps;
-    // Linear growth of the radius from r0 to r_final.
+    // Linear growth of the radius from r0 to r_final: placed balls all at once; given balls each
+    // from its own radius (the smallest is r0), which the fraction 1 / (steps left) of each one's
+    // way to r_final gives from its radius alone.
     const double r_next =
         r0 + (r_final - r0) * static_cast<double>(s) / static_cast<double>(g.growth_steps);
-    sim.scale_radii(r_next / pos.radius_now_m);
+    if (given) {
+      sim.grow_radii_towards(r_final, 1.0 / static_cast<double>(g.growth_steps - s + 1));
+    } else {
+      sim.scale_radii(r_next / pos.radius_now_m);
+    }
     pos.radius_now_m = r_next;
     sim.step();
     sample_if_due(s);
@@ -133,12 +160,20 @@ void GenerateStage::finish() {
   const GenerationSpec& g = run_.spec_.generation;
   const double speed = run_.pos_.mean_speed_m_s;
   check_health(*run_.sim_, Stage::generate);
-  run_.record(run_.take_sample(Stage::generate));
-  run_.observer_.on_message(fmt::format(
-      "generate: grown in {} steps, settled in {} steps to a mean speed {:.3g} mm/s{}",
-      g.growth_steps, run_.pos_.phase_steps, speed * 1e3,
-      speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)"
-                                 : ""));
+  if (run_.pos_.phase == 3) {
+    // A given specimen at its final radii: no step made, the placement's row is the stage's.
+    run_.observer_.on_message(
+        "generate: no growth and no settling (a given specimen at its "
+        "final radii, at rest)");
+  } else {
+    run_.record(run_.take_sample(Stage::generate));
+    run_.observer_.on_message(fmt::format(
+        "generate: grown in {} steps{}, settled in {} steps to a mean speed {:.3g} mm/s{}",
+        g.growth_steps, run_.spec_.specimen.balls.empty() ? "" : " from the file's radii",
+        run_.pos_.phase_steps, speed * 1e3,
+        speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)"
+                                   : ""));
+  }
   run_.next_stage(Stage::consolidate);
 }
 

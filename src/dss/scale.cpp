@@ -1,10 +1,20 @@
 #include "dss/scale.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+
+#include "dss/spec_error.hpp"
 
 namespace dss {
 
 ScaleNotes scale_case(CaseSpec& spec, double scale) {
+  if (!spec.specimen.balls.empty() && scale != 1.0) {
+    throw SpecError("specimen", "balls_file",
+                    fmt::format("--scale {}: the specimen is given ball by ball ({}) and cannot be "
+                                "scaled; expected no --scale (or --scale 1) with a balls_file",
+                                scale, spec.specimen.balls_file));
+  }
   apply_scale(spec, scale);
   return {fit_measurement_sphere(spec)};
 }

@@ -14,7 +14,8 @@ struct ScaleNotes {
   std::optional<double> sphere_reduced_from_m;  // the scaled radius, when it did not fit
 };
 
-// apply_scale(spec, scale), then the measurement sphere fitted (fit_measurement_sphere).
+// apply_scale(spec, scale), then the measurement sphere fitted (fit_measurement_sphere). A given
+// specimen ([specimen] balls_file) cannot be scaled: SpecError, unless scale is 1.
 ScaleNotes scale_case(CaseSpec& spec, double scale);
 
 // Reduces the measurement sphere to the largest that keeps half a ball's diameter from the caps

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -86,6 +87,25 @@ dem::Particles place_balls(const CaseSpec& spec) {
     p.add(static_cast<std::int64_t>(i + 1), centres[i], r0, s.density_kg_m3(), 0);
   }
   return p;
+}
+
+dem::Particles given_balls(const CaseSpec& spec) {
+  const SpecimenSpec& s = spec.specimen;
+  if (s.balls.empty() || static_cast<std::int64_t>(s.balls.size()) != s.n_balls) {
+    throw SpecError("specimen", "balls_file",
+                    fmt::format("{} holds {} balls, expected n_balls = {}", s.balls_file,
+                                s.balls.size(), s.n_balls));
+  }
+  dem::Particles p;
+  for (const GivenBall& b : s.balls) p.add(b.id, b.position_m, b.radius_m, s.density_kg_m3(), 0);
+  return p;
+}
+
+bool given_at_final_radius(const SpecimenSpec& s) {
+  const double r_final = 0.5 * s.ball_diameter_m;
+  return std::all_of(s.balls.begin(), s.balls.end(), [&](const GivenBall& b) {
+    return std::abs(b.radius_m - r_final) <= kFinalRadiusTolerance * r_final;
+  });
 }
 
 }  // namespace dss

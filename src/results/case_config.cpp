@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "dss/feasibility.hpp"
 #include "io/toml_reader.hpp"
 #include "results/case_keys.hpp"
+#include "results/given_specimen.hpp"
 
 namespace results {
 
@@ -58,9 +60,10 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
   }
   // Random sequential placement at the reduced radius jams near a fill of 0.38: a chosen
   // multiplier that asks for more cannot place the balls (the run would fail after a long search).
+  // A given specimen is not placed.
   const double m = dss::radius_multiplier(spec);
   const double placement_fill = fill / (m * m * m);
-  if (placement_fill > dss::kMaxPlacementFillFraction) {
+  if (sp.balls.empty() && placement_fill > dss::kMaxPlacementFillFraction) {
     throw io::InputError(fmt::format(
         "{}: found {}, with which the balls would be placed at a fill fraction of {:.3f}; expected "
         "at least {:.3f} (or 0, automatic) so that they can be placed at random without overlap "
@@ -100,7 +103,7 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at) {
     double ball_radius_m;  // the lightest ball of the stage sets its fastest mode
   };
   const Stage stages[] = {
-      {"generation", spec.generation.dt_s, r / m},
+      {"generation", spec.generation.dt_s, dss::start_radius_m(spec)},
       {"consolidation", spec.consolidation.dt_s, r},
       {"shear", spec.shear.dt_s, r},
   };
@@ -145,7 +148,14 @@ dss::CaseSpec read_case_table(const toml::table& root, const std::string& path) 
     t.finish();
   }
   top.finish();
-  check_physics(spec, KeyLocator(path, &root));
+  const KeyLocator at(path, &root);
+  if (!spec.specimen.balls_file.empty()) {
+    const toml::table* specimen = root.get_as<toml::table>("specimen");
+    const bool has_n = specimen && specimen->contains("n_balls");
+    read_given_balls(spec, at("specimen", "balls_file"),
+                     has_n ? std::optional<std::string>(at("specimen", "n_balls")) : std::nullopt);
+  }
+  check_physics(spec, at);
   return spec;
 }
 }  // namespace

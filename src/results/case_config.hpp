@@ -20,7 +20,9 @@ dss::CaseSpec read_case_text(const std::string& text, const std::string& name);
 // Re-checks the physical constraints after overrides such as --scale or --gamma-max.
 void check_case_physics(const dss::CaseSpec& spec, const std::string& path);
 
-// The fully resolved case as TOML (every key, with its value in the file's units).
+// The fully resolved case as TOML (every key, with its value in the file's units). A given
+// specimen's balls_file is written as held (the path from the working folder: a results folder's
+// case.toml names its own copy, start_run_folder).
 std::string case_to_toml(const dss::CaseSpec& spec);
 
 }  // namespace results

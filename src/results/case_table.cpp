@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdint>
+#include <filesystem>
 
 #include "dss/feasibility.hpp"
 #include "io/scene_config.hpp"
@@ -35,6 +36,39 @@ std::vector<Key<CaseSpec>> top_keys() {
   return {id};
 }
 
+// [specimen] balls_file: the name, found beside the case file; case_config.cpp reads the balls
+// (given_specimen.cpp) once the whole case is read, since their checks span keys.
+Key<dss::SpecimenSpec> balls_file_key() {
+  return {
+      [](io::TableReader& t, dss::SpecimenSpec& s) {
+        if (!t.has("balls_file")) return;
+        const std::string name = t.string("balls_file", "");
+        if (name.empty()) {
+          throw io::InputError(t.where("balls_file") +
+                               ": found \"\", expected the name of a ball CSV file (or no "
+                               "balls_file: the balls are placed at random)");
+        }
+        const std::filesystem::path p(name);
+        s.balls_file =
+            p.is_absolute()
+                ? name
+                : (std::filesystem::path(t.file()).parent_path() / p).lexically_normal().string();
+      },
+      [](const dss::SpecimenSpec& s) -> std::string {
+        if (s.balls_file.empty()) return "";
+        std::string quoted;
+        for (char c : s.balls_file) {
+          if (c == '"' || c == '\\') quoted += '\\';
+          quoted += c;
+        }
+        return fmt::format("balls_file = \"{}\"\n", quoted);
+      },
+      {"balls_file", "", "none", "",
+       "a ball CSV (`id,x_m,y_m,z_m,radius_m`, SI), relative to the case file: the run starts "
+       "from its centres and radii instead of random placement; `n_balls` is its count, "
+       "`--scale` is refused (see [A given specimen](#a-given-specimen-specimen-balls_file))"}};
+}
+
 std::vector<Key<dss::SpecimenSpec>> specimen_keys() {
   using S = dss::SpecimenSpec;
   using dss::LateralBoundary;
@@ -43,13 +77,15 @@ std::vector<Key<dss::SpecimenSpec>> specimen_keys() {
       number(&S::height_m, "height_mm", kMm, 20.0, kPositive,
              "the height the balls are generated in"),
       number(&S::ball_diameter_m, "ball_diameter_mm", kMm, 2.0, kPositive,
-             "less than the height and diameter"),
+             "less than the height and diameter; the final diameter of a `balls_file`'s balls"),
       integer(&S::n_balls, "n_balls", 10000, 1, 50'000'000,
-              fmt::format("refused if the balls would fill more than {:.2f} of the specimen",
+              fmt::format("refused if the balls would fill more than {:.2f} of the specimen; "
+                          "with a `balls_file`, the file's count (a different value is refused)",
                           dss::kMaxFillFraction)),
       number(&S::specific_gravity, "specific_gravity", kNoUnit, 2.67, kPositive,
              "density 1000 × this, kg/m³"),
-      integer(&S::seed, "seed", 1, 0, kNoMax, "same seed, same specimen"),
+      integer(&S::seed, "seed", 1, 0, kNoMax,
+              "same seed, same specimen (no effect with a `balls_file`)"),
       choice(&S::lateral, "lateral",
              {{"cylinder", LateralBoundary::cylinder}, {"rings", LateralBoundary::rings}},
              "cylinder",
@@ -58,6 +94,7 @@ std::vector<Key<dss::SpecimenSpec>> specimen_keys() {
              "same smooth cylinder until shearing starts ([MODES.md](MODES.md))"),
       number(&S::ring_height_m, "ring_height_mm", kMm, 2.0, kPositive,
              "`\"rings\"`: the consolidated height is split into round(h_c / this) equal rings"),
+      balls_file_key(),
   };
 }
 
@@ -73,7 +110,7 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
   return {
       shown_default(number(&S::radius_multiplier, "radius_multiplier", kNoUnit, 0.0, kNonNegative,
                            "0 (automatic) or ≥ 1; placement at radius r / m; automatic fills "
-                           "0.25 of the volume",
+                           "0.25 of the volume; not used with a `balls_file`",
                            check_radius_multiplier),
                     "0 (auto)"),
       number(&S::friction, "friction", kNoUnit, 0.0, kNonNegative,
@@ -83,12 +120,14 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
                            "fixed value keeps the specimen the same whatever `[contact]` "
                            "stiffness follows (see CALIBRATION.md)"),
                     "0 (= `[contact]`'s)"),
-      integer(&S::growth_steps, "growth_steps", 40000, 1, kNoMax),
+      integer(&S::growth_steps, "growth_steps", 40000, 1, kNoMax,
+              "with a `balls_file`, each ball grows from its own radius; no growth (nor settling) "
+              "when every radius is already the final one"),
       number(&S::settle_speed_m_s, "settle_speed_mm_per_s", kMmPerS, 0.1, kPositive,
              "mean ball speed that ends settling"),
       integer(&S::settle_max_steps, "settle_max_steps", 100000, 0, kNoMax),
       number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive,
-             "below the assembly bound for the placement radius"),
+             "below the assembly bound for the placement radius (a `balls_file`'s smallest)"),
       integer(&S::sample_every_steps, "sample_every_steps", 2000, 1, kNoMax,
               "history rows while generating"),
   };
@@ -247,6 +286,9 @@ std::vector<Key<dss::OutputSpec>> output_keys() {
       numbers(&S::snapshot_gamma, "snapshot_gamma_pct", kPct, {0.0, 4.0}, {0.0, 100.0},
               "strains of the force-chain and VTK snapshots (0 = end of consolidation)"),
       flag(&S::vtk, "vtk", true, "write VTK snapshots"),
+      flag(&S::balls_csv, "balls_csv", false,
+           "write `balls_generated.csv` and `balls_consolidated.csv`, the specimen at the end of "
+           "generation and of consolidation, each a `[specimen] balls_file`"),
   };
 }
 

@@ -24,7 +24,7 @@
 namespace results {
 
 // Bumped whenever the payload's layout changes; a reader refuses other versions.
-inline constexpr std::uint32_t kCheckpointFormat = 2;
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 // Checkpoints kept in DIR/checkpoint (the newest ones): one spare if the newest is damaged.
 inline constexpr int kKeptCheckpoints = 2;
 

@@ -27,10 +27,11 @@ void expect_mark(io::ByteReader& r, std::uint32_t m, const char* what) {
 }
 
 // --- the case -------------------------------------------------------------------------------
-static_assert(sizeof(dss::SpecimenSpec) == 64 && sizeof(dss::GenerationSpec) == 64 &&
-                  sizeof(dss::ContactSpec) == 48 && sizeof(dss::WallSpec) == 16 &&
-                  sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 184 &&
-                  sizeof(dss::CyclicSpec) == 96 && sizeof(dss::MeasurementSpec) == 8,
+static_assert(sizeof(dss::SpecimenSpec) == 120 && sizeof(dss::GivenBall) == 40 &&
+                  sizeof(dss::GenerationSpec) == 64 && sizeof(dss::ContactSpec) == 48 &&
+                  sizeof(dss::WallSpec) == 16 && sizeof(dss::ConsolidationSpec) == 80 &&
+                  sizeof(dss::ShearSpec) == 184 && sizeof(dss::CyclicSpec) == 96 &&
+                  sizeof(dss::MeasurementSpec) == 8,
               "a case field was added: encode it in encode_spec / decode_spec");
 
 template <class Stream, class Spec>
@@ -39,6 +40,7 @@ void spec_fields(Stream& s, Spec& c) {
   auto& sp = c.specimen;
   s.value(sp.diameter_m), s.value(sp.height_m), s.value(sp.ball_diameter_m), s.value(sp.n_balls);
   s.value(sp.specific_gravity), s.value(sp.seed), s.value(sp.lateral), s.value(sp.ring_height_m);
+  s.values(sp.balls);  // sp.balls_file: a string, in encode_checkpoint / decode_checkpoint
   auto& g = c.generation;
   s.value(g.radius_multiplier), s.value(g.friction), s.value(g.stiffness_N_per_m),
       s.value(g.growth_steps);
@@ -68,7 +70,7 @@ void spec_fields(Stream& s, Spec& c) {
   s.value(sh.cylinder_holds_volume);
   s.value(c.measurement.sphere_radius_m);
   s.values(c.output.snapshot_gamma);
-  s.value(c.output.vtk);
+  s.value(c.output.vtk), s.value(c.output.balls_csv);
   s.value(c.scale);
 }
 
@@ -288,6 +290,7 @@ std::vector<char> encode_checkpoint(const dss::CaseSpec& spec, const dss::RunSta
   io::ByteWriter w;
   mark(w, kSpecMark);
   w.text(spec.id);
+  w.text(spec.specimen.balls_file);
   spec_fields(w, spec);
   mark(w, kSimMark);
   encode_sim(w, sim);
@@ -307,6 +310,7 @@ Checkpoint decode_checkpoint(const std::vector<char>& payload) {
   Checkpoint c;
   expect_mark(r, kSpecMark, "case");
   c.spec.id = r.text();
+  c.spec.specimen.balls_file = r.text();
   spec_fields(r, c.spec);
   expect_mark(r, kSimMark, "engine");
   c.sim = decode_sim(r);

@@ -8,6 +8,7 @@
 #include "io/output_dir.hpp"
 #include "results/case_config.hpp"
 #include "results/force_chains.hpp"
+#include "results/given_specimen.hpp"
 
 namespace results {
 
@@ -33,7 +34,15 @@ void start_run_folder(const std::string& dir, const dss::CaseSpec& spec, bool fo
   }
   io::prepare_output_dir(dir, force);
   remove_checkpoints(dir);
-  io::write_file_atomically(dir + "/case.toml", case_to_toml(spec));
+  if (spec.specimen.balls.empty()) {
+    io::write_file_atomically(dir + "/case.toml", case_to_toml(spec));
+    return;
+  }
+  // A given specimen: its balls copied into the folder, which the folder's case.toml names.
+  write_specimen_csv(dir + "/" + kGivenBallsFile, spec.specimen.balls);
+  dss::CaseSpec here = spec;
+  here.specimen.balls_file = kGivenBallsFile;
+  io::write_file_atomically(dir + "/case.toml", case_to_toml(here));
 }
 
 RunRecorder::RunRecorder(const std::string& dir, bool vtk, double checkpoint_every_s,
@@ -101,6 +110,15 @@ void RunRecorder::on_snapshot(const dem::Simulation& sim, double gamma) {
   on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/{}{}", 100.0 * gamma,
                          force_chain_file_name(100.0 * gamma),
                          vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
+}
+
+void RunRecorder::on_stage_end(const dss::DssRun& run, dss::Stage ended) {
+  if (!spec_.output.balls_csv || ended == dss::Stage::shear) return;
+  const std::string name =
+      ended == dss::Stage::generate ? kGeneratedBallsFile : kConsolidatedBallsFile;
+  write_specimen_csv(dir_ + "/" + name, run.simulation());
+  on_message(fmt::format("{}: the specimen's balls written to {} (a [specimen] balls_file)",
+                         dss::stage_name(ended), name));
 }
 
 void RunRecorder::on_message(const std::string& text) {

@@ -1,8 +1,8 @@
 // RunRecorder: the files a DSS run writes into its results folder (docs/RELIABILITY.md):
 // history.csv (a row per sample), log.txt (the run's messages), the checkpoints (every
 // checkpoint_every_s of wall time and at each stage's end), force chains and VTK snapshots at the
-// chosen strains, and summary.json at the end. It is the run's observer; the program derives from
-// it to show the progress and to stop on an interrupt.
+// chosen strains, the specimen's ball CSVs if asked, and summary.json at the end. It is the run's
+// observer; the program derives from it to show the progress and to stop on an interrupt.
 #pragma once
 
 #include <chrono>
@@ -17,9 +17,17 @@
 
 namespace results {
 
-// Makes `dir` ready for a new run and writes its case.toml. A folder holding a run's checkpoint
-// is refused (io::InputError: that run may be resumed) unless `force`, which removes the old
-// checkpoints so that none can be resumed into the new run.
+// The ball CSVs of a results folder: a given specimen's balls (a copy of its balls_file, which
+// the folder's case.toml names), and with [output] balls_csv the specimen at the end of
+// generation and of consolidation.
+inline constexpr const char* kGivenBallsFile = "balls_given.csv";
+inline constexpr const char* kGeneratedBallsFile = "balls_generated.csv";
+inline constexpr const char* kConsolidatedBallsFile = "balls_consolidated.csv";
+
+// Makes `dir` ready for a new run and writes its case.toml (and a given specimen's
+// balls_given.csv). A folder holding a run's checkpoint is refused (io::InputError: that run may
+// be resumed) unless `force`, which removes the old checkpoints so that none can be resumed into
+// the new run.
 void start_run_folder(const std::string& dir, const dss::CaseSpec& spec, bool force);
 
 class RunRecorder : public dss::RunObserver {
@@ -34,6 +42,8 @@ class RunRecorder : public dss::RunObserver {
   void on_safe_point(const dss::DssRun& run, bool stage_end) override;
   // Force chains (for `report`) and, if asked, VTK snapshots (for ParaView).
   void on_snapshot(const dem::Simulation& sim, double gamma) override;
+  // With [output] balls_csv, the specimen's balls at the end of generation and of consolidation.
+  void on_stage_end(const dss::DssRun& run, dss::Stage ended) override;
   // Into log.txt.
   void on_message(const std::string& text) override;
 

@@ -1,7 +1,8 @@
 // Never lose a result: a run killed with SIGKILL at several points (in each stage), resumed each
 // time from its newest checkpoint, ends with the same history.csv (byte for byte) and the same
-// summary.json (every key but the two wall-time ones) as the run left alone; SIGINT writes a
-// checkpoint and exits 130; a damaged newest checkpoint is passed over for the one before.
+// summary.json (every key but the two wall-time ones) as the run left alone (a given specimen
+// too, killed while it grows); SIGINT writes a checkpoint and exits 130; a damaged newest
+// checkpoint is passed over for the one before.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -194,6 +195,30 @@ INSTANTIATE_TEST_SUITE_P(Modes, ResumeInShear,
                          [](const testing::TestParamInfo<const char*>& info) {
                            return std::string(info.param);
                          });
+
+// A given specimen ([specimen] balls_file: tiny_given_balls.csv, radii of 0.70 to 0.90 mm) grows
+// each ball from its own radius to the final one, a law of the radius reached alone: killed while
+// growing and resumed, it ends with the same bits.
+class ResumeGiven : public Resume {
+ protected:
+  std::string case_file() const override {
+    return std::string(DSSDEM_SOURCE_DIR) + "/tests/reliability/tiny_given_case.toml";
+  }
+};
+
+TEST_F(ResumeGiven, KilledWhileGrowingResumesToTheSameBits) {
+  const fs::path dir = work() / "killed_growing";
+  const fs::path log = work() / "killed_growing.log";
+  const pid_t pid = start({"run", case_file(), "--out", dir.string(), "--threads", "1", "--quiet",
+                           "--checkpoint-every", "0.02"},
+                          log);
+  ASSERT_GT(pid, 0);
+  ASSERT_EQ(signal_at_checkpoint(pid, dir, 5000, SIGKILL), 128 + SIGKILL) << slurp(log);
+  EXPECT_LT(newest_checkpoint_step(dir), 20000) << "the kill landed after the 20,000 growth steps";
+  EXPECT_TRUE(fs::exists(dir / "balls_given.csv"));
+  ASSERT_EQ(run({"resume", dir.string(), "--threads", "1", "--quiet"}, log), 0) << slurp(log);
+  expect_same_results(dir);
+}
 
 TEST_F(Resume, InterruptWritesACheckpointAndExits130) {
   const fs::path dir = work() / "interrupted";

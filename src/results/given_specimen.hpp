@@ -1,0 +1,31 @@
+// A specimen given ball by ball ([specimen] balls_file, docs/CASE-FILES.md): its ball CSV (header
+// id,x_m,y_m,z_m,radius_m, SI units) read and checked against the case's specimen, and the ball
+// CSV of a run's specimen written for a later run to start from.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/simulation.hpp"
+#include "dss/case_spec.hpp"
+
+namespace results {
+
+// Reads spec.specimen.balls_file into spec.specimen.balls and sets n_balls to their count.
+// `at` names the key for messages ("case.toml:4: [specimen] balls_file"); `n_balls_at` names the
+// case's own n_balls key when the case has one (its value must then be the file's count).
+// Throws io::InputError naming the balls file, its line and column, what was found and what was
+// expected: the file's own defects (io::read_ball_csv), a radius above the final one, a ball
+// outside the cylinder or past a cap's plane, two balls pressing into each other by more than
+// dss::kGivenOverlapFraction of the smaller radius.
+void read_given_balls(dss::CaseSpec& spec, const std::string& at,
+                      const std::optional<std::string>& n_balls_at);
+
+// The balls as a ball CSV a balls_file can name, in the order of their ids' creation (the
+// engine's tags), each number with 17 significant digits so that it reads back the same.
+void write_specimen_csv(const std::string& path, const dem::Simulation& sim);
+void write_specimen_csv(const std::string& path, const std::vector<dss::GivenBall>& balls);
+
+}  // namespace results
