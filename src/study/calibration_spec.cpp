@@ -11,6 +11,7 @@
 #include "io/input_error.hpp"
 #include "io/toml_reader.hpp"
 #include "results/case_config.hpp"
+#include "study/case_variant.hpp"
 #include "study/child_runs.hpp"
 
 namespace study {
@@ -105,6 +106,20 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   const dss::CaseSpec base = results::read_case(s.base_case_path);
   s.base_id = base.id;
   s.base_case_text = read_text_file(s.base_case_path);
+  if (!base.specimen.balls_file.empty()) {
+    // A given specimen: the runs' cases live elsewhere, so they name its file from anywhere; and
+    // it cannot be scaled.
+    if (s.scale && *s.scale != 1.0) {
+      throw io::InputError(fmt::format(
+          "{}: found {}, but the base case {} gives its specimen ball by ball ([specimen] "
+          "balls_file), which cannot be scaled; expected no scale",
+          cal.where("scale"), *s.scale, s.base_case_path));
+    }
+    s.base_case_text =
+        edit_case(s.base_case_text, s.base_case_path,
+                  {{"specimen.balls_file",
+                    fs::absolute(base.specimen.balls_file).lexically_normal().string()}});
+  }
 
   std::vector<io::TableReader> labs = top.array_of_tables("lab");
   if (labs.empty()) {

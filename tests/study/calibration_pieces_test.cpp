@@ -199,6 +199,39 @@ TEST(CalibrateSpec, BadInputIsRefusedWithFileLineAndKey) {
   EXPECT_FALSE(std::filesystem::exists(scratch("bad-out"))) << "nothing is written for bad input";
 }
 
+TEST(CalibrateSpec, AGivenSpecimenIsNamedFromAnywhereAndNotScaled) {
+  // The runs' cases are written into the calibration's folder: a base case's balls_file (relative
+  // to the base case) is named there by its absolute path.
+  const std::string base = kSource + "/tests/reliability/tiny_given_case.toml";
+  const std::string text = "[calibration]\nbase_case = \"" + base + "\"\n[[lab]]\nfile = \"" +
+                           kSource +
+                           "/cases/lab/GLS-2mm-100-D-M.csv\"\n[[parameter]]\n"
+                           "keys = \"contact.friction\"\nmin = 0.1\nmax = 0.3\n";
+  const std::string spec_file = scratch("given.toml");
+  test_files::write_text(spec_file, text);
+  const study::CalibrationSpec spec = study::read_calibration_spec(spec_file);
+  const std::string balls =
+      std::filesystem::path(kSource + "/tests/reliability/tiny_given_balls.csv")
+          .lexically_normal()
+          .string();
+  EXPECT_NE(spec.base_case_text.find("balls_file = '" + balls + "'"), std::string::npos)
+      << spec.base_case_text;
+  const dss::CaseSpec elsewhere =
+      results::read_case_text(spec.base_case_text, scratch("elsewhere/case.toml"));
+  EXPECT_EQ(elsewhere.specimen.n_balls, 180);
+
+  test_files::write_text(spec_file,
+                         "[calibration]\nscale = 0.5\n" + text.substr(text.find('\n') + 1));
+  try {
+    study::read_calibration_spec(spec_file);
+    FAIL() << "a scale of a given specimen was not refused";
+  } catch (const io::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("given.toml:2: [calibration] scale: found 0.5"), std::string::npos) << what;
+    EXPECT_NE(what.find("cannot be scaled"), std::string::npos) << what;
+  }
+}
+
 // The whole verb on the reliability tests' 180-ball case, small enough to run under the
 // sanitizers (where CalibrateSynthetic, 30 runs of 429 balls, is left out): a lab file from a run,
 // a design batch, the optimiser, the outputs, and a rerun that runs nothing.
