@@ -14,6 +14,7 @@
 #include "dss/dss_run.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/scale.hpp"
+#include "dss/specimen.hpp"
 #include "dssdem_version.hpp"
 #include "io/input_error.hpp"
 #include "report/report.hpp"
@@ -219,11 +220,22 @@ int check_case(const RunOptions& o) {
   // Reads and checks only: it opens nothing for writing.
   const dss::CaseSpec spec = load_case(o);
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
-  fmt::print(
-      "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
-      "multiplier {:.4f}\n",
-      spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
-      dss::radius_multiplier(spec));
+  if (spec.specimen.balls.empty()) {
+    fmt::print(
+        "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
+        "multiplier {:.4f}\n",
+        spec.specimen.n_balls, dss::fill_fraction(spec.specimen), dss::kMaxFillFraction,
+        dss::radius_multiplier(spec));
+  } else {
+    fmt::print(
+        "  {} balls from {} (smallest radius {:.4f} mm; {}), fill fraction {:.3f} at the final "
+        "radius (limit {:.2f})\n",
+        spec.specimen.n_balls, spec.specimen.balls_file, dss::start_radius_m(spec) * 1e3,
+        dss::given_at_final_radius(spec.specimen)
+            ? "all at the final radius: no growth, no settling"
+            : "grown to the final radius",
+        dss::fill_fraction(spec.specimen), dss::kMaxFillFraction);
+  }
   for (const dss::StageTimeStep& s : dss::stage_time_steps(spec)) {
     fmt::print(
         "  dt {}: {:.3g} s = {:.3f} x the assembly bound {:.3g} s ({}); refused above {:.3g} s "

@@ -29,6 +29,14 @@ double radius_multiplier(const CaseSpec& spec) {
   return std::max(1.0, std::cbrt(fill_fraction(spec.specimen) / kPlacementFillFraction));
 }
 
+double start_radius_m(const CaseSpec& spec) {
+  const std::vector<GivenBall>& balls = spec.specimen.balls;
+  if (balls.empty()) return 0.5 * spec.specimen.ball_diameter_m / radius_multiplier(spec);
+  double r = balls.front().radius_m;
+  for (const GivenBall& b : balls) r = std::min(r, b.radius_m);
+  return r;
+}
+
 dem::MaterialTable ball_materials(const CaseSpec& spec, double friction) {
   dem::Material m;
   m.density_kg_m3 = spec.specimen.density_kg_m3();
@@ -84,7 +92,7 @@ dem::CriticalTimeStep measured_limit(const CaseSpec& spec, double ball_radius_m)
 std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
   const double r = 0.5 * spec.specimen.ball_diameter_m;
   const CaseSpec g = generation_stage_spec(spec);
-  const double rg = r / radius_multiplier(spec);
+  const double rg = start_radius_m(spec);  // the placement radius, or a given ball's smallest
   const dem::CriticalTimeStep pair = single_contact_time_step(g, rg), dense = measured_limit(g, r);
   const dem::CriticalTimeStep single = single_contact_time_step(spec, r);
   return {{"generation", spec.generation.dt_s, critical_time_step(g, rg),

@@ -28,7 +28,9 @@ void check_case_physics(const dss::CaseSpec& spec, const std::string& path,
 // above the assembly bound (refused only above the refusal limit).
 std::vector<std::string> time_step_warnings(const dss::CaseSpec& spec);
 
-// The fully resolved case as TOML (every key, with its value in the file's units).
+// The fully resolved case as TOML (every key, with its value in the file's units). A given
+// specimen's balls_file is written as held (the path from the working folder: a results folder's
+// case.toml names its own copy, start_run_folder).
 std::string case_to_toml(const dss::CaseSpec& spec);
 
 }  // namespace results
