@@ -97,3 +97,36 @@ TEST(CaseConfig, CheckVerbExitCodes) {
 }
 
 }  // namespace
+
+namespace {
+
+// The time-step check refuses only what the measurements showed unstable (docs/PHYSICS.md,
+// "Measured stability limits"): above the Z = 6 assembly bound it warns.
+TEST(CaseConfig, TimeStepRefusedOnlyAboveTheMeasuredLimit) {
+  // A shear dashpot of 0.35 at the paper's 1e-6 s: 1.7 x the Z = 6 bound (0.59e-6 s) but below
+  // the measured limit (stable at 1.05e-6 s): accepted, with a warning for consolidation.
+  const dss::CaseSpec half = results::read_case(
+      write_case("shear035.toml", "id = \"x\"\n[contact]\nshear_damping_ratio = 0.35\n"));
+  const std::vector<std::string> w = results::time_step_warnings(half);
+  ASSERT_FALSE(w.empty());
+  EXPECT_NE(w.front().find("assembly bound"), std::string::npos) << w.front();
+  bool consolidation = false;
+  for (const std::string& s : w) consolidation |= s.rfind("[consolidation] dt_s", 0) == 0;
+  EXPECT_TRUE(consolidation);
+  // 0.7 on the shear dashpot at 1e-6 s: measured unstable above 0.59-0.66e-6 s, so refused.
+  const std::string full = error_of("id = \"x\"\n[contact]\nshear_damping_ratio = 0.7\n");
+  EXPECT_NE(full.find("[consolidation] dt_s"), std::string::npos) << full;
+  EXPECT_NE(full.find("measured limit"), std::string::npos) << full;
+  // Growth at 1e-6 s with F = 0.2 and a radius multiplier of 2: the balls are apart while small,
+  // and dense only at the final radius, where 1e-6 s is below the measured limit.
+  const dss::CaseSpec grow = results::read_case(write_case(
+      "grow.toml",
+      "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[generation]\nfriction = 0.2\n"
+      "radius_multiplier = 2.0\ndt_s = 1.0e-6\n"));
+  EXPECT_DOUBLE_EQ(grow.generation.dt_s, 1.0e-6);
+  // The paper's reference case: no warning at all (its steps are below the Z = 6 bound).
+  EXPECT_TRUE(results::time_step_warnings(results::read_case(write_case("min.toml", kMinimal)))
+                  .empty());
+}
+
+}  // namespace
