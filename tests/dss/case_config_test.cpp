@@ -119,14 +119,14 @@ TEST(CaseConfig, TimeStepRefusedOnlyAboveTheMeasuredLimit) {
   EXPECT_NE(full.find("measured limit"), std::string::npos) << full;
   // Growth at 1e-6 s with F = 0.2 and a radius multiplier of 2: the balls are apart while small,
   // and dense only at the final radius, where 1e-6 s is below the measured limit.
-  const dss::CaseSpec grow = results::read_case(write_case(
-      "grow.toml",
-      "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[generation]\nfriction = 0.2\n"
-      "radius_multiplier = 2.0\ndt_s = 1.0e-6\n"));
+  const dss::CaseSpec grow = results::read_case(
+      write_case("grow.toml",
+                 "id = \"x\"\n[contact]\nshear_damping_ratio = 0.0\n[generation]\nfriction = 0.2\n"
+                 "radius_multiplier = 2.0\ndt_s = 1.0e-6\n"));
   EXPECT_DOUBLE_EQ(grow.generation.dt_s, 1.0e-6);
   // The paper's reference case: no warning at all (its steps are below the Z = 6 bound).
-  EXPECT_TRUE(results::time_step_warnings(results::read_case(write_case("min.toml", kMinimal)))
-                  .empty());
+  EXPECT_TRUE(
+      results::time_step_warnings(results::read_case(write_case("min.toml", kMinimal))).empty());
 }
 
 }  // namespace
