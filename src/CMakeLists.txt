@@ -77,6 +77,7 @@ add_library(dssdem_results
   results/case_keys.cpp
   results/case_table.cpp
   results/given_specimen.cpp
+  results/specimen_csv.cpp
   results/run_outputs.cpp
   results/checkpoint_codec.cpp
   results/checkpoint_store.cpp

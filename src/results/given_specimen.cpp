@@ -8,7 +8,6 @@
 
 #include "dss/specimen.hpp"
 #include "io/ball_csv.hpp"
-#include "io/ball_csv_writer.hpp"
 #include "io/input_error.hpp"
 
 namespace results {
@@ -124,25 +123,6 @@ void read_given_balls(dss::CaseSpec& spec, const std::string& at,
   s.balls.clear();
   s.balls.reserve(balls.size());
   for (const io::BallRecord& b : balls) s.balls.push_back({b.id, b.position_m, b.radius_m});
-}
-
-void write_specimen_csv(const std::string& path, const dem::Simulation& sim) {
-  const dem::Particles& p = sim.particles();
-  std::vector<dss::GivenBall> balls(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    balls[p.tag[i]] = {p.id[i], p.position_m[i], p.radius_m[i]};
-  }
-  write_specimen_csv(path, balls);
-}
-
-void write_specimen_csv(const std::string& path, const std::vector<dss::GivenBall>& balls) {
-  std::vector<io::BallRecord> records(balls.size());
-  for (std::size_t i = 0; i < balls.size(); ++i) {
-    records[i].id = balls[i].id;
-    records[i].position_m = balls[i].position_m;
-    records[i].radius_m = balls[i].radius_m;
-  }
-  io::write_ball_csv(path, records, false);
 }
 
 }  // namespace results

@@ -1,6 +1,6 @@
 // A specimen given ball by ball ([specimen] balls_file, docs/CASE-FILES.md): its ball CSV (header
-// id,x_m,y_m,z_m,radius_m, SI units) read and checked against the case's specimen, and the ball
-// CSV of a run's specimen written for a later run to start from.
+// id,x_m,y_m,z_m,radius_m, SI units) read and checked against the case's specimen. The writer of
+// such a file from a run is specimen_csv.hpp.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "dem/simulation.hpp"
 #include "dss/case_spec.hpp"
 
 namespace results {
@@ -22,10 +21,5 @@ namespace results {
 // dss::kGivenOverlapFraction of the smaller radius.
 void read_given_balls(dss::CaseSpec& spec, const std::string& at,
                       const std::optional<std::string>& n_balls_at);
-
-// The balls as a ball CSV a balls_file can name, in the order of their ids' creation (the
-// engine's tags), each number with 17 significant digits so that it reads back the same.
-void write_specimen_csv(const std::string& path, const dem::Simulation& sim);
-void write_specimen_csv(const std::string& path, const std::vector<dss::GivenBall>& balls);
 
 }  // namespace results

@@ -8,7 +8,7 @@
 #include "io/output_dir.hpp"
 #include "results/case_config.hpp"
 #include "results/force_chains.hpp"
-#include "results/given_specimen.hpp"
+#include "results/specimen_csv.hpp"
 
 namespace results {
 

@@ -8,7 +8,8 @@ if(DSSDEM_FUZZ)
   add_library(dssdem_parsers_fuzz STATIC
     ${src}/io/toml_reader.cpp ${src}/results/case_config.cpp ${src}/results/case_keys.cpp
     ${src}/results/case_table.cpp ${src}/io/scene_config.cpp
-    ${src}/io/ball_csv.cpp ${src}/dss/feasibility.cpp ${src}/dss/case_spec.cpp
+    ${src}/io/ball_csv.cpp ${src}/results/given_specimen.cpp
+    ${src}/dss/feasibility.cpp ${src}/dss/case_spec.cpp
     ${src}/dem/time_step.cpp ${src}/dem/particles.cpp ${src}/dem/material.cpp ${src}/dem/walls.cpp)
   target_include_directories(dssdem_parsers_fuzz PUBLIC ${src})
   target_link_libraries(dssdem_parsers_fuzz PUBLIC PkgConfig::TOMLPP fmt::fmt PRIVATE dssdem_warnings)
