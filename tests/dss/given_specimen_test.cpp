@@ -253,13 +253,15 @@ TEST(GivenSpecimen, RoundTripThroughARunsGeneratedBalls) {
   EXPECT_EQ(seen.samples[0].kinetic_energy_J, 0.0);
   const nlohmann::json sa = nlohmann::json::parse(test_files::read_text(dir / "A/summary.json"));
   const nlohmann::json sb = nlohmann::json::parse(test_files::read_text(dir / "B/summary.json"));
-  // The consolidated specimen is A's within what the lost velocities and the order of summation
-  // make of it: the whole specimen's void ratio to 1e-3 of itself, the 2.5 mm sphere's (a few
-  // dozen balls) to 0.05.
-  EXPECT_NEAR(sb["e_c_global"].get<double>(), sa["e_c_global"].get<double>(),
-              1e-3 * sa["e_c_global"].get<double>());
+  // The consolidated specimen is A's within what the lost velocities and contact history make of
+  // it: the dynamics are chaotic, so B is another trajectory from the same positions. Measured:
+  // B's whole-specimen void ratio and height differ from A's by 1e-4 and 0.0003 mm in the native
+  // build, by 0.0032 and 0.012 mm in the sanitizers' (other rounding), while six seeds of this
+  // case (other placements) spread with sd 0.016 and 0.060 mm. The tolerances, half those sds,
+  // tell the same specimen from another one; the 2.5 mm sphere (a few dozen balls) to 0.05.
+  EXPECT_NEAR(sb["e_c_global"].get<double>(), sa["e_c_global"].get<double>(), 0.008);
   EXPECT_NEAR(sb["e_c"].get<double>(), sa["e_c"].get<double>(), 0.05);
-  EXPECT_NEAR(sb["height_c_mm"].get<double>(), sa["height_c_mm"].get<double>(), 0.01);
+  EXPECT_NEAR(sb["height_c_mm"].get<double>(), sa["height_c_mm"].get<double>(), 0.03);
 }
 
 }  // namespace
