@@ -127,7 +127,8 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
              "mean ball speed that ends settling"),
       integer(&S::settle_max_steps, "settle_max_steps", 100000, 0, kNoMax),
       number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive,
-             "below the assembly bound for the placement radius (a `balls_file`'s smallest)"),
+             "refused above the measured stability limit, warned above the assembly bound for the "
+             "placement radius (a `balls_file`'s smallest); PHYSICS.md"),
       integer(&S::sample_every_steps, "sample_every_steps", 2000, 1, kNoMax,
               "history rows while generating"),
   };
@@ -182,7 +183,8 @@ std::vector<Key<dss::ConsolidationSpec>> consolidation_keys() {
   return {
       number(&S::sigma_zz_Pa, "sigma_zz_kPa", kKPa, 100.0, kPositive, "target vertical stress"),
       number(&S::platen_speed_m_s, "platen_speed_mm_per_s", kMmPerS, 2.0, kPositive, "each cap"),
-      number(&S::dt_s, "dt_s", kSeconds, 1.0e-6, kPositive, "below the assembly bound"),
+      number(&S::dt_s, "dt_s", kSeconds, 1.0e-6, kPositive,
+             "refused above the measured stability limit, warned above the assembly bound"),
       number(&S::wall_friction, "wall_friction", kNoUnit, 0.0, kNonNegative,
              "caps and lateral wall"),
       number(&S::servo_alpha, "servo_alpha", kNoUnit, 0.5, kUpToOne, "PFC servo relaxation factor"),
@@ -212,7 +214,8 @@ std::vector<Key<dss::ShearSpec>> shear_keys() {
              "`gamma_max_pct`; cyclic: see `[cyclic]` ([MODES.md](MODES.md))"),
       number(&S::rate_per_s, "rate_per_s", kRadPerS, 2.5, kPositive,
              "rotation rate of the lateral wall; not used by cyclic shearing"),
-      number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive, "below the assembly bound"),
+      number(&S::dt_s, "dt_s", kSeconds, 0.5e-6, kPositive,
+             "refused above the measured stability limit, warned above the assembly bound"),
       number(&S::gamma_max, "gamma_max_pct", kPct, 10.0, {0.0, 100.0, false, false},
              "final boundary shear strain; cyclic: the run stops if |γ| reaches it"),
       number(&S::cap_friction, "cap_friction", kNoUnit, 10.0, kNonNegative),
