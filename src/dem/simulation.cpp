@@ -181,33 +181,28 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
   pass_->thread_share = std::move(shares);
 }
 
-void Simulation::scale_radii(double factor) {
+template <class NewRadius>
+void Simulation::set_radii(NewRadius new_radius) {
   pass::sync_particles(particles_, *pass_);
   pass_->state_current = false;
   double growth = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const double r = particles_.radius_m[i];
     const double density = particles_.mass_kg[i] / sphere_mass(r, 1.0);
-    particles_.set_radius(i, r * factor, density);
-    growth = std::max(growth, std::abs(r * factor - r));
-  }
-  neighbors_.note_radius_growth(growth);
-  pass_->near.growth_m += growth;
-}
-
-void Simulation::grow_radii_towards(double target_m, double fraction) {
-  pass::sync_particles(particles_, *pass_);
-  pass_->state_current = false;
-  double growth = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const double r = particles_.radius_m[i];
-    const double density = particles_.mass_kg[i] / sphere_mass(r, 1.0);
-    const double r_new = fraction >= 1.0 ? target_m : r + (target_m - r) * fraction;
+    const double r_new = new_radius(r);
     particles_.set_radius(i, r_new, density);
     growth = std::max(growth, std::abs(r_new - r));
   }
   neighbors_.note_radius_growth(growth);
   pass_->near.growth_m += growth;
+}
+
+void Simulation::scale_radii(double factor) {
+  set_radii([factor](double r) { return r * factor; });
+}
+
+void Simulation::grow_radii_towards(double target_m, double fraction) {
+  set_radii([=](double r) { return fraction >= 1.0 ? target_m : r + (target_m - r) * fraction; });
 }
 
 std::size_t Simulation::memory_bytes() const {

@@ -122,6 +122,10 @@ class Simulation {
   void set_thread_shares(std::vector<double> shares);
 
  private:
+  // Sets every ball's radius to new_radius(r), keeping its density, and tells the neighbour
+  // list how far the largest one grew (scale_radii, grow_radii_towards).
+  template <class NewRadius>
+  void set_radii(NewRadius new_radius);
   // Rebuilds the neighbour list when the displacement trigger (or a change of walls) asks for it,
   // with the particle arrays and the near pairs' histories brought up to date first.
   void rebuild_if_needed();

@@ -94,12 +94,14 @@ std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
   const CaseSpec g = generation_stage_spec(spec);
   const double rg = start_radius_m(spec);  // the placement radius, or a given ball's smallest
   const dem::CriticalTimeStep pair = single_contact_time_step(g, rg), dense = measured_limit(g, r);
-  const dem::CriticalTimeStep single = single_contact_time_step(spec, r);
+  // Consolidation and shear share one ball radius and one contact law: the same three bounds.
+  const dem::CriticalTimeStep assembly = critical_time_step(spec, r),
+                              measured = measured_limit(spec, r),
+                              single = single_contact_time_step(spec, r);
   return {{"generation", spec.generation.dt_s, critical_time_step(g, rg),
            pair.dt_s < dense.dt_s ? pair : dense, pair},
-          {"consolidation", spec.consolidation.dt_s, critical_time_step(spec, r),
-           measured_limit(spec, r), single},
-          {"shear", spec.shear.dt_s, critical_time_step(spec, r), measured_limit(spec, r), single}};
+          {"consolidation", spec.consolidation.dt_s, assembly, measured, single},
+          {"shear", spec.shear.dt_s, assembly, measured, single}};
 }
 
 }  // namespace dss
