@@ -25,7 +25,7 @@ dem::Simulation make_scene_simulation(const io::SceneConfig& cfg, std::string* l
   for (const io::BallRecord& b : balls) {
     p.add(b.id, b.position_m, b.radius_m, cfg.material.density_kg_m3, 0, b.velocity_m_s);
   }
-  dem::MaterialTable mt({cfg.material}, cfg.damping);
+  dem::MaterialTable mt({cfg.material}, cfg.damping, cfg.law);
   const dem::CriticalTimeStep crit = dem::critical_time_step(p, mt, cfg.walls);
   const dem::CriticalTimeStep dense =
       dem::assembly_time_step(p, mt, cfg.walls, dem::kDesignCoordination);

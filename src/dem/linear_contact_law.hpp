@@ -23,7 +23,7 @@ struct ContactForce {
 // PairConstants of one contact (double) or of one contact per lane (Lanes).
 template <class R>
 struct LawConstants {
-  R kn, ks, mu, dashpot_n, dashpot_s;
+  R kn, ks, mu, dashpot_n, dashpot_s, coulomb_total, keep_length;
 };
 
 template <class R>
@@ -44,6 +44,8 @@ struct LinearContactLaw {
   // Shear: incremental, dF_s = -k_s du_s with du_s = v_t dt; the old force is first rotated into
   // the current contact plane (projected, magnitude kept). Coulomb: |F_s| <= mu F_n (spring part);
   // while sliding the shear dashpot is inactive (PFC), otherwise it adds -c_s v_t.
+  // LAMMPS's details instead, where the constants ask for them (LawDetails): the Coulomb limit
+  // on |F_n| with the dashpot, and the rotated force projected without keeping its length.
   static inline ContactForce evaluate(const PairConstants& c, const Vec3& n, double overlap_m,
                                       const Vec3& v_rel, double m_eff, double dt_s, Vec3& shear_N) {
     return evaluate_with_sqrt_mass(c, n, overlap_m, v_rel, std::sqrt(m_eff), dt_s, shear_N);
@@ -54,7 +56,8 @@ struct LinearContactLaw {
                                                      double overlap_m, const Vec3& v_rel,
                                                      double sqrt_m_eff, double dt_s,
                                                      Vec3& shear_N) {
-    const LawConstants<double> k{c.kn, c.ks, c.mu, c.dashpot_n, c.dashpot_s};
+    const LawConstants<double> k{
+        c.kn, c.ks, c.mu, c.dashpot_n, c.dashpot_s, c.coulomb_total, c.keep_length};
     Vector3<double> s{shear_N.x, shear_N.y, shear_N.z};
     const LawResult<double> r =
         evaluate_lanes(k, Vector3<double>{n.x, n.y, n.z}, overlap_m,
@@ -84,11 +87,12 @@ struct LinearContactLaw {
     const R old2 = dot(s, s);
     s = s - n * dot(s, n);
     const R new2 = dot(s, s);
-    const R keep_length = select((old2 > 0.0) & (new2 > 0.0), root(old2 / new2), one);
+    const R keep_length =
+        select((c.keep_length > 0.5) & (old2 > 0.0) & (new2 > 0.0), root(old2 / new2), one);
     s = s * keep_length;
     s = s - vt * (c.ks * dt_s);
 
-    const R limit = c.mu * fn_spring;
+    const R limit = c.mu * select(c.coulomb_total > 0.5, magnitude(fn), fn_spring);
     const R fs2 = dot(s, s);
     const auto sliding = fs2 > limit * limit;
     s = s * select(sliding, limit / root(fs2), one);

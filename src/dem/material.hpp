@@ -25,27 +25,53 @@ struct Damping {
   double local_alpha = 0.0;   // PFC local damping coefficient
 };
 
+// Two details of the linear law where PFC3D 3.1 and LAMMPS's gran/hooke/history differ
+// (docs/PHYSICS.md, "Law details"); PFC's by default.
+enum class CoulombNormal : std::uint8_t {
+  spring,  // PFC: |F_s| <= mu k_n delta, the spring part of the normal force
+  total,   // LAMMPS: |F_s| <= mu |k_n delta + c_n v_n|, the dashpot included
+};
+enum class ShearRotation : std::uint8_t {
+  keep_length,  // PFC: the stored shear force turns with the contact plane, its length kept
+  project,      // LAMMPS: it is projected on the new plane, and shortens by what it loses
+};
+struct LawDetails {
+  CoulombNormal coulomb_normal = CoulombNormal::spring;
+  ShearRotation shear_rotation = ShearRotation::keep_length;
+};
+
 // Springs in series.
 inline double series(double a, double b) {
   return a * b / (a + b);
 }
 
 // Constants of the linear law for one contact; the dashpot coefficients still lack sqrt(m*).
+// The law details are numbers, 1 or 0, because the law is written once for SIMD lanes too.
 struct PairConstants {
   double kn = 0.0, ks = 0.0, mu = 0.0;
-  double dashpot_n = 0.0;  // 2 beta_n sqrt(kn): c_n = dashpot_n sqrt(m*)
-  double dashpot_s = 0.0;  // 2 beta_s sqrt(ks)
+  double dashpot_n = 0.0;      // 2 beta_n sqrt(kn): c_n = dashpot_n sqrt(m*)
+  double dashpot_s = 0.0;      // 2 beta_s sqrt(ks)
+  double coulomb_total = 0.0;  // 1: CoulombNormal::total
+  double keep_length = 1.0;    // 1: ShearRotation::keep_length
 };
 
-inline PairConstants make_pair_constants(double kn, double ks, double mu, const Damping& d) {
-  return {kn, ks, mu, 2.0 * d.normal_ratio * std::sqrt(kn), 2.0 * d.shear_ratio * std::sqrt(ks)};
+inline PairConstants make_pair_constants(double kn, double ks, double mu, const Damping& d,
+                                         const LawDetails& law = {}) {
+  return {kn,
+          ks,
+          mu,
+          2.0 * d.normal_ratio * std::sqrt(kn),
+          2.0 * d.shear_ratio * std::sqrt(ks),
+          law.coulomb_normal == CoulombNormal::total ? 1.0 : 0.0,
+          law.shear_rotation == ShearRotation::keep_length ? 1.0 : 0.0};
 }
 
 // Table of PairConstants for every ordered pair of materials (ball-ball: mu = min of the two).
 class MaterialTable {
  public:
   MaterialTable() = default;
-  MaterialTable(std::vector<Material> materials, const Damping& damping);
+  MaterialTable(std::vector<Material> materials, const Damping& damping,
+                const LawDetails& law = {});
 
   const PairConstants& pair(std::uint16_t a, std::uint16_t b) const {
     return pairs_[a * materials_.size() + b];
@@ -53,6 +79,7 @@ class MaterialTable {
   const Material& material(std::uint16_t a) const { return materials_[a]; }
   std::size_t size() const { return materials_.size(); }
   const Damping& damping() const { return damping_; }
+  const LawDetails& law_details() const { return law_; }
   // A wall of the given properties against a ball of material a (mu = the wall's friction).
   PairConstants wall_pair(std::uint16_t a, double wall_kn, double wall_ks, double wall_mu) const;
 
@@ -60,6 +87,7 @@ class MaterialTable {
   std::vector<Material> materials_;
   std::vector<PairConstants> pairs_;
   Damping damping_;
+  LawDetails law_;
 };
 
 }  // namespace dem

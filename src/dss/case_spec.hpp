@@ -66,6 +66,9 @@ struct ContactSpec {
   double shear_stiffness_N_per_m = 5.0e5;
   double friction = 0.2;
   dem::Damping damping{0.7, 0.0, 0.0};
+  // Where PFC and LAMMPS differ (docs/PHYSICS.md, "Law details"); PFC's by default.
+  dem::CoulombNormal coulomb_normal = dem::CoulombNormal::spring;
+  dem::ShearRotation shear_rotation = dem::ShearRotation::keep_length;
 };
 
 struct WallSpec {

@@ -43,7 +43,8 @@ dem::MaterialTable ball_materials(const CaseSpec& spec, double friction) {
   m.normal_stiffness_N_per_m = spec.contact.normal_stiffness_N_per_m;
   m.shear_stiffness_N_per_m = spec.contact.shear_stiffness_N_per_m;
   m.friction = friction;
-  return dem::MaterialTable({m}, spec.contact.damping);
+  return dem::MaterialTable({m}, spec.contact.damping,
+                            {spec.contact.coulomb_normal, spec.contact.shear_rotation});
 }
 
 CaseSpec generation_stage_spec(const CaseSpec& spec) {

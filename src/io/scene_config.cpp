@@ -120,6 +120,14 @@ SceneConfig read_scene_table(const toml::table& root, const std::string& path) {
                           Bounds::non_negative());
   cfg.material.friction = mat.number("friction", 0.5, Bounds::non_negative());
   cfg.damping = read_damping(mat);
+  cfg.law.coulomb_normal =
+      mat.string("coulomb_normal_force", "spring", {"spring", "total"}) == "total"
+          ? dem::CoulombNormal::total
+          : dem::CoulombNormal::spring;
+  cfg.law.shear_rotation =
+      mat.string("shear_rotation", "keep_length", {"keep_length", "project"}) == "project"
+          ? dem::ShearRotation::project
+          : dem::ShearRotation::keep_length;
   mat.finish();
 
   TableReader particles = top.table("particles");

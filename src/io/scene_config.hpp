@@ -23,6 +23,7 @@ struct SceneConfig {
   std::optional<double> skin_m;
   dem::Material material;
   dem::Damping damping;
+  dem::LawDetails law;
   std::string particles_file;  // resolved against the scene's folder
   std::vector<dem::Wall> walls;
 };

@@ -26,7 +26,7 @@ namespace results {
 // Bumped whenever the payload's layout changes; a reader refuses other versions. 3: the
 // samples' and the consolidation's principal stress and fabric angles; 4: a given specimen's
 // balls (a run from [specimen] balls_file).
-inline constexpr std::uint32_t kCheckpointFormat = 4;
+inline constexpr std::uint32_t kCheckpointFormat = 5;
 // Checkpoints kept in DIR/checkpoint (the newest ones): one spare if the newest is damaged.
 inline constexpr int kKeptCheckpoints = 2;
 

@@ -28,7 +28,7 @@ void expect_mark(io::ByteReader& r, std::uint32_t m, const char* what) {
 
 // --- the case -------------------------------------------------------------------------------
 static_assert(sizeof(dss::SpecimenSpec) == 120 && sizeof(dss::GivenBall) == 40 &&
-                  sizeof(dss::GenerationSpec) == 64 && sizeof(dss::ContactSpec) == 48 &&
+                  sizeof(dss::GenerationSpec) == 64 && sizeof(dss::ContactSpec) == 56 &&
                   sizeof(dss::WallSpec) == 16 && sizeof(dss::ConsolidationSpec) == 80 &&
                   sizeof(dss::ShearSpec) == 184 && sizeof(dss::CyclicSpec) == 96 &&
                   sizeof(dss::MeasurementSpec) == 8,
@@ -50,6 +50,7 @@ void spec_fields(Stream& s, Spec& c) {
   s.value(ct.normal_stiffness_N_per_m), s.value(ct.shear_stiffness_N_per_m), s.value(ct.friction);
   s.value(ct.damping.normal_ratio), s.value(ct.damping.shear_ratio),
       s.value(ct.damping.local_alpha);
+  s.value(ct.coulomb_normal), s.value(ct.shear_rotation);
   s.value(c.walls.normal_stiffness_N_per_m), s.value(c.walls.shear_stiffness_N_per_m);
   auto& co = c.consolidation;
   s.value(co.sigma_zz_Pa), s.value(co.platen_speed_m_s), s.value(co.dt_s),
@@ -76,8 +77,9 @@ void spec_fields(Stream& s, Spec& c) {
 
 // --- the engine -----------------------------------------------------------------------------
 static_assert(sizeof(dem::Material) == 32 && sizeof(dem::Damping) == 24 &&
-                  sizeof(dem::PlaneWall) == 72 && sizeof(dem::CylinderWall) == 144 &&
-                  sizeof(dem::RingStackWall) == 88 && std::variant_size_v<dem::WallShape> == 3 &&
+                  sizeof(dem::LawDetails) == 2 && sizeof(dem::PlaneWall) == 72 &&
+                  sizeof(dem::CylinderWall) == 144 && sizeof(dem::RingStackWall) == 88 &&
+                  std::variant_size_v<dem::WallShape> == 3 &&
                   sizeof(dem::SimulationSettings) == 40 && sizeof(dem::NeighborListCounters) == 40,
               "an engine field was added: encode it in the checkpoint codec");
 
@@ -102,6 +104,7 @@ void encode_sim(io::ByteWriter& w, const dem::Simulation& sim) {
     materials.push_back(mt.material(static_cast<std::uint16_t>(m)));
   w.values(materials);
   w.value(mt.damping());
+  w.value(mt.law_details().coulomb_normal), w.value(mt.law_details().shear_rotation);
 
   w.value<std::uint64_t>(sim.walls().size());
   for (const dem::Wall& wall : sim.walls()) {
@@ -154,6 +157,10 @@ std::unique_ptr<dem::Simulation> decode_sim(io::ByteReader& r) {
     if (m >= materials.size()) throw io::CorruptData("a ball names a material that is not there");
   }
   const auto damping = r.value<dem::Damping>();
+  dem::LawDetails law;
+  r.value(law.coulomb_normal), r.value(law.shear_rotation);
+  if (static_cast<int>(law.coulomb_normal) > 1 || static_cast<int>(law.shear_rotation) > 1)
+    throw io::CorruptData("the contact law's details are damaged");
 
   const std::uint64_t n_walls = r.value<std::uint64_t>();
   if (n_walls > 1000) throw io::CorruptData("too many walls");
@@ -192,7 +199,8 @@ std::unique_ptr<dem::Simulation> decode_sim(io::ByteReader& r) {
     throw io::CorruptData("the neighbour skin is damaged");
 
   auto sim = std::make_unique<dem::Simulation>(
-      std::move(p), dem::MaterialTable(std::move(materials), damping), std::move(walls), settings);
+      std::move(p), dem::MaterialTable(std::move(materials), damping, law), std::move(walls),
+      settings);
   dem::NeighborList& nl = sim->neighbors();
   r.values(nl.offset), r.values(nl.partner), r.values(nl.owner), r.values(nl.shear_N);
   r.values(nl.reverse_offset), r.values(nl.reverse_pair);

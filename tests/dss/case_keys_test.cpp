@@ -74,7 +74,8 @@ TEST(CaseKeys, WrittenValuesOfEveryKindReadBack) {
       "id = \"every-kind\"\n"
       "[specimen]\ndiameter_mm = 50.5\nn_balls = 3000\nseed = 9007199254740993\n"
       "lateral = \"rings\"\n"
-      "[contact]\ndamping = \"local\"\ndamping_ratio = 0.3\n"
+      "[contact]\ndamping = \"local\"\ndamping_ratio = 0.3\ncoulomb_normal_force = \"total\"\n"
+      "shear_rotation = \"project\"\n"
       "[consolidation]\nplaten_speed_mm_per_s = 3\n"
       "[shear]\nmode = \"cyclic\"\nconstant_volume_caps = \"hold_volume\"\n"
       "[cyclic]\ndrainage = \"drained\"\nliquefaction_criterion = \"r_u\"\n"
@@ -84,6 +85,8 @@ TEST(CaseKeys, WrittenValuesOfEveryKindReadBack) {
   EXPECT_EQ(a.specimen.seed, 9007199254740993u);  // more than a double holds exactly
   EXPECT_EQ(a.specimen.lateral, dss::LateralBoundary::rings);
   EXPECT_EQ(a.contact.damping.local_alpha, 0.3);
+  EXPECT_EQ(a.contact.coulomb_normal, dem::CoulombNormal::total);
+  EXPECT_EQ(a.contact.shear_rotation, dem::ShearRotation::project);
   EXPECT_EQ(a.consolidation.servo_max_speed_m_s, 3.0e-3) << "defaults to the platen speed";
   EXPECT_EQ(a.shear.mode, dss::ShearMode::cyclic);
   EXPECT_TRUE(a.shear.cylinder_holds_volume);
@@ -92,7 +95,8 @@ TEST(CaseKeys, WrittenValuesOfEveryKindReadBack) {
   EXPECT_FALSE(a.shear.cyclic.stop_at_liquefaction);
   EXPECT_EQ(a.output.snapshot_gamma, (std::vector<double>{0.0, 0.015, 0.03}));
   const std::string written = results::case_to_toml(a);
-  EXPECT_NE(written.find("damping = \"local\"\ndamping_ratio = 0.3\n\n[walls]"), std::string::npos)
+  EXPECT_NE(written.find("damping = \"local\"\ndamping_ratio = 0.3\ncoulomb_normal_force"),
+            std::string::npos)
       << "local damping writes no shear ratio:\n"
       << written;
   const dss::CaseSpec b = results::read_case_text(written, "b.toml");

@@ -26,7 +26,9 @@ std::unique_ptr<dem::Simulation> settled_column() {
   }
   dem::Material m;
   m.friction = 0.3;
-  dem::MaterialTable mt({m}, dem::Damping{0.3, 0.1, 0.0});
+  // LAMMPS's law details, so that the round trip shows they are kept (the defaults are PFC's).
+  dem::MaterialTable mt({m}, dem::Damping{0.3, 0.1, 0.0},
+                        {dem::CoulombNormal::total, dem::ShearRotation::project});
   dem::Wall floor;
   floor.name = "floor";
   floor.shape = dem::PlaneWall{{0.0, 0.0, -0.0011}, {0.0, 0.0, 1.0}, {}};
@@ -85,6 +87,7 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
   spec.shear.gamma_max = 0.0345;
   spec.output.snapshot_gamma = {0.0, 0.01, 0.04};
   spec.scale = 0.5;
+  spec.contact.coulomb_normal = dem::CoulombNormal::total;
   const dss::RunState run = some_run_state();
   results::ResultsState results{12345, 2, 67.5, 3};
   const std::vector<char> bytes = results::encode_checkpoint(spec, run, *sim, results);
@@ -105,6 +108,10 @@ TEST(CheckpointFormat, RoundTripsEveryField) {
   EXPECT_EQ(back.run.position.phase_steps, 1234);
   EXPECT_EQ(back.results.history_bytes, 12345u);
   EXPECT_EQ(back.results.sessions, 3u);
+  EXPECT_EQ(back.spec.contact.coulomb_normal, dem::CoulombNormal::total);
+  EXPECT_EQ(back.spec.contact.shear_rotation, dem::ShearRotation::keep_length);
+  EXPECT_EQ(back.sim->materials().law_details().coulomb_normal, dem::CoulombNormal::total);
+  EXPECT_EQ(back.sim->materials().law_details().shear_rotation, dem::ShearRotation::project);
   // Every field: what was decoded encodes to the very same bytes.
   EXPECT_EQ(results::encode_checkpoint(back.spec, back.run, *back.sim, back.results), bytes);
 

@@ -99,6 +99,8 @@ inline constexpr int kGroup = 2 * kLanes;
   (low ? c.mu.a : c.mu.b)[lane] = pc.mu;
   (low ? c.dashpot_n.a : c.dashpot_n.b)[lane] = pc.dashpot_n;
   (low ? c.dashpot_s.a : c.dashpot_s.b)[lane] = pc.dashpot_s;
+  (low ? c.coulomb_total.a : c.coulomb_total.b)[lane] = pc.coulomb_total;
+  (low ? c.keep_length.a : c.keep_length.b)[lane] = pc.keep_length;
 }
 
 // The contact law on a group of kGroup contacts whose shear histories lie at `shear` (three

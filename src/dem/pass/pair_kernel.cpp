@@ -36,7 +36,9 @@ template <bool kUniform, bool kUniformMass>
   if constexpr (kUniform) {
     const PairConstants& c = mt.pair(0, 0);
     const auto b = [](double v) { return Lanes2{broadcast(v), broadcast(v)}; };
-    uniform = {b(c.kn), b(c.ks), b(c.mu), b(c.dashpot_n), b(c.dashpot_s)};
+    uniform = {b(c.kn),         b(c.ks),        b(c.mu),
+               b(c.dashpot_n),  b(c.dashpot_s), b(c.coulomb_total),
+               b(c.keep_length)};
   }
   for (std::int64_t q = 0; q < count; q += kGroup) {
     const int valid = static_cast<int>(std::min<std::int64_t>(kGroup, count - q));

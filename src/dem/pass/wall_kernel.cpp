@@ -64,8 +64,9 @@ template <class Shape, bool kUniform, bool kUniformMass>
   LawConstants<Lanes2> c{};
   if constexpr (kUniform) {
     const PairConstants& pc = per_material[0];
-    c = {splat<Lanes2>(pc.kn), splat<Lanes2>(pc.ks), splat<Lanes2>(pc.mu),
-         splat<Lanes2>(pc.dashpot_n), splat<Lanes2>(pc.dashpot_s)};
+    c = {splat<Lanes2>(pc.kn),         splat<Lanes2>(pc.ks),        splat<Lanes2>(pc.mu),
+         splat<Lanes2>(pc.dashpot_n),  splat<Lanes2>(pc.dashpot_s), splat<Lanes2>(pc.coulomb_total),
+         splat<Lanes2>(pc.keep_length)};
   }
   for (std::int64_t q = (lo - c0) / kGroup * kGroup; c0 + q < hi; q += kGroup) {
     // This group's candidates to keep: lanes [keep_lo, keep_hi).
