@@ -59,8 +59,11 @@ bench: build
 	$(DSSDEM) bench --threads $(THREADS) --sizes 1000000 --steps 200 \
 	  --json $(BUILD)/bench/bench-1e6-threads$(THREADS).json
 
+# The eight cases of the paper's Table 2 at full size, 5 seeds each, for the chosen protocol
+# (cases/paper/) and the literal one (cases/paper-as-stated/); docs/VALIDATION.md.
 validate: build
-	tools/validate
+	CASES=cases/paper tools/validate results/table2-paper
+	CASES=cases/paper-as-stated tools/validate results/table2-as-stated
 
 # Every tracked C++ file as clang-format-14 writes it (.clang-format); CI runs it first.
 check-format: bootstrap

@@ -50,16 +50,16 @@ VARIANTS = [
 COLUMNS = ["e_c", "e_c_global", "k0", "k0_wall", "sigma_zz_c_kPa", "height_c_mm"]
 
 
-def edit_case(text, case_id, edits):
+def edit_case(text, case_id, edits, tag="prep study"):
     """The case text with `id` replaced and each [section] key set (None: removed); keys a
-    section lacks are added at its end."""
+    section lacks are added at its end, each marked with a comment `tag`."""
     lines = text.splitlines()
     out, section, pending = [], "", {s: dict(kv) for s, kv in edits.items()}
 
     def flush(sec):
         for key, value in pending.pop(sec, {}).items():
             if value is not None:
-                out.append(f"{key} = {value}  # prep study")
+                out.append(f"{key} = {value}  # {tag}")
 
     for line in lines:
         m = re.match(r"\s*\[([A-Za-z_]+)\]\s*(#.*)?$", line)
@@ -75,7 +75,7 @@ def edit_case(text, case_id, edits):
         if m and m.group(1) in pending.get(section, {}):
             value = pending[section].pop(m.group(1))
             if value is not None:
-                out.append(f"{m.group(1)} = {value}  # prep study (was: {line.strip()})")
+                out.append(f"{m.group(1)} = {value}  # {tag} (was: {line.strip()})")
             continue
         out.append(line)
     flush(section)

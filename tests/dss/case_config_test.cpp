@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "case_files.hpp"
 #include "io/input_error.hpp"
@@ -40,10 +41,18 @@ TEST(CaseConfig, ResolvedCaseReadsBackTheSame) {
 }
 
 TEST(CaseConfig, PaperCasesAreValid) {
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/paper")) {
-    const dss::CaseSpec c = results::read_case(e.path().string());
-    EXPECT_EQ(c.id + ".toml", e.path().filename().string()) << "a paper case is named by its ID";
+  // The chosen protocol and the literal reading: the same eight IDs, 11,000 and 10,000 balls.
+  for (const auto& [folder, n_balls] :
+       {std::pair{"/cases/paper", 11000}, std::pair{"/cases/paper-as-stated", 10000}}) {
+    int cases = 0;
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + folder)) {
+      const dss::CaseSpec c = results::read_case(e.path().string());
+      EXPECT_EQ(c.id + ".toml", e.path().filename().string()) << "a paper case is named by its ID";
+      EXPECT_EQ(c.specimen.n_balls, n_balls) << e.path();
+      ++cases;
+    }
+    EXPECT_EQ(cases, 8) << folder;
   }
 }
 

@@ -1,16 +1,18 @@
-// The reference case K5e5-F0.2-100-D-M at --scale 0.5 (1,250 balls) sheared to 1 %, against
-// committed reference numbers. The dynamics are chaotic: any change of rounding (compiler,
-// optimisation of the force loop) moves the numbers as much as a change of seed does, so the
-// tolerances are set from the spread of seeds 1, 2 and 3, measured: e_c 0.679 / 0.656 / 0.667,
-// e_c_global 0.800 / 0.808 / 0.802, k0_wall 0.666 / 0.719 / 0.622, peak stress ratio to 1 %
-// 0.144 / 0.142 / 0.151; each tolerance is about twice that spread. They catch a change of
-// physics, not of rounding. The sphere's k0 and sigma_zz are not asserted at this size: a 4 mm
-// sphere holds ~40 balls, and over the three seeds its k0 spans 0.47-0.97 and its sigma_zz
-// 68-155 kPa while both caps sit at 100 kPa. The servo's tolerance is the case's own.
-// The directions of the sphere's major principal stress and strong-contact fabric (degrees from
-// vertical, positive toward -x, docs/PHYSICS.md) are as noisy, measured over seeds 1-5 at this
-// size: at the end of consolidation the stress's -13.8 / 8.9 / -1.5 / 11.4 / -0.6 and the
-// fabric's -19.6 / 12.1 / -1.2 / -2.7 / -12.5; at 1 % the stress's 70.5 / 23.6 / 15.2 / 29.0 /
+// The reference case K5e5-F0.2-100-D-M of cases/paper-as-stated/ (10,000 balls) at --scale 0.5
+// (1,250 balls) sheared to 1 %, against committed reference numbers. cases/paper/'s 11,000 balls
+// over-fill the half-size cylinder, where the loose layer at the wall is a larger share (the caps
+// move out to bring sigma_zz down; docs/VALIDATION.md), so the small-scale check keeps 10,000. The
+// dynamics are chaotic: any change of rounding (compiler, optimisation of the force loop) moves the
+// numbers as much as a change of seed does, so the tolerances are set from the spread of seeds 1, 2
+// and 3, measured: e_c 0.679 / 0.656 / 0.667, e_c_global 0.800 / 0.808 / 0.802, k0_wall 0.666 /
+// 0.719 / 0.622, peak stress ratio to 1 % 0.144 / 0.142 / 0.151; each tolerance is about twice that
+// spread. They catch a change of physics, not of rounding. The sphere's k0 and sigma_zz are not
+// asserted at this size: a 4 mm sphere holds ~40 balls, and over the three seeds its k0 spans
+// 0.47-0.97 and its sigma_zz 68-155 kPa while both caps sit at 100 kPa. The servo's tolerance is
+// the case's own. The directions of the sphere's major principal stress and strong-contact fabric
+// (degrees from vertical, positive toward -x, docs/PHYSICS.md) are as noisy, measured over seeds
+// 1-5 at this size: at the end of consolidation the stress's -13.8 / 8.9 / -1.5 / 11.4 / -0.6 and
+// the fabric's -19.6 / 12.1 / -1.2 / -2.7 / -12.5; at 1 % the stress's 70.5 / 23.6 / 15.2 / 29.0 /
 // 16.1 (seed 1's sphere is nearly isotropic at the start, k0 0.95, and turns furthest) and the
 // fabric's 64.5 / 21.7 / 25.8 / 20.8 / 4.1. The bounds say what held for every seed, loosely:
 // near vertical at the start (stress within 25, fabric within 30 degrees), turned by the shear
@@ -32,7 +34,8 @@
 namespace {
 
 const std::string kBin = DSSDEM_BINARY;
-const std::string kCase = std::string(DSSDEM_SOURCE_DIR) + "/cases/paper/K5e5-F0.2-100-D-M.toml";
+const std::string kCase =
+    std::string(DSSDEM_SOURCE_DIR) + "/cases/paper-as-stated/K5e5-F0.2-100-D-M.toml";
 
 int run(const std::string& args) {
   return test_files::run_command(kBin + " " + args + " > /dev/null 2>&1");
