@@ -140,7 +140,17 @@ int run_sweep(const SweepOptions& o) {
     ro.case_file = c;
     ro.scale = o.scale;
     ro.gamma_max_pct = o.gamma_max_pct;
-    const std::string id = load_case(ro).id;
+    const dss::CaseSpec spec = load_case(ro);
+    const std::string& id = spec.id;
+    if (!o.seeds.empty() && !spec.specimen.balls_file.empty()) {
+      // The seed only places balls at random: every seed would run the same specimen, to the
+      // same bits, and the statistics would show a spread of zero.
+      throw io::InputError(fmt::format(
+          "{}: --seeds with a case that starts from a balls_file (\"{}\"): the seed places the "
+          "balls at random, so every seed would run the same specimen; sweep without --seeds, "
+          "or give each seed its own case and balls file",
+          c, spec.specimen.balls_file));
+    }
     if (std::find(ids.begin(), ids.end(), id) != ids.end()) {
       throw io::InputError(fmt::format("{}: case id \"{}\" appears twice in the sweep", c, id));
     }

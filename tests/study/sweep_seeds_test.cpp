@@ -3,6 +3,8 @@
 // as one left alone, without running again what had ended.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "../reliability/process.hpp"
@@ -106,6 +108,30 @@ TEST(SweepSeeds, InterruptedSweepGoesOnToTheSameBits) {
   }
   EXPECT_EQ(column(slurp(cut / "sweep-stats.csv"), "e_c_mean"),
             column(slurp(alone / "sweep-stats.csv"), "e_c_mean"));
+}
+
+// The seed only places balls at random: a case that starts from a balls_file would run the same
+// specimen for every seed, so --seeds refuses it, naming the case and the file.
+TEST(SweepSeeds, RefusesSeedsOfAGivenSpecimen) {
+  const fs::path dir = fs::path(process_temp_dir()) / "seeds-given";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "balls.csv") << "id,x_m,y_m,z_m,radius_m\n1,0,0,0,0.001\n2,0.003,0,0,0.001\n";
+  std::string text = slurp(kCase);
+  const std::string n_balls = "n_balls = 180\n";
+  ASSERT_NE(text.find(n_balls), std::string::npos);
+  text.replace(text.find(n_balls), n_balls.size(), "balls_file = \"balls.csv\"\n");
+  std::ofstream(dir / "given.toml") << text;
+  const fs::path log = dir / "sweep.log";
+  EXPECT_NE(
+      run({"sweep", (dir / "given.toml").string(), "--seeds", "2", "--out", (dir / "out").string()},
+          log),
+      0);
+  const std::string message = slurp(log);
+  EXPECT_NE(message.find("--seeds with a case that starts from a balls_file"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("given.toml"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(dir / "out" / "reliability-tiny")) << "nothing may have run";
 }
 
 }  // namespace
