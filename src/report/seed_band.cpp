@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "report/sample_stats.hpp"
+
 namespace report {
 
 namespace {
@@ -52,19 +54,13 @@ Band seed_band(const std::vector<Curve>& curves, std::size_t points) {
   for (std::size_t j = 0; j < n; ++j) {
     // The last point exactly at hi, whatever the rounding of the steps before it.
     const double x = j + 1 == n ? hi : lo + (hi - lo) * static_cast<double>(j) / (n - 1);
-    double sum = 0.0;
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      values[k] = interpolate(used[k], x, segment[k]);
-      sum += values[k];
-    }
-    const double mean = sum / static_cast<double>(values.size());
-    double squares = 0.0;
-    for (double v : values) squares += (v - mean) * (v - mean);
+    for (std::size_t k = 0; k < used.size(); ++k) values[k] = interpolate(used[k], x, segment[k]);
+    const SampleStats s = sample_stats(values);
     band.x.push_back(x);
-    band.mean.push_back(mean);
-    band.sd.push_back(values.size() > 1 ? std::sqrt(squares / (values.size() - 1)) : 0.0);
-    band.min.push_back(*std::min_element(values.begin(), values.end()));
-    band.max.push_back(*std::max_element(values.begin(), values.end()));
+    band.mean.push_back(s.mean);
+    band.sd.push_back(s.sd);
+    band.min.push_back(s.min);
+    band.max.push_back(s.max);
   }
   return band;
 }

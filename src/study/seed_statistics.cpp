@@ -3,7 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
+
+#include "report/sample_stats.hpp"
 
 namespace study {
 
@@ -14,20 +15,8 @@ bool is_run_identity(const std::string& column) {
 }
 
 ColumnStats stats_of(const std::string& column, const std::vector<double>& v) {
-  ColumnStats c;
-  c.column = column;
-  c.n = static_cast<int>(v.size());
-  if (v.empty()) return c;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  c.mean = sum / static_cast<double>(v.size());
-  double sq = 0.0;
-  for (double x : v) sq += (x - c.mean) * (x - c.mean);
-  c.sd = v.size() > 1 ? std::sqrt(sq / static_cast<double>(v.size() - 1)) : 0.0;
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  c.min = *lo;
-  c.max = *hi;
-  return c;
+  const report::SampleStats s = report::sample_stats(v);
+  return {column, s.n, s.mean, s.sd, s.min, s.max};
 }
 
 std::string number_cell(double v) {
