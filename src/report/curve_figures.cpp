@@ -160,7 +160,7 @@ void add_rotation_figure(const std::vector<RunData>& runs, const std::filesystem
         run_colour(k), gnuplot_quote(runs[k].label + " (fabric)")));
   }
   if (plots.empty()) return;  // no run has the columns: no figure
-  std::string body = strain_axes("Angle from vertical, θ (°)  (+: the sense shear turns it)") +
+  std::string body = strain_axes("Angle from vertical, θ (°), + toward −x") +
                      "set yrange [-90:90]\nset ytics 30\nset mytics 3\n";
   if (any_cyclic) body += "set xrange [*:*]\n";  // cyclic strains go negative
   body += "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\n";
