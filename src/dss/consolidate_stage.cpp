@@ -156,6 +156,17 @@ void ConsolidateStage::finish() {
       run_.pos_.phase_steps, end.sigma_zz_Pa / kPa, end.sigma_top_Pa / kPa,
       end.sigma_bottom_Pa / kPa, end.sigma_zz_ms_Pa / kPa, end.void_ratio, end.void_ratio_global,
       end.k_ms, end.k_wall, end.height_m * 1e3, end.unbalanced_ratio));
+  // Caps that end above the height the balls were grown in did not compress the specimen: growth
+  // pressed the balls into the walls beyond the target, and the servo opened the caps to relieve
+  // it. Such a specimen's k0 and fabric are those of growth (docs/VALIDATION.md, "Half scale").
+  const double grown_height_m = run_.spec_.specimen.height_m;
+  if (end.height_m > grown_height_m * (1.0 + 1e-6)) {
+    run_.observer_.on_message(fmt::format(
+        "consolidate: warning: the caps opened to {:.4f} mm, above the {:.4f} mm the balls were "
+        "grown in: the specimen is over-filled (growth pressed it into the walls beyond {} kPa); "
+        "fewer balls ([specimen] n_balls) give a specimen that the caps compress",
+        end.height_m * 1e3, grown_height_m * 1e3, run_.spec_.consolidation.sigma_zz_Pa / kPa));
+  }
   const std::vector<double>& snapshots = run_.spec_.output.snapshot_gamma;
   if (std::find(snapshots.begin(), snapshots.end(), 0.0) != snapshots.end()) {
     run_.observer_.on_snapshot(sim, 0.0);
