@@ -23,7 +23,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-BASE_CASE = os.path.join(ROOT, "cases", "paper", "K5e5-F0.2-100-D-M.toml")
+BASE_CASE = os.path.join(ROOT, "cases", "paper-as-stated", "K5e5-F0.2-100-D-M.toml")
 sys.path.insert(0, HERE)
 from prep_study import edit_case  # noqa: E402  (the same case editor)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The preparation study (docs/VALIDATION.md, "The preparation study"): how the consolidated
 specimen of the reference case depends on each choice of its preparation that the paper leaves
-open, one at a time from the protocol of cases/paper/, over several seeds.
+open, one at a time from the paper read literally (cases/paper-as-stated/), over several seeds.
 
 usage: tools/prep_study.py [--out DIR] [--seeds N] [--scale S] [--only NAME,...] [--dssdem BIN]
                            [--jobs J] [--list]
@@ -21,13 +21,13 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-BASE_CASE = os.path.join(ROOT, "cases", "paper", "K5e5-F0.2-100-D-M.toml")
+BASE_CASE = os.path.join(ROOT, "cases", "paper-as-stated", "K5e5-F0.2-100-D-M.toml")
 PAPER_E_C = 0.614  # the paper's Table 2, K = 500 kN/m, F = 0.2, 100 kPa (measurement sphere)
 PAPER_K0 = 0.73
 
 # (name, factor, what it changes, edits {section: {key: TOML value}}), one factor at a time.
 VARIANTS = [
-    ("reference", "protocol", "cases/paper/ as it stands", {}),
+    ("reference", "protocol", "cases/paper-as-stated/ (10,000 balls)", {}),
     ("balls-10500", "number of balls", "10,500 balls", {"specimen": {"n_balls": "10500"}}),
     ("balls-11000", "number of balls", "11,000 balls", {"specimen": {"n_balls": "11000"}}),
     ("balls-11500", "number of balls", "11,500 balls", {"specimen": {"n_balls": "11500"}}),
