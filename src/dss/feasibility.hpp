@@ -50,11 +50,12 @@ dem::CriticalTimeStep critical_time_step(const CaseSpec& spec, double ball_radiu
 dem::CriticalTimeStep single_contact_time_step(const CaseSpec& spec, double ball_radius_m);
 
 // The coordination at which the assembly bound meets the stability limits measured on
-// consolidated specimens of the reference case (tools/dt_stability.py, docs/PHYSICS.md): with
-// the shear dashpot at 0, 0.35 and 0.7, the largest stable step lies at an effective
-// coordination of 3.1 to 3.2 and the smallest unstable one at 2.79 to 2.85. A step above the
-// bound at 2.75 is refused: in each configuration measured, a step at most that large (relative
-// to its bound) was shown to be unstable.
+// consolidated specimens of the reference case (tools/dt_stability.py, docs/PHYSICS.md): at
+// K = 500 kN/m with the shear dashpot at 0, 0.35 and 0.7, the largest stable step lies at an
+// effective coordination of 3.1 to 3.2 and the smallest unstable one at 2.79 to 2.85; at 50 kN/m
+// (denser when consolidated) at 3.5 and 3.1 to 3.2. A step above the bound at 2.75 is refused: in
+// each configuration measured, a step at most that large (relative to its bound) was shown to be
+// unstable. (No Z refuses every unstable step measured and no stable one: the ranges overlap.)
 inline constexpr double kMeasuredCoordination = 2.75;
 
 // Each stage's time step and its bounds: the assembly bound at the design coordination (above it
