@@ -28,7 +28,32 @@ dem::Damping read_damping(TableReader& t) {
   return d;
 }
 
+const std::vector<std::pair<std::string, dem::CoulombNormal>>& coulomb_normal_names() {
+  static const std::vector<std::pair<std::string, dem::CoulombNormal>> names = {
+      {"spring", dem::CoulombNormal::spring}, {"total", dem::CoulombNormal::total}};
+  return names;
+}
+
+const std::vector<std::pair<std::string, dem::ShearRotation>>& shear_rotation_names() {
+  static const std::vector<std::pair<std::string, dem::ShearRotation>> names = {
+      {"keep_length", dem::ShearRotation::keep_length}, {"project", dem::ShearRotation::project}};
+  return names;
+}
+
 namespace {
+// One of `options`' names (the first if the key is absent), as its value.
+template <class T>
+T read_choice(TableReader& t, const std::string& key,
+              const std::vector<std::pair<std::string, T>>& options) {
+  std::vector<std::string> names;
+  for (const auto& o : options) names.push_back(o.first);
+  const std::string v = t.string(key, options.front().first, names);
+  for (const auto& o : options) {
+    if (o.first == v) return o.second;
+  }
+  return options.front().second;  // not reached: string() refuses other names
+}
+
 dem::Vec3 unit_vector(TableReader& t, const std::string& key, const dem::Vec3& fallback) {
   const dem::Vec3 v = t.vec3(key, fallback);
   if (dem::norm(v) < 1e-12) {
@@ -120,14 +145,8 @@ SceneConfig read_scene_table(const toml::table& root, const std::string& path) {
                           Bounds::non_negative());
   cfg.material.friction = mat.number("friction", 0.5, Bounds::non_negative());
   cfg.damping = read_damping(mat);
-  cfg.law.coulomb_normal =
-      mat.string("coulomb_normal_force", "spring", {"spring", "total"}) == "total"
-          ? dem::CoulombNormal::total
-          : dem::CoulombNormal::spring;
-  cfg.law.shear_rotation =
-      mat.string("shear_rotation", "keep_length", {"keep_length", "project"}) == "project"
-          ? dem::ShearRotation::project
-          : dem::ShearRotation::keep_length;
+  cfg.law.coulomb_normal = read_choice(mat, "coulomb_normal_force", coulomb_normal_names());
+  cfg.law.shear_rotation = read_choice(mat, "shear_rotation", shear_rotation_names());
   mat.finish();
 
   TableReader particles = top.table("particles");

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/material.hpp"
@@ -37,5 +38,10 @@ SceneConfig read_scene_text(const std::string& text, const std::string& path);
 // "none", damping_ratio, shear_damping_ratio.
 class TableReader;
 dem::Damping read_damping(TableReader& t);
+
+// The names of the law details (docs/PHYSICS.md, "Law details") in scene files' [material] and
+// cases' [contact], the default first: one table for both readers.
+const std::vector<std::pair<std::string, dem::CoulombNormal>>& coulomb_normal_names();
+const std::vector<std::pair<std::string, dem::ShearRotation>>& shear_rotation_names();
 
 }  // namespace io

@@ -165,16 +165,13 @@ std::vector<Key<dss::ContactSpec>> contact_keys() {
       documented<S>("damping_ratio", "0.7", "[0, 1]", "β_n (viscous) or α (local)"),
       documented<S>("shear_damping_ratio", "= `damping_ratio`", "[0, 1]",
                     "viscous only (see PHYSICS.md: 0.7 is unstable at the paper's steps)"),
-      choice(&S::coulomb_normal, "coulomb_normal_force",
-             {{"spring", dem::CoulombNormal::spring}, {"total", dem::CoulombNormal::total}},
-             "spring",
+      choice(&S::coulomb_normal, "coulomb_normal_force", io::coulomb_normal_names(),
+             io::coulomb_normal_names().front().first,
              "the normal force of the Coulomb limit: spring, its spring part (PFC); total, with "
              "the dashpot (LAMMPS) "
              "([PHYSICS.md](PHYSICS.md#law-details-where-pfc-and-lammps-differ))"),
-      choice(&S::shear_rotation, "shear_rotation",
-             {{"keep_length", dem::ShearRotation::keep_length},
-              {"project", dem::ShearRotation::project}},
-             "keep_length",
+      choice(&S::shear_rotation, "shear_rotation", io::shear_rotation_names(),
+             io::shear_rotation_names().front().first,
              "the stored shear force as the contact plane turns: keep_length, turned with its "
              "length kept (PFC); project, projected on the new plane (LAMMPS)"),
   };

@@ -148,6 +148,22 @@ TEST_F(SceneConfig, LocalDamping) {
   EXPECT_EQ(none.damping.shear_ratio, 0.0);
 }
 
+// The law details (docs/PHYSICS.md, "Law details"): PFC's by default, LAMMPS's by name, and a
+// name that is neither refused with the key and the choices.
+TEST_F(SceneConfig, LawDetails) {
+  const io::SceneConfig pfc = io::read_scene(write(kMinimal));
+  EXPECT_EQ(pfc.law.coulomb_normal, dem::CoulombNormal::spring);
+  EXPECT_EQ(pfc.law.shear_rotation, dem::ShearRotation::keep_length);
+  const io::SceneConfig lammps =
+      io::read_scene(write("[scene]\nsteps = 1\n[material]\ncoulomb_normal_force = \"total\"\n"
+                           "shear_rotation = \"project\"\n[particles]\nfile = \"b.csv\"\n"));
+  EXPECT_EQ(lammps.law.coulomb_normal, dem::CoulombNormal::total);
+  EXPECT_EQ(lammps.law.shear_rotation, dem::ShearRotation::project);
+  expect_parts(error_reading("[scene]\nsteps = 1\n[material]\ncoulomb_normal_force = \"dashpot\"\n"
+                             "[particles]\nfile = \"b.csv\"\n"),
+               {"coulomb_normal_force", "spring", "total"});
+}
+
 TEST_F(SceneConfig, ContactConventionDoublesTheStoredStiffness) {
   // "contact": the value is what a contact between two such bodies gets, K/2 = value, so the
   // stored ball (and wall) property is twice the value; shear follows unless given.
