@@ -78,6 +78,24 @@ TEST(GradedSpecimen, ReadsEachFormOfTheSizesAndWritesItBack) {
   EXPECT_EQ(one.specimen.ball_diameter_m, 0.002);
 }
 
+TEST(GradedSpecimen, TheShippedGradedCasesAreValid) {
+  // cases/soils/ and examples/graded-sand/: each reads, is graded, fills 0.58 to 0.64 of its
+  // specimen, and its specimen holds the grading (the checks read_case makes).
+  std::vector<std::string> files = {std::string(DSSDEM_SOURCE_DIR) +
+                                    "/examples/graded-sand/case.toml"};
+  for (const auto& e : fs::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/soils")) {
+    if (e.path().extension() == ".toml") files.push_back(e.path().string());
+  }
+  ASSERT_GE(files.size(), 3u);
+  for (const std::string& f : files) {
+    const dss::CaseSpec spec = results::read_case(f);
+    EXPECT_TRUE(spec.specimen.graded()) << f;
+    EXPECT_GT(dss::fill_fraction(spec.specimen), 0.58) << f;
+    EXPECT_LE(dss::fill_fraction(spec.specimen), dss::kMaxFillFraction) << f;
+    EXPECT_TRUE(results::time_step_warnings(spec).empty()) << f;
+  }
+}
+
 TEST(GradedSpecimen, PlacedAtTheirDrawnSizesLargestFirstWithoutOverlap) {
   const dss::CaseSpec spec = results::read_case(kCase);
   const std::vector<double> drawn = dss::draw_diameters(spec.specimen);

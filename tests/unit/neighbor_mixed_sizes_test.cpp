@@ -61,7 +61,9 @@ TEST(NeighborMixedSizes, ListsEveryPairWithinReachOnceInOrder) {
         const std::uint32_t j = nl.partner[k];
         ASSERT_GT(j, i) << "owner before partner";
         ASSERT_EQ(nl.owner[k], i);
-        if (k > nl.offset[i] && ratio > 1.0) ASSERT_GT(j, nl.partner[k - 1]) << "in order";
+        if (k > nl.offset[i] && ratio > 1.0) {
+          ASSERT_GT(j, nl.partner[k - 1]) << "in order";
+        }
         EXPECT_TRUE(listed.insert(std::minmax(p.tag[i], p.tag[j])).second) << "listed twice";
       }
     }
