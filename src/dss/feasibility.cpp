@@ -82,7 +82,10 @@ dem::MaterialTable ball_materials(const CaseSpec& spec, double friction, double 
 }
 
 double expected_overlap_ratio(const CaseSpec& spec) {
-  const double d = spec.specimen.ball_diameter_m;
+  // The ratio is the same for every size (a force ~ d^2 on R* ~ d gives delta ~ d), so a graded
+  // specimen's smallest grains, which set the time steps, stand for all of them.
+  const SpecimenSpec& s = spec.specimen;
+  const double d = s.graded() ? 2.0 * final_smallest_radius_m(s) : s.ball_diameter_m;
   const double force = std::numbers::pi * d * d * spec.consolidation.sigma_zz_Pa;
   const dem::MaterialTable mt = ball_materials(spec, spec.contact.friction, 0.0);
   const double e_star = dem::effective_youngs_modulus(mt.material(0), mt.material(0));

@@ -93,7 +93,29 @@ TEST(GradedSpecimen, TheShippedGradedCasesAreValid) {
     EXPECT_GT(dss::fill_fraction(spec.specimen), 0.58) << f;
     EXPECT_LE(dss::fill_fraction(spec.specimen), dss::kMaxFillFraction) << f;
     EXPECT_TRUE(results::time_step_warnings(spec).empty()) << f;
+    // Every bound a finite step (a warning compares the step with them, so an infinite or NaN
+    // bound would let any step through).
+    for (const dss::StageTimeStep& t : dss::stage_time_steps(spec)) {
+      EXPECT_TRUE(std::isfinite(t.assembly.dt_s) && t.assembly.dt_s > 0.0) << f << " " << t.section;
+      EXPECT_TRUE(std::isfinite(t.refusal.dt_s) && t.refusal.dt_s > 0.0) << f << " " << t.section;
+    }
   }
+}
+
+TEST(GradedSpecimen, HertzBoundsTakeTheOverlapOfASingleSize) {
+  // A force pi d^2 sigma on R* = d / 4 overlaps Hertzian balls by the same fraction of R* at every
+  // size d, so a graded specimen's ratio is a single size's (it was NaN when taken from the
+  // single size's ball_diameter_mm, 0 in a graded case).
+  dss::CaseSpec graded = results::read_case(kCase);
+  graded.contact.model = dem::ContactModel::hertz_mindlin;
+  ASSERT_TRUE(graded.specimen.graded());
+  dss::CaseSpec one = graded;
+  one.specimen.grading = {};
+  one.specimen.ball_diameter_m = 0.002;
+  ASSERT_FALSE(one.specimen.graded());
+  const double ratio = dss::expected_overlap_ratio(graded);
+  ASSERT_TRUE(std::isfinite(ratio) && ratio > 0.0);
+  EXPECT_NEAR(ratio, dss::expected_overlap_ratio(one), 1e-12 * ratio);
 }
 
 TEST(GradedSpecimen, PlacedAtTheirDrawnSizesLargestFirstWithoutOverlap) {
