@@ -194,6 +194,10 @@ struct OutputSpec {
   // balls_generated.csv and balls_consolidated.csv (ball CSV: id, centre, radius) at the end of
   // generation and of consolidation, each a specimen that [specimen] balls_file can start from.
   bool balls_csv = false;
+  // Force-chain files and VTK snapshots hold only the balls whose centres lie within a slab this
+  // thick about the x-z mid-plane (io/snapshot_slab.hpp), and the contacts between two of them;
+  // 0: every ball.
+  double snapshot_slab_m = 0.0;
 };
 
 struct CaseSpec {

@@ -164,11 +164,26 @@ void write_piece(const std::string& path, const PolyPiece& piece, const Snapshot
   }
 }
 
-// Output index of each ball (current index -> position in tag order).
-std::vector<std::uint32_t> tag_order(const dem::Particles& p) {
-  std::vector<std::uint32_t> by_tag(p.size());
-  for (std::uint32_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = i;
-  return by_tag;
+// The balls a snapshot holds, in tag order (the current index of each), and each ball's point
+// index in the files (kNotWritten for a ball outside the slab), by current index.
+constexpr std::int64_t kNotWritten = -1;
+struct WrittenBalls {
+  std::vector<std::uint32_t> by_tag;
+  std::vector<std::int64_t> point_of;
+};
+
+WrittenBalls written_balls(const dem::Particles& p, const SnapshotSlab& slab) {
+  std::vector<std::uint32_t> all(p.size());
+  for (std::uint32_t i = 0; i < p.size(); ++i) all[p.tag[i]] = i;
+  WrittenBalls w;
+  w.point_of.assign(p.size(), kNotWritten);
+  w.by_tag.reserve(p.size());
+  for (std::uint32_t i : all) {
+    if (!slab.holds(p.position_m[i])) continue;
+    w.point_of[i] = static_cast<std::int64_t>(w.by_tag.size());
+    w.by_tag.push_back(i);
+  }
+  return w;
 }
 
 template <class T, class Get>
@@ -311,29 +326,32 @@ std::size_t add_wall_surface(PolyPiece& piece, const dem::Wall& wall, const Box&
 }  // namespace
 
 void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
-                        const std::string& stem, const SnapshotFields& fields) {
+                        const std::string& stem, const SnapshotFields& fields,
+                        const SnapshotSlab& slab) {
   const dem::Particles& p = sim.particles();
   SnapshotFields all_fields = {{"TIME", sim.time_s()},
                                {"step", static_cast<double>(sim.step_count())}};
   all_fields.insert(all_fields.end(), fields.begin(), fields.end());
 
-  const std::vector<std::uint32_t> by_tag = tag_order(p);
+  const WrittenBalls written = written_balls(p, slab);
+  const std::vector<std::uint32_t>& by_tag = written.by_tag;
+  // By current index: gathered into tag order below.
   std::vector<std::int32_t> coordination(p.size(), 0), wall_contacts(p.size(), 0);
   PolyPiece contacts;
   std::vector<double> normal_force, overlap;
   std::vector<dem::Vec3> shear_force, normal;
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
-    const std::uint32_t a = p.tag[c.i], b = p.tag[c.j];
-    ++coordination[a];
-    ++coordination[b];
+    ++coordination[c.i];
+    ++coordination[c.j];
+    const std::int64_t a = written.point_of[c.i], b = written.point_of[c.j];
+    if (a == kNotWritten || b == kNotWritten) return;
     contacts.lines.add({a, b});
     normal_force.push_back(c.normal_force_N);
     shear_force.push_back(dem::elastic_shear_force(c));
     normal.push_back(c.normal);
     overlap.push_back(c.overlap_m);
   });
-  dem::for_each_wall_contact(
-      sim, [&](const dem::WallContactView& c) { ++wall_contacts[p.tag[c.ball]]; });
+  dem::for_each_wall_contact(sim, [&](const dem::WallContactView& c) { ++wall_contacts[c.ball]; });
 
   const std::vector<double> centres = flatten(gather_vec(by_tag, p.position_m));
   const std::vector<std::int64_t> ids =
@@ -341,15 +359,19 @@ void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
 
   PolyPiece balls;
   balls.points = centres;
-  for (std::size_t k = 0; k < p.size(); ++k) balls.verts.add({static_cast<std::int64_t>(k)});
+  for (std::size_t k = 0; k < by_tag.size(); ++k) balls.verts.add({static_cast<std::int64_t>(k)});
   balls.point_data.push_back(make_array("id", 1, ids));
   balls.point_data.push_back(make_array(
       "radius_m", 1, gather<double>(by_tag, [&](std::uint32_t i) { return p.radius_m[i]; })));
   balls.point_data.push_back(
       make_array("velocity_m_s", 3, flatten(gather_vec(by_tag, p.velocity_m_s))));
   balls.point_data.push_back(make_array("force_N", 3, flatten(gather_vec(by_tag, p.force_N))));
-  balls.point_data.push_back(make_array("coordination", 1, coordination));
-  balls.point_data.push_back(make_array("wall_contacts", 1, wall_contacts));
+  balls.point_data.push_back(
+      make_array("coordination", 1,
+                 gather<std::int32_t>(by_tag, [&](std::uint32_t i) { return coordination[i]; })));
+  balls.point_data.push_back(
+      make_array("wall_contacts", 1,
+                 gather<std::int32_t>(by_tag, [&](std::uint32_t i) { return wall_contacts[i]; })));
   write_piece(fmt::format("{}/{}_balls.vtp", vtk_dir, stem), balls, all_fields);
 
   contacts.points = centres;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dem/simulation.hpp"
+#include "io/snapshot_slab.hpp"
 
 namespace io {
 
@@ -17,13 +18,16 @@ using SnapshotFields = std::vector<std::pair<std::string, double>>;
 
 // Writes `<vtk_dir>/<stem>_balls.vtp`, `<stem>_contacts.vtp` and `<stem>_walls.vtp`; `vtk_dir`
 // must exist. Balls come in tag (creation) order, so a ball keeps its point index in every
-// snapshot of a run. Contacts are read with dem::for_each_ball_contact, so they reflect the last
-// force pass (call after at least one step). Throws std::runtime_error when a file cannot be
-// written.
+// snapshot of a run; with a slab (io/snapshot_slab.hpp) only the balls in it, in tag order, and
+// the contacts between two of them (a ball's point index then changes as balls cross the slab's
+// faces: `id` names it). Contacts are read with dem::for_each_ball_contact, so they reflect the
+// last force pass (call after at least one step). Throws std::runtime_error when a file cannot
+// be written.
 //
 // balls:    points = centres (m); point data id (Int64), radius_m, velocity_m_s (3), force_N (3),
-//           coordination (Int32, ball-ball contacts), wall_contacts (Int32); one vertex per ball.
-// contacts: points = all ball centres (same order as balls), point data id; one line per touching
+//           coordination (Int32, ball-ball contacts, counted over every ball, also outside a
+//           slab), wall_contacts (Int32); one vertex per ball.
+// contacts: points = the ball centres (same order as balls), point data id; one line per touching
 //           pair from the owner ball to its partner; cell data normal_force_N (scalar, >= 0,
 //           compression), shear_force_N (3, the elastic shear force on the line's first ball),
 //           normal (3, unit, first ball -> second), overlap_m.
@@ -32,7 +36,8 @@ using SnapshotFields = std::vector<std::pair<std::string, double>>;
 //           extent along the axis); cell data wall_index (Int32, order of sim.walls()),
 //           wall_force_N (3, force the balls exert on the wall), wall_contacts (Int32).
 void write_vtk_snapshot(const dem::Simulation& sim, const std::string& vtk_dir,
-                        const std::string& stem, const SnapshotFields& fields = {});
+                        const std::string& stem, const SnapshotFields& fields = {},
+                        const SnapshotSlab& slab = {});
 
 // A ParaView .pvd collection: one DataSet entry per (time, part, file). write() rewrites the whole
 // file, so calling it after every add() keeps a valid series on disk even if the run stops.

@@ -497,6 +497,11 @@ std::vector<Key<dss::OutputSpec>> output_keys() {
       flag(&S::balls_csv, "balls_csv", false,
            "write `balls_generated.csv` and `balls_consolidated.csv`, the specimen at the end of "
            "generation and of consolidation, each a `[specimen] balls_file`"),
+      number(
+          &S::snapshot_slab_m, "snapshot_slab_mm", kMm, 0.0, kNonNegative,
+          "0 (the whole specimen) or the thickness of the slab about the x-z mid-plane (y = 0) "
+          "whose balls, and the contacts between them, the force-chain files and VTK snapshots "
+          "hold: a smaller snapshot of a large specimen ([REPORT.md](REPORT.md#large-specimens))"),
   };
 }
 

@@ -82,7 +82,7 @@ void spec_fields(Stream& s, Spec& c) {
   s.value(sh.cylinder_holds_volume);
   s.value(c.measurement.sphere_radius_m);
   s.values(c.output.snapshot_gamma);
-  s.value(c.output.vtk), s.value(c.output.balls_csv);
+  s.value(c.output.vtk), s.value(c.output.balls_csv), s.value(c.output.snapshot_slab_m);
   s.value(c.scale);
 }
 

@@ -16,12 +16,14 @@
 
 namespace results {
 
-void write_force_chains(const dem::Simulation& sim, const std::string& path) {
+void write_force_chains(const dem::Simulation& sim, const std::string& path,
+                        const io::SnapshotSlab& slab) {
   const dem::Particles& p = sim.particles();
   std::unique_ptr<std::FILE, io::FileCloser> f(io::open_for_writing(path));
   fmt::print(f.get(), "{}\n", kForceChainHeader);
   dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
     const dem::Vec3 &a = p.position_m[c.i], &b = p.position_m[c.j], &x = c.point_m;
+    if (!slab.holds(a) || !slab.holds(b)) return;
     const double fn = c.normal_force_N;
     const double fs = dem::norm(dem::elastic_shear_force(c));
     // 9 significant digits resolve a nanometre at specimen scale, far below any overlap.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dem/simulation.hpp"
+#include "io/snapshot_slab.hpp"
 
 namespace results {
 
@@ -18,8 +19,10 @@ inline constexpr const char* kForceChainHeader =
     "x1_m,y1_m,z1_m,x2_m,y2_m,z2_m,cx_m,cy_m,cz_m,fn_N,fs_N";
 
 // Writes the file at `path` (its folder must exist); the contacts are those of the last force
-// pass (dem::for_each_ball_contact). Throws std::runtime_error when the file cannot be written.
-void write_force_chains(const dem::Simulation& sim, const std::string& path);
+// pass (dem::for_each_ball_contact), with a slab only those between two balls in it. Throws
+// std::runtime_error when the file cannot be written.
+void write_force_chains(const dem::Simulation& sim, const std::string& path,
+                        const io::SnapshotSlab& slab = {});
 
 // One row of a force-chain file.
 struct ForceChainContact {

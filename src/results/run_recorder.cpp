@@ -103,17 +103,21 @@ double RunRecorder::wall_seconds() const {
 void RunRecorder::on_snapshot(const dem::Simulation& sim, double gamma) {
   const std::string label = fmt::format("gamma_{:.2f}pct", 100.0 * gamma);
   std::filesystem::create_directories(dir_ + "/forcechains");
-  write_force_chains(sim, dir_ + "/forcechains/" + force_chain_file_name(100.0 * gamma));
+  const io::SnapshotSlab slab = io::SnapshotSlab::of_thickness(spec_.output.snapshot_slab_m);
+  write_force_chains(sim, dir_ + "/forcechains/" + force_chain_file_name(100.0 * gamma), slab);
   if (vtk_) {
     std::filesystem::create_directories(dir_ + "/vtk");
     io::write_vtk_snapshot(sim, dir_ + "/vtk", label,
-                           {{"gamma_pct", 100.0 * gamma}, {"time_s", sim.time_s()}});
+                           {{"gamma_pct", 100.0 * gamma}, {"time_s", sim.time_s()}}, slab);
     series_.add_snapshot(sim.time_s(), label);
     series_.write();
   }
-  on_message(fmt::format("snapshot at gamma {:.2f} %: forcechains/{}{}", 100.0 * gamma,
-                         force_chain_file_name(100.0 * gamma),
-                         vtk_ ? ", vtk/" + label + "_*.vtp" : ""));
+  on_message(fmt::format(
+      "snapshot at gamma {:.2f} %: forcechains/{}{}{}", 100.0 * gamma,
+      force_chain_file_name(100.0 * gamma), vtk_ ? ", vtk/" + label + "_*.vtp" : "",
+      slab.whole()
+          ? ""
+          : fmt::format(" (the balls within {:.3g} mm of y = 0)", slab.half_thickness_m * 1e3)));
 }
 
 void RunRecorder::on_stage_end(const dss::DssRun& run, dss::Stage ended) {

@@ -55,6 +55,30 @@ TEST(ForceChains, FileFromASimulationReadsBackContactForContact) {
   EXPECT_GT(fs_sum, 0.0) << "the fixture's sliding contacts load their shear springs";
 }
 
+TEST(ForceChains, ASlabFileHoldsTheContactsBetweenTwoBallsInIt) {
+  const dem::Simulation sim = test_fixture::make_packed_block();
+  const dem::Particles& p = sim.particles();
+  const io::SnapshotSlab slab = io::SnapshotSlab::of_thickness(2.0e-3);  // the middle row of 3
+  std::vector<dem::BallContactView> inside;
+  std::size_t all = 0;
+  dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
+    ++all;
+    if (slab.holds(p.position_m[c.i]) && slab.holds(p.position_m[c.j])) inside.push_back(c);
+  });
+  ASSERT_GT(inside.size(), 0u);
+  ASSERT_LT(inside.size(), all);
+  const std::string path = test_fixture::scratch_path("chains_slab.csv").string();
+  results::write_force_chains(sim, path, slab);
+  const std::vector<results::ForceChainContact> rows = results::read_force_chains(path);
+  ASSERT_EQ(rows.size(), inside.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_NEAR(rows[k].first_m.y, p.position_m[inside[k].i].y, 1e-10);
+    EXPECT_NEAR(rows[k].second_m.x, p.position_m[inside[k].j].x, 1e-10);
+    EXPECT_LE(std::abs(rows[k].first_m.y), 1.0e-3);
+    EXPECT_LE(std::abs(rows[k].second_m.y), 1.0e-3);
+  }
+}
+
 TEST(ForceChains, FileNameCarriesTheStrainWithTwoDecimals) {
   EXPECT_EQ(results::force_chain_file_name(0.0), "contacts_gamma_0.00pct.csv");
   EXPECT_EQ(results::force_chain_file_name(-1e-4), "contacts_gamma_0.00pct.csv");

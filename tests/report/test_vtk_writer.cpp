@@ -113,6 +113,61 @@ TEST(VtkWriter, ContactsFileHasOneLinePerTouchingPairAndWallsTheirSurfaces) {
   EXPECT_EQ(int_attribute(w, "NumberOfPoints"), 2 * 4 + 144);
 }
 
+TEST(VtkWriter, ASlabHoldsItsBallsInTagOrderAndTheContactsBetweenThem) {
+  // The fixture's balls sit in three rows at y = -1.98, 0, 1.98 mm: a 2 mm slab holds the middle.
+  const dem::Simulation sim = test_fixture::make_packed_block();
+  const dem::Particles& p = sim.particles();
+  const io::SnapshotSlab slab = io::SnapshotSlab::of_thickness(2.0e-3);
+  std::vector<std::int64_t> ids_in_slab;  // by tag
+  std::vector<std::int32_t> coordination_by_tag(p.size(), 0);
+  for (std::uint32_t tag = 0; tag < p.size(); ++tag) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.tag[i] == tag && slab.holds(p.position_m[i])) ids_in_slab.push_back(p.id[i]);
+    }
+  }
+  std::size_t lines = 0;
+  dem::for_each_ball_contact(sim, [&](const dem::BallContactView& c) {
+    ++coordination_by_tag[p.tag[c.i]];
+    ++coordination_by_tag[p.tag[c.j]];
+    if (slab.holds(p.position_m[c.i]) && slab.holds(p.position_m[c.j])) ++lines;
+  });
+  ASSERT_EQ(ids_in_slab.size(), 12u) << "4 x 3 balls in the middle row";
+  ASSERT_GT(lines, 0u);
+
+  const fs::path dir = fresh_dir("slab");
+  io::write_vtk_snapshot(sim, dir.string(), "s", {}, slab);
+  const std::string balls = slurp(dir / "s_balls.vtp");
+  EXPECT_EQ(int_attribute(balls, "NumberOfPoints"), 12);
+  EXPECT_EQ(int_attribute(balls, "NumberOfVerts"), 12);
+  const std::string ids = appended_block(balls, array_offset(balls, "id"));
+  const std::string coordination = appended_block(balls, array_offset(balls, "coordination"));
+  ASSERT_EQ(ids.size(), 12 * sizeof(std::int64_t));
+  for (std::size_t k = 0; k < 12; ++k) {
+    std::int64_t id = 0;
+    std::int32_t z = 0;
+    std::memcpy(&id, ids.data() + k * sizeof id, sizeof id);
+    std::memcpy(&z, coordination.data() + k * sizeof z, sizeof z);
+    EXPECT_EQ(id, ids_in_slab[k]) << "point " << k;
+    // Counted over every contact, also those with balls outside the slab.
+    EXPECT_EQ(z, coordination_by_tag[static_cast<std::size_t>(id - 1000)]) << "point " << k;
+  }
+  const std::string c = slurp(dir / "s_contacts.vtp");
+  EXPECT_EQ(int_attribute(c, "NumberOfPoints"), 12);
+  EXPECT_EQ(int_attribute(c, "NumberOfLines"), static_cast<long long>(lines));
+  // The Lines block's connectivity (the first "connectivity" is the empty Verts block's).
+  const std::size_t lines_xml = c.find("<Lines>");
+  ASSERT_NE(lines_xml, std::string::npos);
+  const std::string conn = appended_block(c, array_offset(c.substr(lines_xml), "connectivity"));
+  ASSERT_EQ(conn.size(), 2 * lines * sizeof(std::int64_t));
+  for (std::size_t k = 0; k < 2 * lines; ++k) {
+    std::int64_t point = -1;
+    std::memcpy(&point, conn.data() + k * sizeof point, sizeof point);
+    EXPECT_TRUE(point >= 0 && point < 12) << "line end " << k << " is point " << point;
+  }
+  // Thickness 0: the whole specimen.
+  EXPECT_TRUE(io::SnapshotSlab::of_thickness(0.0).whole());
+}
+
 TEST(VtkWriter, PvdSeriesListsEveryPartAndIsRewrittenWhole) {
   const fs::path dir = fresh_dir("pvd");
   io::PvdSeries series((dir / "dss.pvd").string());
