@@ -79,14 +79,16 @@ TEST(GradedSpecimen, ReadsEachFormOfTheSizesAndWritesItBack) {
 }
 
 TEST(GradedSpecimen, TheShippedGradedCasesAreValid) {
-  // cases/soils/ and examples/graded-sand/: each reads, is graded, fills 0.58 to 0.64 of its
-  // specimen, and its specimen holds the grading (the checks read_case makes).
+  // cases/soils/, cases/large/ and examples/graded-sand/: each reads, is graded, fills 0.58 to
+  // 0.64 of its specimen, and its specimen holds the grading (the checks read_case makes).
   std::vector<std::string> files = {std::string(DSSDEM_SOURCE_DIR) +
                                     "/examples/graded-sand/case.toml"};
-  for (const auto& e : fs::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + "/cases/soils")) {
-    if (e.path().extension() == ".toml") files.push_back(e.path().string());
+  for (const char* folder : {"/cases/soils", "/cases/large"}) {
+    for (const auto& e : fs::directory_iterator(std::string(DSSDEM_SOURCE_DIR) + folder)) {
+      if (e.path().extension() == ".toml") files.push_back(e.path().string());
+    }
   }
-  ASSERT_GE(files.size(), 3u);
+  ASSERT_GE(files.size(), 5u);
   for (const std::string& f : files) {
     const dss::CaseSpec spec = results::read_case(f);
     EXPECT_TRUE(spec.specimen.graded()) << f;
