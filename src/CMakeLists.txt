@@ -56,6 +56,8 @@ add_library(dssdem_dss
   dss/summary.cpp
   dss/health_check.cpp
   dss/generate_stage.cpp
+  dss/pluviation.cpp
+  dss/pluviate_stage.cpp
   dss/consolidate_stage.cpp
   dss/shear_drive.cpp
   dss/cap_control.cpp

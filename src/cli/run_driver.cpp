@@ -150,9 +150,11 @@ int start_run(const dss::CaseSpec& spec, const std::string& source, const DriveO
               RunControl& control) {
   results::start_run_folder(o.out_dir, spec, o.force);
   ControlledRecorder recorder(o.out_dir, o.checkpoint_every_s, spec, control);
+  const bool rained = spec.generation.method == dss::GenerationMethod::pluviation;
   recorder.on_message(fmt::format(
-      "dssdem {} run {}: case {}, {} balls, scale {}, {} threads; results in {}", dssdem::kVersion,
-      source, spec.id, spec.specimen.n_balls, spec.scale, omp_get_max_threads(), o.out_dir));
+      "dssdem {} run {}: case {}, {}, scale {}, {} threads; results in {}", dssdem::kVersion,
+      source, spec.id, rained ? "pluviated" : fmt::format("{} balls", spec.specimen.n_balls),
+      spec.scale, omp_get_max_threads(), o.out_dir));
   for (const std::string& w : results::time_step_warnings(spec))
     recorder.on_message("warning: " + w);
   dss::DssRun run(spec, recorder);

@@ -343,7 +343,11 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
                                  const std::vector<Vec3>& old_rolling,
                                  const std::vector<WallCandidates>& old_walls) {
   const std::size_t n = p.size();
-  if (old_tag.size() != n) return;  // balls were added or removed: history starts afresh
+  // old_tag is the balls' tags as they were ordered at the last build. Balls appended since
+  // (Particles::add, tags from the old count on) have no history; balls removed (a shorter list,
+  // renumbered): history starts afresh.
+  const std::size_t n_old = old_offset.empty() ? n : old_offset.size() - 1;
+  if (old_tag.size() != n || n_old > n) return;
   std::vector<std::uint32_t>& old_index_of_tag = index_of_tag_;
   old_index_of_tag.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) old_index_of_tag[old_tag[k]] = k;
@@ -354,6 +358,7 @@ void NeighborList::remap_history(const Particles& p, const std::vector<std::uint
     // Finds the pair (owner tag a, partner tag b) in the old list: its index, or -1 if absent.
     auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
       const std::uint32_t o = old_index_of_tag[a];
+      if (o >= n_old) return -1;  // appended since the last build
       for (std::uint32_t k = old_offset[o]; k < old_offset[o + 1]; ++k) {
         if (old_tag[old_partner[k]] == b) return k;
       }

@@ -70,9 +70,17 @@ struct SpecimenSpec {
   bool graded() const { return grading.form != SizeForm::single_size; }
 };
 
+// How the specimen is made: radius expansion (paper Fig. 4), or pluviation (the lab's: the balls
+// rain in under gravity, settle, and the surface is levelled at the specimen height;
+// docs/PHYSICS.md, "Pluviation").
+enum class GenerationMethod : std::uint32_t { radius_expansion, pluviation };
+
 // Radius expansion (paper Fig. 4): placed at radius r / radius_multiplier, grown to r over
 // growth_steps, then cycled until the mean ball speed falls below settle_speed_m_s.
+// Pluviation: the balls rain in at the speed of a fall from drop_height_m, deposition_rate_kg_m2_s
+// of them per second and unit area of the opening, then settle to settle_speed_m_s.
 struct GenerationSpec {
+  GenerationMethod method = GenerationMethod::radius_expansion;
   double radius_multiplier = 0.0;  // 0: chosen so that the placement solid fraction is 0.25
   double friction = 0.0;           // ball-ball friction while growing and settling
   // Ball stiffness (normal and shear) while growing and settling; 0: the contact's. A fixed value
@@ -84,6 +92,10 @@ struct GenerationSpec {
   std::int64_t settle_max_steps = 100000;
   double dt_s = 0.5e-6;
   std::int64_t sample_every_steps = 2000;
+  double drop_height_m = 0.170;            // pluviation: from the hopper to the specimen's top
+  double deposition_rate_kg_m2_s = 100.0;  // pluviation: mass per second and m^2 of the opening
+  // Gravity (g along -z) in consolidation and shear too; pluviation always rains under it.
+  bool gravity = false;
 };
 
 struct ContactSpec {

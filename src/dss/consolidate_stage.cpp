@@ -164,8 +164,15 @@ void ConsolidateStage::finish() {
   // Caps that end above the height the balls were grown in did not compress the specimen: growth
   // pressed the balls into the walls beyond the target, and the servo opened the caps to relieve
   // it. Such a specimen's k0 and fabric are those of growth (docs/VALIDATION.md, "Half scale").
-  const double grown_height_m = run_.spec_.specimen.height_m;
-  if (end.height_m > grown_height_m * (1.0 + 1e-6)) {
+  const double grown_height_m = run_.initial_height_m_;  // radius expansion: [specimen] height
+  if (run_.spec_.generation.method == GenerationMethod::pluviation) {
+    if (end.height_m > grown_height_m * (1.0 + 1e-6)) {
+      run_.observer_.on_message(fmt::format(
+          "consolidate: warning: the caps opened to {:.4f} mm, above the {:.4f} mm the levelled "
+          "specimen filled: it was pressed beyond {} kPa as it settled",
+          end.height_m * 1e3, grown_height_m * 1e3, run_.spec_.consolidation.sigma_zz_Pa / kPa));
+    }
+  } else if (end.height_m > grown_height_m * (1.0 + 1e-6)) {
     run_.observer_.on_message(fmt::format(
         "consolidate: warning: the caps opened to {:.4f} mm, above the {:.4f} mm the balls were "
         "grown in: the specimen is over-filled (growth pressed it into the walls beyond {} kPa); "

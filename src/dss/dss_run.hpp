@@ -1,6 +1,6 @@
 // DssRun: the direct simple shear test of the paper, stage by stage, on the engine:
-// generate (radius expansion) -> consolidate (platens, then servo to equilibrium) -> shear
-// (the lateral boundary shears, the caps follow in x; drained: the servo holds sigma_zz;
+// generate (radius expansion or pluviation) -> consolidate (platens, then servo to equilibrium) ->
+// shear (the lateral boundary shears, the caps follow in x; drained: the servo holds sigma_zz;
 // constant volume: the caps are fixed in z; cyclic: the shear follows a waveform).
 // It reports through a RunObserver; it writes no files itself.
 #pragma once
@@ -28,6 +28,7 @@ struct RunProgress {
 
 class DssRun;
 class GenerateStage;
+class PluviateStage;
 class ConsolidateStage;
 class ShearStage;
 
@@ -90,6 +91,7 @@ class DssRun {
   // The stages (generate_stage.cpp, consolidate_stage.cpp, shear_stage.cpp) work on the run's
   // state below through the helpers here.
   friend class GenerateStage;
+  friend class PluviateStage;
   friend class ConsolidateStage;
   friend class ShearStage;
 

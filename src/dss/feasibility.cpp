@@ -164,6 +164,13 @@ std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
   const dem::CriticalTimeStep assembly = critical_time_step(spec, r),
                               measured = measured_limit(spec, r),
                               single = single_contact_time_step(spec, r);
+  if (spec.generation.method == GenerationMethod::pluviation) {
+    // The balls rain at their final radii with the case's contacts: consolidation's bounds. The
+    // impact speed of the drop adds overlap, not stiffness (docs/PHYSICS.md, "Pluviation").
+    return {{"generation", spec.generation.dt_s, assembly, measured, single},
+            {"consolidation", spec.consolidation.dt_s, assembly, measured, single},
+            {"shear", spec.shear.dt_s, assembly, measured, single}};
+  }
   return {{"generation", spec.generation.dt_s, critical_time_step(g, rg),
            pair.dt_s < dense.dt_s ? pair : dense, pair},
           {"consolidation", spec.consolidation.dt_s, assembly, measured, single},

@@ -13,6 +13,7 @@
 #include "dss/feasibility.hpp"
 #include "dss/grading.hpp"
 #include "dss/health_check.hpp"
+#include "dss/pluviate_stage.hpp"
 #include "dss/specimen.hpp"
 #include "dss/stage_support.hpp"
 
@@ -35,6 +36,10 @@ constexpr std::int64_t kCalmEvery = 100;
 }  // namespace
 
 void GenerateStage::run() {
+  if (run_.spec_.generation.method == GenerationMethod::pluviation) {
+    PluviateStage(run_).run();
+    return;
+  }
   if (run_.pos_.phase == 0) place();
   if (run_.pos_.phase == 1) grow();
   if (run_.pos_.phase == 2) settle();
@@ -204,6 +209,8 @@ void GenerateStage::finish() {
         speed > g.settle_speed_m_s ? " (settle_max_steps reached before settle_speed_mm_per_s)"
                                    : ""));
   }
+  // Radius expansion grows and settles without gravity; a case may ask for it from here on.
+  if (g.gravity) run_.sim_->set_gravity({0.0, 0.0, -kGravity_m_s2});
   run_.next_stage(Stage::consolidate);
 }
 

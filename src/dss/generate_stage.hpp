@@ -1,7 +1,8 @@
 // The generate stage (docs/PHYSICS.md): balls placed at random at a reduced radius (or given by
 // a balls file), grown linearly to their final radius, then settled (calmed) until they barely
 // move. Phases of RunPosition: 0 not started, 1 growing, 2 settling, 3 nothing to do (a given
-// specimen already at its final radii, at rest: it goes to consolidation as it is).
+// specimen already at its final radii, at rest: it goes to consolidation as it is). A pluviation
+// case is handed to PluviateStage (phases 4 and 5).
 #pragma once
 
 #include <cstdint>

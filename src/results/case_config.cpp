@@ -8,6 +8,7 @@
 
 #include "dss/feasibility.hpp"
 #include "dss/grading.hpp"
+#include "dss/pluviation.hpp"
 #include "io/gradation_csv.hpp"
 #include "io/scene_config.hpp"
 #include "io/toml_reader.hpp"
@@ -94,6 +95,38 @@ void check_grading(const dss::SpecimenSpec& sp, const KeyLocator& at) {
   }
 }
 
+// Pluviation rains balls of the case's sizes: not a given specimen; and the hopper above the
+// insertion zone.
+void check_pluviation(const dss::CaseSpec& spec, const KeyLocator& at) {
+  if (!spec.specimen.balls_file.empty()) {
+    throw io::InputError(fmt::format(
+        "{}: found \"pluviation\" with [specimen] balls_file = \"{}\", expected "
+        "\"radius_expansion\" (or no method) with a given specimen: its balls are given, not "
+        "rained; or no balls_file",
+        at("generation", "method"), spec.specimen.balls_file));
+  }
+  const dss::RainPlan plan = dss::rain_plan(spec);
+  if (plan.stream_fill > dss::kMaxStreamFillFraction) {
+    throw io::InputError(fmt::format(
+        "{}: found {} kg/(m^2 s), which fills {:.3f} of the insertion zone at each batch (the "
+        "falling stream's solid fraction, rate / (density x speed)); expected at most {:.4g} "
+        "kg/(m^2 s) (a fraction of {:.2f}) so that each batch can be placed at random without "
+        "overlap",
+        at("generation", "deposition_rate_kg_per_m2_s"), spec.generation.deposition_rate_kg_m2_s,
+        plan.stream_fill,
+        spec.generation.deposition_rate_kg_m2_s * dss::kMaxStreamFillFraction / plan.stream_fill,
+        dss::kMaxStreamFillFraction));
+  }
+  const double zone_top = plan.zone_top_m - plan.z_specimen_top_m;
+  if (spec.generation.drop_height_m < zone_top) {
+    throw io::InputError(fmt::format(
+        "{}: found {} mm, expected at least {:.4g} mm, the top of the insertion zone above the "
+        "specimen's top (the balls start their fall inside the zone; docs/PHYSICS.md, "
+        "\"Pluviation\")",
+        at("generation", "drop_height_mm"), spec.generation.drop_height_m / mm, zone_top / mm));
+  }
+}
+
 void check_physics(const dss::CaseSpec& spec, const KeyLocator& at, bool check_time_steps) {
   const dss::SpecimenSpec& sp = spec.specimen;
   if (spec.contact.model == dem::ContactModel::hertz_mindlin &&
@@ -113,7 +146,9 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at, bool check_t
   }
   const double r = 0.5 * dss::largest_diameter_m(sp);
   const double fill = dss::fill_fraction(sp);
-  if (fill > dss::kMaxFillFraction) {
+  const bool pluviation = spec.generation.method == dss::GenerationMethod::pluviation;
+  if (pluviation) check_pluviation(spec, at);
+  if (fill > dss::kMaxFillFraction && !pluviation) {
     throw io::InputError(fmt::format(
         "{}: found {}, which would fill {:.3f} of the specimen; expected at most {:.2f} (about {} "
         "balls {}) since radius expansion cannot reach a denser packing",
@@ -127,7 +162,7 @@ void check_physics(const dss::CaseSpec& spec, const KeyLocator& at, bool check_t
   // A given specimen is not placed.
   const double m = dss::radius_multiplier(spec);
   const double placement_fill = fill / (m * m * m);
-  if (sp.balls.empty() && placement_fill > dss::kMaxPlacementFillFraction) {
+  if (sp.balls.empty() && !pluviation && placement_fill > dss::kMaxPlacementFillFraction) {
     throw io::InputError(fmt::format(
         "{}: found {}, with which the balls would be placed at a fill fraction of {:.3f}; expected "
         "at least {:.3f} (or 0, automatic) so that they can be placed at random without overlap "

@@ -26,7 +26,7 @@ struct Unit {
 inline constexpr Unit kNoUnit{"", 1.0}, kMm{"mm", 1.0e-3}, kMmPerS{"mm/s", 1.0e-3},
     kKPa{"kPa", 1.0e3}, kPct{"%", 1.0e-2}, kMs{"ms", 1.0e-3}, kSeconds{"s", 1.0},
     kNPerM{"N/m", 1.0}, kHz{"Hz", 1.0}, kPerS{"1/s", 1.0}, kRadPerS{"rad/s", 1.0},
-    kPascal{"Pa", 1.0};
+    kPascal{"Pa", 1.0}, kKgPerM2S{"kg/(m²·s)", 1.0};
 
 // One row of the docs' key table.
 struct KeyDoc {

@@ -183,7 +183,8 @@ std::vector<Key<dss::SpecimenSpec>> specimen_keys() {
       integer(&S::n_balls, "n_balls", 10000, 1, 50'000'000,
               fmt::format("the number of balls, with a grading too; refused if they would fill "
                           "more than {:.2f} of the specimen; with a `balls_file`, the file's "
-                          "count (a different value is refused)",
+                          "count (a different value is refused); not used by pluviation, whose "
+                          "rain overfills the height (PHYSICS.md)",
                           dss::kMaxFillFraction)),
       number(&S::specific_gravity, "specific_gravity", kNoUnit, 2.67, kPositive,
              "density 1000 × this, kg/m³"),
@@ -210,18 +211,28 @@ void check_radius_multiplier(const io::TableReader& t, const std::string& key, d
 
 std::vector<Key<dss::GenerationSpec>> generation_keys() {
   using S = dss::GenerationSpec;
+  using dss::GenerationMethod;
   return {
+      choice(&S::method, "method",
+             {{"radius_expansion", GenerationMethod::radius_expansion},
+              {"pluviation", GenerationMethod::pluviation}},
+             "radius_expansion",
+             "radius_expansion: placed small, grown, settled without gravity (the paper's); "
+             "pluviation: rained in under gravity through the mould's open top, settled, levelled "
+             "at `height_mm` ([MATERIALS.md](MATERIALS.md#preparing-a-specimen-by-pluviation)); "
+             "not with a `balls_file`"),
       shown_default(number(&S::radius_multiplier, "radius_multiplier", kNoUnit, 0.0, kNonNegative,
                            "0 (automatic) or ≥ 1; placement at radius r / m; automatic fills "
-                           "0.25 of the volume; not used with a `balls_file`",
+                           "0.25 of the volume; not used with a `balls_file` or pluviation",
                            check_radius_multiplier),
                     "0 (auto)"),
       number(&S::friction, "friction", kNoUnit, 0.0, kNonNegative,
-             "ball–ball friction while growing and settling"),
+             "ball–ball friction while growing and settling (radius expansion; pluviation rains "
+             "with `[contact]`'s friction and rolling friction)"),
       shown_default(number(&S::stiffness_N_per_m, "stiffness_N_per_m", kNPerM, 0.0, kNonNegative,
                            "ball stiffness (normal and shear) while growing and settling; a "
                            "fixed value keeps the specimen the same whatever `[contact]` "
-                           "stiffness follows (see CALIBRATION.md)"),
+                           "stiffness follows (see CALIBRATION.md); not used by pluviation"),
                     "0 (= `[contact]`'s)"),
       integer(&S::growth_steps, "growth_steps", 40000, 1, kNoMax,
               "with a `balls_file`, each ball grows from its own radius; no growth (nor settling) "
@@ -234,6 +245,17 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
              "placement radius (a `balls_file`'s smallest); PHYSICS.md"),
       integer(&S::sample_every_steps, "sample_every_steps", 2000, 1, kNoMax,
               "history rows while generating"),
+      number(&S::drop_height_m, "drop_height_mm", kMm, 170.0, kPositive,
+             "pluviation: the fall from the hopper to the specimen's top; the balls cross it at "
+             "√(2 g h) (170 mm: 1.83 m/s); at least the insertion zone's top above the specimen "
+             "([PHYSICS.md](PHYSICS.md#pluviation))"),
+      number(&S::deposition_rate_kg_m2_s, "deposition_rate_kg_per_m2_s", kKgPerM2S, 100.0,
+             kPositive,
+             "pluviation: the rain's intensity, mass per second and area of the opening; lower "
+             "is slower and closer to a lab's (see MATERIALS.md)"),
+      flag(&S::gravity, "gravity", false,
+           "g = 9.81 m/s² along −z in consolidation and shear too (pluviation always rains under "
+           "it; radius expansion grows without it)"),
   };
 }
 

@@ -28,8 +28,9 @@ namespace results {
 // balls (a run from [specimen] balls_file); 5: the law details; 6: the contact model, the
 // Hertzian constants and rolling resistance of the materials, walls and case, the rolling
 // histories, and the specimen's grading ([specimen] gradation_file, d50_mm,
-// uniformity_coefficient); 7: the snapshot slab ([output] snapshot_slab_mm).
-inline constexpr std::uint32_t kCheckpointFormat = 7;
+// uniformity_coefficient); 7: the snapshot slab ([output] snapshot_slab_mm); 8: the generation's
+// method, drop height, deposition rate and gravity ([generation] method = "pluviation").
+inline constexpr std::uint32_t kCheckpointFormat = 8;
 // Checkpoints kept in DIR/checkpoint (the newest ones): one spare if the newest is damaged.
 inline constexpr int kKeptCheckpoints = 2;
 

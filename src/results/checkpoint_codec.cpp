@@ -29,7 +29,7 @@ void expect_mark(io::ByteReader& r, std::uint32_t m, const char* what) {
 // --- the case -------------------------------------------------------------------------------
 static_assert(sizeof(dss::SpecimenSpec) == 120 + sizeof(dss::GradingSpec) &&
                   sizeof(dss::GradingSpec) == 80 && sizeof(dss::SievePoint) == 16 &&
-                  sizeof(dss::GivenBall) == 40 && sizeof(dss::GenerationSpec) == 64 &&
+                  sizeof(dss::GivenBall) == 40 && sizeof(dss::GenerationSpec) == 96 &&
                   sizeof(dss::ContactSpec) == 96 && sizeof(dss::WallSpec) == 64 &&
                   sizeof(dss::ConsolidationSpec) == 80 && sizeof(dss::ShearSpec) == 184 &&
                   sizeof(dss::CyclicSpec) == 96 && sizeof(dss::MeasurementSpec) == 8,
@@ -50,6 +50,8 @@ void spec_fields(Stream& s, Spec& c) {
       s.value(g.growth_steps);
   s.value(g.settle_speed_m_s), s.value(g.settle_max_steps), s.value(g.dt_s),
       s.value(g.sample_every_steps);
+  s.value(g.method), s.value(g.drop_height_m), s.value(g.deposition_rate_kg_m2_s),
+      s.value(g.gravity);
   auto& ct = c.contact;
   s.value(ct.normal_stiffness_N_per_m), s.value(ct.shear_stiffness_N_per_m), s.value(ct.friction);
   s.value(ct.damping.normal_ratio), s.value(ct.damping.shear_ratio),
