@@ -12,6 +12,7 @@
 #include "cli/verbs.hpp"
 #include "dss/feasibility.hpp"
 #include "dss/grading.hpp"
+#include "dss/pluviation.hpp"
 #include "dss/scale.hpp"
 #include "dss/specimen.hpp"
 #include "io/input_error.hpp"
@@ -113,7 +114,17 @@ int check_case(const RunOptions& o) {
   // Reads and checks only: it opens nothing for writing.
   const dss::CaseSpec spec = load_case(o);
   fmt::print("{}: case {} is valid\n", o.case_file, spec.id);
-  if (spec.specimen.balls.empty()) {
+  if (spec.generation.method == dss::GenerationMethod::pluviation) {
+    const dss::RainPlan plan = dss::rain_plan(spec);
+    fmt::print(
+        "  pluviation: {} balls rained (they would fill the height and one more diameter at "
+        "{:.2f}), in batches filling {:.3f} of the insertion zone {:.3f} to {:.3f} mm above the "
+        "specimen's top, crossing it at {:.4g} m/s; levelled at {:g} mm\n",
+        plan.balls, dss::kRainFillFraction, plan.stream_fill,
+        (plan.zone_bottom_m - plan.z_specimen_top_m) * 1e3,
+        (plan.zone_top_m - plan.z_specimen_top_m) * 1e3, plan.drop_speed_m_s,
+        spec.specimen.height_m * 1e3);
+  } else if (spec.specimen.balls.empty()) {
     fmt::print(
         "  {} balls, fill fraction {:.3f} at the final radius (limit {:.2f}), placement radius "
         "multiplier {:.4f}\n",

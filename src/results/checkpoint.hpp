@@ -4,7 +4,8 @@
 // list with its contact history and rebuild counters, the clock), the run's position and record
 // (run_state.hpp), and what the results folder had written (history.csv's length, the VTK
 // series). There is no random state to keep: the only random numbers are drawn while placing
-// the balls, before the first checkpoint.
+// the balls, before the first checkpoint, or (pluviation) for each batch from the seed and the
+// batch's number.
 //
 // File: DIR/checkpoint/step-<step>.ckpt = a header (magic, format version, byte order and sizes,
 // payload length, CRC-32 of the payload) and the payload. It is written to a temporary file,
