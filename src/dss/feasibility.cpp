@@ -101,6 +101,26 @@ CaseSpec generation_stage_spec(const CaseSpec& spec) {
   return g;
 }
 
+CaseSpec pluviation_stage_spec(const CaseSpec& spec) {
+  CaseSpec p = spec;
+  if (spec.contact.model != dem::ContactModel::hertz_mindlin) return p;
+  // A head-on impact of two of the smallest balls at the speed of a fall from the hopper to the
+  // bottom cap: the largest Hertzian overlap, delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), and
+  // its force (4/3) E* sqrt(R*) delta^(3/2), as the target stress that gives it.
+  const double d = smallest_diameter_m(spec.specimen);
+  const double v2 =
+      2.0 * 9.81 * (spec.generation.drop_height_m + spec.specimen.height_m);
+  const double m_star = 0.5 * spec.specimen.density_kg_m3() * std::numbers::pi / 6.0 * d * d * d;
+  const dem::MaterialTable mt = ball_materials(spec, spec.contact.friction, 0.0);
+  const double e_star = dem::effective_youngs_modulus(mt.material(0), mt.material(0));
+  const double root_r = std::sqrt(0.25 * d);
+  const double delta = std::pow(15.0 * m_star * v2 / (16.0 * e_star * root_r), 0.4);
+  const double force = 4.0 / 3.0 * e_star * root_r * std::pow(delta, 1.5);
+  p.consolidation.sigma_zz_Pa =
+      std::max(spec.consolidation.sigma_zz_Pa, force / (std::numbers::pi * d * d));
+  return p;
+}
+
 namespace {
 // The lightest ball of the stage and the case's wall: all the bounds need.
 struct OneBall {
@@ -165,9 +185,11 @@ std::vector<StageTimeStep> stage_time_steps(const CaseSpec& spec) {
                               measured = measured_limit(spec, r),
                               single = single_contact_time_step(spec, r);
   if (spec.generation.method == GenerationMethod::pluviation) {
-    // The balls rain at their final radii with the case's contacts: consolidation's bounds. The
-    // impact speed of the drop adds overlap, not stiffness (docs/PHYSICS.md, "Pluviation").
-    return {{"generation", spec.generation.dt_s, assembly, measured, single},
+    // The balls rain at their final radii with the case's contacts: consolidation's bounds, but
+    // Hertzian contacts as stiff as the drop's impacts make them (pluviation_stage_spec).
+    const CaseSpec p = pluviation_stage_spec(spec);
+    return {{"generation", spec.generation.dt_s, critical_time_step(p, r), measured_limit(p, r),
+             single_contact_time_step(p, r)},
             {"consolidation", spec.consolidation.dt_s, assembly, measured, single},
             {"shear", spec.shear.dt_s, assembly, measured, single}};
   }

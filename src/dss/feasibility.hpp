@@ -65,6 +65,11 @@ double rayleigh_time_step(const CaseSpec& spec, double ball_radius_m);
 // The case as the generation stage sees it: [generation] stiffness_N_per_m, where given, in
 // place of the contact stiffness.
 CaseSpec generation_stage_spec(const CaseSpec& spec);
+// The case as a pluviation's time-step bounds see it: Hertzian contacts at the overlap of a
+// head-on impact of two of the smallest balls at the speed of a fall from the hopper to the
+// bottom cap, when that overlap is larger than consolidation's (expected_overlap_ratio is then
+// taken at a target stress that gives it); the linear law's stiffness has no overlap in it.
+CaseSpec pluviation_stage_spec(const CaseSpec& spec);
 
 // Critical time step for balls of the given radius against each other and the case's walls, in
 // an assembly (dem::assembly_time_step with the design coordination): a DSS specimen is dense.

@@ -109,7 +109,7 @@ void PluviateStage::start() {
   const ConsolidationSpec& c = spec.consolidation;
   set_wall_friction(*run_.sim_, c.wall_friction, c.wall_friction, spec.walls.rolling_friction);
   const dem::CriticalTimeStep crit =
-      critical_time_step(spec, final_smallest_radius_m(spec.specimen));
+      critical_time_step(pluviation_stage_spec(spec), final_smallest_radius_m(spec.specimen));
   run_.observer_.on_message(fmt::format(
       "generate: pluviation of {} balls{} in {} batches, one every {} steps ({:.3g} ms; {:.4g} "
       "kg/m^2/s over the opening), inserted {:.3f} to {:.3f} mm above the specimen's top at the "
