@@ -100,7 +100,9 @@ Sample DssRun::take_sample(Stage stage) const {
   s.sigma_zz_Pa = b.sigma_zz_Pa;
   s.stress_ratio = b.sigma_zz_Pa > 0.0 ? b.tau_xz_Pa / b.sigma_zz_Pa : 0.0;
   s.eps_v = (height_ref_m_ - b.height_m) / height_ref_m_;
-  s.void_ratio = ms.void_ratio();
+  // 0 while the sphere holds no solid (a pluviation's rain has not reached it), as the other
+  // ratios of nothing are.
+  s.void_ratio = ms.porosity < 1.0 ? ms.void_ratio() : 0.0;
   s.sigma_xx_ms_Pa = ms.stress_Pa[0][0];
   s.sigma_yy_ms_Pa = ms.stress_Pa[1][1];
   s.sigma_zz_ms_Pa = ms.stress_Pa[2][2];

@@ -196,6 +196,12 @@ TEST(Pluviation, LevelledSpecimenLiesInTheMould) {
   EXPECT_LT(s.run->simulation().particles().size(),
             static_cast<std::size_t>(dss::rain_plan(spec).balls))
       << "the vacuum removed the overfill";
+  // Every row finite, the empty measurement sphere of the first rows too.
+  for (const dss::Sample& x : s.run->samples()) {
+    EXPECT_TRUE(std::isfinite(x.void_ratio) && std::isfinite(x.void_ratio_global) &&
+                std::isfinite(x.eps_v))
+        << "step " << x.step;
+  }
 }
 
 TEST(Pluviation, GradedSpecimenLiesInTheMould) {
