@@ -236,7 +236,7 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
                     "0 (= `[contact]`'s)"),
       integer(&S::growth_steps, "growth_steps", 40000, 1, kNoMax,
               "with a `balls_file`, each ball grows from its own radius; no growth (nor settling) "
-              "when every radius is already the final one"),
+              "when every radius is already the final one; not used by pluviation"),
       number(&S::settle_speed_m_s, "settle_speed_mm_per_s", kMmPerS, 0.1, kPositive,
              "mean ball speed that ends settling"),
       integer(&S::settle_max_steps, "settle_max_steps", 100000, 0, kNoMax),
@@ -252,7 +252,9 @@ std::vector<Key<dss::GenerationSpec>> generation_keys() {
       number(&S::deposition_rate_kg_m2_s, "deposition_rate_kg_per_m2_s", kKgPerM2S, 100.0,
              kPositive,
              "pluviation: the rain's intensity, mass per second and area of the opening; lower "
-             "is slower and closer to a lab's (see MATERIALS.md)"),
+             "is slower and closer to a lab's; refused where the falling stream would fill more "
+             "than 0.2 of its volume ([MATERIALS.md](MATERIALS.md#preparing-a-specimen-by-"
+             "pluviation))"),
       flag(&S::gravity, "gravity", false,
            "g = 9.81 m/s² along −z in consolidation and shear too (pluviation always rains under "
            "it; radius expansion grows without it)"),
