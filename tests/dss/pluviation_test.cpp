@@ -4,9 +4,11 @@
 // in the mould with no centre above the specimen height and its top cap within a ball of that
 // height, one size and graded; gravity off after pluviation unless asked for; a run checkpointed
 // while raining and while settling resumes to the same bits; the ring stack after a pluviated
-// specimen. The refusals are in the bad-input corpus (tests/bad_input/case/pluviation_*,
-// generation_method_unknown).
+// specimen; one and two threads alike; the Hertzian impact's time step; the engine's shear
+// histories kept when balls are appended. The refusals are in the bad-input corpus
+// (tests/bad_input/case/pluviation_*, generation_method_unknown).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "dem/contacts.hpp"
 #include "dss/apparatus.hpp"
 #include "dss/dss_run.hpp"
+#include "dss/feasibility.hpp"
 #include "dss/grading.hpp"
 #include "dss/pluviate_stage.hpp"
 #include "dss/pluviation.hpp"
@@ -291,6 +295,71 @@ TEST(Pluviation, ResumesToTheSameBits) {
     expect_same_bits(whole, resumed);
     EXPECT_EQ(cap_z(whole, dss::kTopCap), cap_z(resumed, dss::kTopCap));
   }
+}
+
+TEST(Pluviation, OneAndTwoThreadsGiveTheSameBits) {
+  const dss::CaseSpec spec = tiny_case();
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Specimen one = pluviate(spec);
+  omp_set_num_threads(2);
+  const Specimen two = pluviate(spec);
+  omp_set_num_threads(before);
+  expect_same_bits(*one.run, *two.run);
+}
+
+TEST(Pluviation, HertzianImpactsShortenTheStep) {
+  dss::CaseSpec spec = results::read_case(kReliability + "tiny_hertz_rolling_case.toml");
+  spec.generation.method = dss::GenerationMethod::pluviation;
+  const std::vector<dss::StageTimeStep> steps = dss::stage_time_steps(spec);
+  ASSERT_EQ(std::string(steps[0].section), "generation");
+  ASSERT_EQ(std::string(steps[1].section), "consolidation");
+  // The impact at sqrt(2 g (H + h)) presses harder than pi d^2 sigma_zz: stiffer contacts.
+  EXPECT_GT(dss::pluviation_stage_spec(spec).consolidation.sigma_zz_Pa,
+            spec.consolidation.sigma_zz_Pa);
+  EXPECT_LT(steps[0].assembly.dt_s, steps[1].assembly.dt_s);
+  EXPECT_LT(steps[0].refusal.dt_s, steps[1].refusal.dt_s);
+  // The linear law's stiffness has no overlap in it: consolidation's bounds.
+  const dss::CaseSpec linear = tiny_case();
+  const std::vector<dss::StageTimeStep> l = dss::stage_time_steps(linear);
+  EXPECT_EQ(l[0].assembly.dt_s, l[1].assembly.dt_s);
+  EXPECT_EQ(l[0].refusal.dt_s, l[1].refusal.dt_s);
+}
+
+TEST(Pluviation, AppendedBallsKeepTheOtherPairsShearHistory) {
+  // Two balls pressed together and sheared: their contact holds a shear force. A ball appended
+  // far away (as a batch is) must leave that history as it was, and the appended ball none.
+  dem::Material m;
+  m.density_kg_m3 = 2670.0;
+  m.friction = 0.5;
+  dem::Particles p;
+  p.add(1, {0.0, 0.0, 0.0}, 1e-3, 2670.0, 0, {0.0, 0.0, 0.0});
+  p.add(2, {1.999e-3, 0.0, 0.0}, 1e-3, 2670.0, 0, {0.0, 0.05, 0.0});
+  dem::SimulationSettings settings;
+  settings.dt_s = 1e-7;
+  dem::Simulation sim(p, dem::MaterialTable({m}, {}), {}, settings);
+  for (int k = 0; k < 20; ++k) sim.step();
+  auto shear = [](const dem::Simulation& x) {
+    dem::Vec3 f{};
+    int n = 0;
+    dem::for_each_ball_contact(x, [&](const dem::BallContactView& c) {
+      f = dem::elastic_shear_force(c);
+      ++n;
+    });
+    EXPECT_EQ(n, 1) << "one contact";
+    return f;
+  };
+  ASSERT_GT(dem::norm(shear(sim)), 0.0);
+  dem::Simulation alone = sim;  // the same without the appended ball
+  sim.particles().add(3, {0.0, 0.0, 0.02}, 1e-3, 2670.0, 0);
+  sim.neighbors().invalidate();
+  sim.step();  // rebuilds the list for three balls
+  alone.step();
+  const dem::Vec3 with = shear(sim), without = shear(alone);
+  EXPECT_GT(dem::norm(with), 0.0);
+  EXPECT_EQ(with.x, without.x);
+  EXPECT_EQ(with.y, without.y);
+  EXPECT_EQ(with.z, without.z);
 }
 
 TEST(Pluviation, RingStackShearsAPluviatedSpecimen) {
