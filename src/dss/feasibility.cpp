@@ -108,8 +108,7 @@ CaseSpec pluviation_stage_spec(const CaseSpec& spec) {
   // bottom cap: the largest Hertzian overlap, delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), and
   // its force (4/3) E* sqrt(R*) delta^(3/2), as the target stress that gives it.
   const double d = smallest_diameter_m(spec.specimen);
-  const double v2 =
-      2.0 * 9.81 * (spec.generation.drop_height_m + spec.specimen.height_m);
+  const double v2 = 2.0 * 9.81 * (spec.generation.drop_height_m + spec.specimen.height_m);
   const double m_star = 0.5 * spec.specimen.density_kg_m3() * std::numbers::pi / 6.0 * d * d * d;
   const dem::MaterialTable mt = ball_materials(spec, spec.contact.friction, 0.0);
   const double e_star = dem::effective_youngs_modulus(mt.material(0), mt.material(0));
