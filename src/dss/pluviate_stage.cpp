@@ -19,15 +19,23 @@ namespace dss {
 
 namespace {
 
-double mean_speed(const dem::Particles& p) {
+// The mean speed of the balls whose centres lie at or below z_m: those the levelling keeps (the
+// heap's top, which it removes, rattles on longest).
+double mean_speed_below(const dem::Particles& p, double z_m) {
   double s = 0.0;
-  for (const dem::Vec3& v : p.velocity_m_s) s += dem::norm(v);
-  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.position_m[i].z > z_m) continue;
+    s += dem::norm(p.velocity_m_s[i]);
+    ++n;
+  }
+  return n ? s / static_cast<double>(n) : 0.0;
 }
 
 // Once the last batch has landed, settling calms the specimen as radius expansion does (PFC's
 // CALM): every kCalmEvery steps the velocities and spins are zeroed, until the mean speed reached
-// in kCalmEvery steps from rest is below the case's threshold. Without it, the tangential springs
+// in kCalmEvery steps from rest by the balls below the specimen height is below the case's
+// threshold. Without it, the tangential springs
 // and spins of a bed with no shear dashpot ring on for tens of milliseconds. Every spin is zeroed
 // (a spinning ball that lands is thrown up again), but only the velocities of balls that touch
 // something: a ball in the air after a bounce falls on under gravity (zeroed, it would hang there,
@@ -148,7 +156,7 @@ void PluviateStage::rain() {
   }
   pos.phase = kRainSettlingPhase;
   pos.phase_steps = 0;
-  pos.mean_speed_m_s = mean_speed(std::as_const(sim).particles());
+  pos.mean_speed_m_s = mean_speed_below(std::as_const(sim).particles(), plan_.z_specimen_top_m);
 }
 
 void PluviateStage::settle() {
@@ -161,7 +169,8 @@ void PluviateStage::settle() {
     const std::int64_t settled = pos.phase_steps;
     if (settled >= landed && (settled - landed) % kCalmEvery == 0) {
       if (settled > landed) {
-        pos.mean_speed_m_s = mean_speed(std::as_const(sim).particles());
+        pos.mean_speed_m_s =
+            mean_speed_below(std::as_const(sim).particles(), plan_.z_specimen_top_m);
         if (pos.mean_speed_m_s < g.settle_speed_m_s) break;
       }
       calm_touching(sim);
