@@ -38,6 +38,7 @@ struct BenchOptions {
   std::string scene_file;
   std::string packing_dir;
   std::string workload = "monodisperse";  // or "polydisperse", "both"
+  bool footprint = false;                 // print each entry's arrays, bytes per ball
 };
 
 std::vector<BenchWorkload> workloads(const std::string& name) {
@@ -51,19 +52,34 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 void print_header() {
-  fmt::print("{:>9} {:>6} {:>3} {:>10} {:>9} {:>8} {:>6} {:>8} {:>4} {:>7} {:>7} {:>5} {:>7}\n",
-             "balls", "steps", "thr", "p-steps/s", "ns/ball", "ns/cont", "pairs", "rebuild", "reb",
-             "B/ball", "RSS/b", "Z", "setup_s");
+  fmt::print(
+      "{:>9} {:>6} {:>3} {:>10} {:>9} {:>8} {:>6} {:>8} {:>4} {:>7} {:>6} {:>7} {:>5} {:>7}\n",
+      "balls", "steps", "thr", "p-steps/s", "ns/ball", "ns/cont", "pairs", "rebuild", "reb",
+      "B/ball", "step_B", "RSS/b", "Z", "setup_s");
 }
 
 void print_row(const BenchResult& r) {
   fmt::print(
-      "{:>9} {:>6} {:>3} {:>10.3e} {:>9.1f} {:>8.2f} {:>6.2f} {:>7.1f}% {:>4} {:>7.0f} {:>7.0f} "
-      "{:>5.2f} {:>7.1f}\n",
+      "{:>9} {:>6} {:>3} {:>10.3e} {:>9.1f} {:>8.2f} {:>6.2f} {:>7.1f}% {:>4} {:>7.0f} {:>6.0f} "
+      "{:>7.0f} {:>5.2f} {:>7.1f}\n",
       r.balls, r.steps, r.threads, r.particle_steps_per_s, r.ns_per_ball_step, r.ns_per_contact,
       r.pairs_per_ball, 100.0 * r.rebuild_share, r.rebuilds, r.bytes_per_ball,
-      r.peak_rss_bytes_per_ball, r.coordination, r.setup_s);
+      r.step_bytes_per_ball, r.peak_rss_bytes_per_ball, r.coordination, r.setup_s);
   std::fflush(stdout);
+}
+
+// The arrays behind B/ball, bytes per ball each; "*" marks those a step touches (step_B).
+void print_footprint(const BenchResult& r) {
+  fmt::print("# footprint of {} ({} balls), bytes per ball, * = touched by every step:\n",
+             r.workload, r.balls);
+  const double n = static_cast<double>(r.balls);
+  for (const dem::MemoryItem& m : r.footprint) {
+    if (m.bytes == 0) continue;
+    fmt::print("#   {:>8.1f} {} {}\n", static_cast<double>(m.bytes) / n, m.per_step ? '*' : ' ',
+               m.name);
+  }
+  fmt::print("#   {:>8.1f}   total; {:.1f} touched by every step\n", r.bytes_per_ball,
+             r.step_bytes_per_ball);
 }
 
 nlohmann::json to_json(const BenchResult& r) {
@@ -79,6 +95,7 @@ nlohmann::json to_json(const BenchResult& r) {
           {"rebuild_share", r.rebuild_share},
           {"rebuilds", r.rebuilds},
           {"bytes_per_ball", r.bytes_per_ball},
+          {"step_bytes_per_ball", r.step_bytes_per_ball},
           {"peak_rss_bytes_per_ball", r.peak_rss_bytes_per_ball},
           {"coordination", r.coordination},
           {"solid_fraction", r.solid_fraction},
@@ -111,6 +128,7 @@ int run_bench(const BenchOptions& o) {
     r.workload = o.scene_file;
     r.setup_s = setup;
     print_row(r);
+    if (o.footprint) print_footprint(r);
     results.push_back(r);
   } else {
     // Every packing first, then the repeats in turns (each workload, law and size once per
@@ -169,6 +187,7 @@ int run_bench(const BenchOptions& o) {
       r.solid_fraction = e.solid_fraction;
       for (const BenchResult& x : e.runs) r.repeat_seconds.push_back(x.seconds);
       print_row(r);
+      if (o.footprint) print_footprint(r);
       results.push_back(r);
     }
     // The cost per ball of one entry over another's, repeat by repeat (median and range): the
@@ -241,6 +260,8 @@ Verb add_bench_verb(CLI::App& app, CommonOptions& common) {
   cmd->add_option("--write-packing", options->packing_dir,
                   "Only write the generated packing (one size) to DIR/balls.csv and "
                   "DIR/geometry.txt");
+  cmd->add_flag("--footprint", options->footprint,
+                "Also print each run's arrays, bytes per ball each (what B/ball and step_B hold)");
   add_threads_option(cmd, common);
   return {cmd, [options] { return run_bench(*options); },
           "dssdem bench --sizes 1000 10000 --steps 500"};

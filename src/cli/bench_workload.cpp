@@ -98,6 +98,8 @@ BenchResult time_simulation(dem::Simulation& sim, std::int64_t steps) {
   const auto start = std::chrono::steady_clock::now();
   sim.run(steps);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The footprint as the steps left it (reading the list below brings the histories back into it).
+  r.footprint = sim.memory_items();
   sim.set_profiling(false);
   const dem::ContactCounts c1 = dem::contact_counts(sim);
   const double contacts =
@@ -111,7 +113,10 @@ BenchResult time_simulation(dem::Simulation& sim, std::int64_t steps) {
       static_cast<double>(sim.neighbors().partner.size()) / static_cast<double>(r.balls);
   r.rebuild_share = sim.profile().rebuild_s / r.seconds;
   r.rebuilds = sim.neighbors().rebuild_count() - rebuilds_before;
-  r.bytes_per_ball = static_cast<double>(sim.memory_bytes()) / static_cast<double>(r.balls);
+  r.bytes_per_ball =
+      static_cast<double>(dem::memory_total(r.footprint)) / static_cast<double>(r.balls);
+  r.step_bytes_per_ball =
+      static_cast<double>(dem::memory_total(r.footprint, true)) / static_cast<double>(r.balls);
   r.peak_rss_bytes_per_ball = peak_rss_bytes() / static_cast<double>(r.balls);
   r.coordination = c1.coordination();
   return r;

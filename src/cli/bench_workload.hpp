@@ -53,7 +53,9 @@ struct BenchResult {
   double pairs_per_ball = 0.0;  // neighbour-list pairs (within the skin)
   double rebuild_share = 0.0;   // of the timed seconds
   std::size_t rebuilds = 0;
-  double bytes_per_ball = 0.0;  // container capacities of balls, lists, history and scratch
+  double bytes_per_ball = 0.0;       // container capacities of balls, lists, history and scratch
+  double step_bytes_per_ball = 0.0;  // of those, the arrays a step touches
+  std::vector<dem::MemoryItem> footprint;  // array by array, at the end of the run
   double peak_rss_bytes_per_ball = 0.0;
   double coordination = 0.0;           // mean contacts per ball, at the end
   double setup_s = 0.0;                // generation (or reading) of the packing

@@ -11,15 +11,6 @@ namespace dem {
 
 namespace {
 
-// Makes room for n elements, and an eighth more when v must grow. The lists grow a little from
-// build to build while a specimen is pressed; growing them to the exact size took fresh memory at
-// every build, one page fault per 4 KiB page on first touch, on one thread (a large part of a
-// build's time).
-template <class T>
-void reserve_with_room(std::vector<T>& v, std::size_t n) {
-  if (v.capacity() < n) v.reserve(n + n / 8);
-}
-
 // The cells are numbered with the box's longest axis slowest and its shortest fastest, so that a
 // ball's partners in the next slab of cells are as few balls further on in memory as the shape
 // allows: the force pass keeps those balls' sums and records in cache until they move, and the
@@ -104,8 +95,14 @@ Grid make_grid(const Particles& p, double skin_m, Vec3& centre, double& radius) 
 
 void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
   const std::size_t n = p.size();
-  // The old lists move to the previous_* members (which keep their capacity from build to build,
-  // so a rebuild allocates nothing once sizes settle).
+  // The old lists move to the previous_* members, the history's source; with the build's scratch
+  // they are let go at the end of the build (release_build_scratch), so that between builds the
+  // list holds only itself.
+  if (shear_N.size() != partner.size()) {
+    throw std::logic_error(
+        "NeighborList::rebuild: the histories are not in the list (the force pass's near pairs "
+        "must put theirs back first)");
+  }
   previous_tag_.assign(p.tag.begin(), p.tag.end());
   previous_offset_.swap(offset);
   previous_partner_.swap(partner);
@@ -172,10 +169,8 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
       }
       for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
       pairs = offset[n];
-      reserve_with_room(partner, pairs);
-      reserve_with_room(owner, pairs);
-      partner.resize(pairs);
-      owner.resize(pairs);
+      partner.resize(pairs);  // fresh (the previous build's went to previous_partner_): exact
+      resize_with_room(owner, pairs);
 #pragma omp parallel for schedule(static)
       for (std::int64_t ii = 0; ii < balls; ++ii) {
         const std::uint32_t i = static_cast<std::uint32_t>(ii);
@@ -241,7 +236,7 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
       }
       for (std::size_t b = 0; b < n; ++b) found_offset_[b + 1] += found_offset_[b];
       pairs = found_offset_[n];
-      reserve_with_room(found_, pairs);
+      found_.reserve(pairs);
       found_.clear();
       for (const std::vector<std::uint32_t>& f : found_by_thread_) {
         found_.insert(found_.end(), f.begin(), f.end());
@@ -254,10 +249,8 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
         }
       }
       for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
-      reserve_with_room(partner, pairs);
-      reserve_with_room(owner, pairs);
-      partner.resize(pairs);
-      owner.resize(pairs);
+      partner.resize(pairs);  // fresh (the previous build's went to previous_partner_): exact
+      resize_with_room(owner, pairs);
       fill_.assign(offset.begin(), offset.end() - 1);
       for (std::size_t b = 0; b < n; ++b) {
         for (std::uint32_t k = found_offset_[b]; k < found_offset_[b + 1]; ++k) {
@@ -272,11 +265,8 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
         for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) owner[k] = i;
       }
     }
-    reserve_with_room(shear_N, pairs);
-    reserve_with_room(reverse_pair, pairs);
-    shear_N.assign(pairs, Vec3{});
+    shear_N.assign(pairs, Vec3{});  // fresh, as partner
     if (keep_rolling_) {
-      reserve_with_room(rolling_N_m, pairs);
       rolling_N_m.assign(pairs, Vec3{});
     } else {
       rolling_N_m.clear();
@@ -285,7 +275,7 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     reverse_offset.assign(n + 1, 0);
     for (std::uint32_t j : partner) ++reverse_offset[j + 1];
     for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
-    reverse_pair.resize(pairs);
+    resize_with_room(reverse_pair, pairs);
     fill_.assign(reverse_offset.begin(), reverse_offset.end() - 1);
     for (std::uint32_t k = 0; k < pairs; ++k) reverse_pair[fill_[partner[k]]++] = k;
 
@@ -302,6 +292,7 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
     remap_history(p, previous_tag_, previous_offset_, previous_partner_, previous_shear_,
                   previous_rolling_, previous_walls_);
   }
+  release_build_scratch();
 
   if (n == 0) {
     partner.clear();
@@ -316,6 +307,35 @@ void NeighborList::rebuild(Particles& p, const std::vector<Wall>& wall_list) {
   built_ = true;
   max_displacement_m_ = wall_displacement_m_ = radius_growth_m_ = 0.0;
   ++rebuilds_;
+}
+
+namespace {
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+}  // namespace
+
+// Between builds the scratch and the previous lists would hold about as many bytes as the lists
+// themselves; a build takes fresh memory for them instead (at a rebuild every few hundred steps,
+// a few per cent of the build's time).
+void NeighborList::release_build_scratch() {
+  release(cell_of_);
+  release(cell_start_);
+  release(order_);
+  release(fill_);
+  release(found_offset_);
+  release(found_);
+  release(found_by_thread_);
+  release(previous_tag_);
+  release(previous_offset_);
+  release(previous_partner_);
+  release(previous_shear_);
+  release(previous_rolling_);
+  release(previous_walls_);
+  release(index_of_tag_);
+  release(wall_shear_by_tag_);
+  release(wall_rolling_by_tag_);
 }
 
 void NeighborList::build_wall_slots(std::size_t n) {
@@ -417,23 +437,61 @@ void NeighborList::set_rolling_history(bool keep) {
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total =
-      bytes(offset) + bytes(partner) + bytes(owner) + bytes(shear_N) + bytes(rolling_N_m) +
-      bytes(previous_rolling_) + bytes(wall_rolling_by_tag_) + bytes(reverse_offset) +
-      bytes(reverse_pair) + bytes(wall_slot_offset) + bytes(wall_slot) + bytes(wall_first_slot) +
-      bytes(position_at_build_m) + bytes(cell_of_) + bytes(cell_start_) + bytes(order_) +
-      bytes(fill_) + bytes(found_offset_) + bytes(found_) + bytes(previous_tag_) +
-      bytes(previous_offset_) + bytes(previous_partner_) + bytes(previous_shear_) +
-      bytes(index_of_tag_) + bytes(wall_shear_by_tag_) + walls.capacity() * sizeof(WallCandidates);
-  for (const auto& f : found_by_thread_) total += bytes(f);
-  for (const WallCandidates& w : walls) {
-    total += bytes(w.ball) + bytes(w.shear_N) + bytes(w.rolling_N_m);
-  }
-  for (const WallCandidates& w : previous_walls_) {
-    total += bytes(w.ball) + bytes(w.shear_N) + bytes(w.rolling_N_m);
-  }
-  return total;
+  std::vector<MemoryItem> items;
+  add_memory_items(items);
+  return memory_total(items);
+}
+
+// A step reads the wall candidates (the wall kernel) and the positions at the build (the
+// displacement trigger); the pair lists serve the sorts of the near pairs, which copy what the
+// pass needs, and the rest the rebuilds and the outputs.
+void NeighborList::add_memory_items(std::vector<MemoryItem>& items) const {
+  add_memory_item(items, "list: offsets", offset, false);
+  add_memory_item(items, "list: partner", partner, false);
+  add_memory_item(items, "list: owner", owner, false);
+  add_memory_item(items, "list: shear history", shear_N, false);
+  add_memory_item(items, "list: rolling history", rolling_N_m, false);
+  add_memory_item(items, "list: reverse offsets", reverse_offset, false);
+  add_memory_item(items, "list: reverse pairs", reverse_pair, false);
+  add_memory_item(items, "list: wall slot offsets", wall_slot_offset, false);
+  add_memory_item(items, "list: wall slots", wall_slot, false);
+  add_memory_item(items, "list: wall first slots", wall_first_slot, true);
+  add_memory_item(items, "list: position at build", position_at_build_m, true);
+  const auto add_walls = [&](const std::vector<WallCandidates>& ws, const std::string& what,
+                             bool per_step) {
+    MemoryItem ball{what + ": ball", ws.capacity() * sizeof(WallCandidates), per_step};
+    MemoryItem shear{what + ": shear history", 0, per_step};
+    MemoryItem rolling{what + ": rolling history", 0, per_step};
+    for (const WallCandidates& w : ws) {
+      ball.bytes += w.ball.capacity() * sizeof(std::uint32_t);
+      shear.bytes += w.shear_N.capacity() * sizeof(Vec3);
+      rolling.bytes += w.rolling_N_m.capacity() * sizeof(Vec3);
+    }
+    items.push_back(ball);
+    items.push_back(shear);
+    items.push_back(rolling);
+  };
+  add_walls(walls, "wall candidates", true);
+  // The build's scratch and the previous build's lists (the history's source at a rebuild).
+  add_memory_item(items, "rebuild: cell of ball", cell_of_, false);
+  add_memory_item(items, "rebuild: cell starts", cell_start_, false);
+  add_memory_item(items, "rebuild: order", order_, false);
+  add_memory_item(items, "rebuild: fill", fill_, false);
+  add_memory_item(items, "rebuild: found offsets", found_offset_, false);
+  add_memory_item(items, "rebuild: found", found_, false);
+  MemoryItem by_thread{"rebuild: found by thread",
+                       found_by_thread_.capacity() * sizeof(std::vector<std::uint32_t>), false};
+  for (const auto& f : found_by_thread_) by_thread.bytes += f.capacity() * sizeof(std::uint32_t);
+  items.push_back(by_thread);
+  add_memory_item(items, "rebuild: previous tag", previous_tag_, false);
+  add_memory_item(items, "rebuild: previous offsets", previous_offset_, false);
+  add_memory_item(items, "rebuild: previous partner", previous_partner_, false);
+  add_memory_item(items, "rebuild: previous shear history", previous_shear_, false);
+  add_memory_item(items, "rebuild: previous rolling history", previous_rolling_, false);
+  add_walls(previous_walls_, "rebuild: previous wall candidates", false);
+  add_memory_item(items, "rebuild: index of tag", index_of_tag_, false);
+  add_memory_item(items, "rebuild: wall shear by tag", wall_shear_by_tag_, false);
+  add_memory_item(items, "rebuild: wall rolling by tag", wall_rolling_by_tag_, false);
 }
 
 }  // namespace dem

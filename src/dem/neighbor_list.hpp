@@ -68,8 +68,10 @@ class NeighborList {
 
   double skin_m() const { return skin_m_; }
   std::size_t rebuild_count() const { return rebuilds_; }
-  // Bytes held by the lists, the history and the build scratch (their capacities).
+  // Bytes held by the lists, the history and the build scratch (their capacities), in total and
+  // array by array.
   std::size_t memory_bytes() const;
+  void add_memory_items(std::vector<MemoryItem>& items) const;
 
   // Pair list in CSR form over owner index i: partners of i are partner[offset[i] .. offset[i+1]).
   std::vector<std::uint32_t> offset;
@@ -96,6 +98,7 @@ class NeighborList {
 
  private:
   void build_wall_slots(std::size_t n);
+  void release_build_scratch();
   void remap_history(const Particles& particles, const std::vector<std::uint32_t>& old_tag,
                      const std::vector<std::uint32_t>& old_offset,
                      const std::vector<std::uint32_t>& old_partner,
@@ -109,7 +112,8 @@ class NeighborList {
   double wall_displacement_m_ = 0.0;
   double radius_growth_m_ = 0.0;
   std::size_t rebuilds_ = 0;
-  std::vector<std::uint32_t> cell_of_;  // scratch, per ball
+  // The build's scratch, empty between builds (release_build_scratch).
+  std::vector<std::uint32_t> cell_of_;  // per ball
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> order_;
   std::vector<std::uint32_t> fill_;
@@ -117,7 +121,7 @@ class NeighborList {
   std::vector<std::uint32_t> found_offset_;
   std::vector<std::uint32_t> found_;
   std::vector<std::vector<std::uint32_t>> found_by_thread_;
-  // The lists of the previous build, kept for the history and to reuse their memory.
+  // The lists of the previous build, the history's source during a build (empty between builds).
   std::vector<std::uint32_t> previous_tag_;
   std::vector<std::uint32_t> previous_offset_;
   std::vector<std::uint32_t> previous_partner_;

@@ -62,17 +62,27 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply_order(material, order, tm);
 }
 
-namespace {
-template <class T>
-std::size_t bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 std::size_t Particles::memory_bytes() const {
-  return bytes(id) + bytes(tag) + bytes(position_m) + bytes(velocity_m_s) + bytes(spin_rad_s) +
-         bytes(force_N) + bytes(torque_N_m) + bytes(radius_m) + bytes(mass_kg) +
-         bytes(inv_mass_per_kg) + bytes(inv_inertia_per_kg_m2) + bytes(material);
+  std::vector<MemoryItem> items;
+  add_memory_items(items);
+  return memory_total(items);
+}
+
+// While the force pass keeps the balls' state in its records, a step reads only the masses and
+// inverse inertias here (the leapfrog step); the rest is brought up to date when read.
+void Particles::add_memory_items(std::vector<MemoryItem>& items) const {
+  add_memory_item(items, "particles: id", id, false);
+  add_memory_item(items, "particles: tag", tag, false);
+  add_memory_item(items, "particles: position", position_m, false);
+  add_memory_item(items, "particles: velocity", velocity_m_s, false);
+  add_memory_item(items, "particles: spin", spin_rad_s, false);
+  add_memory_item(items, "particles: force", force_N, false);
+  add_memory_item(items, "particles: torque", torque_N_m, false);
+  add_memory_item(items, "particles: radius", radius_m, false);
+  add_memory_item(items, "particles: mass", mass_kg, true);
+  add_memory_item(items, "particles: 1/mass", inv_mass_per_kg, false);
+  add_memory_item(items, "particles: 1/inertia", inv_inertia_per_kg_m2, true);
+  add_memory_item(items, "particles: material", material, false);
 }
 
 }  // namespace dem

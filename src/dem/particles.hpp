@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/memory_items.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem {
@@ -36,8 +37,9 @@ struct Particles {
   // Reorders every array so that new index k holds old index order[k].
   void permute(const std::vector<std::uint32_t>& order);
 
-  // Bytes held by the arrays (their capacities).
+  // Bytes held by the arrays (their capacities), in total and array by array.
   std::size_t memory_bytes() const;
+  void add_memory_items(std::vector<MemoryItem>& items) const;
 };
 
 // Mass of a sphere of the given radius and density, kg.

@@ -206,13 +206,35 @@ void Simulation::grow_radii_towards(double target_m, double fraction) {
 }
 
 std::size_t Simulation::memory_bytes() const {
-  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return memory_total(memory_items());
+}
+
+std::size_t Simulation::step_memory_bytes() const {
+  return memory_total(memory_items(), true);
+}
+
+std::vector<MemoryItem> Simulation::memory_items() const {
+  std::vector<MemoryItem> items;
+  particles_.add_memory_items(items);
+  neighbors_.add_memory_items(items);
   const pass::PassState& s = *pass_;
-  return particles_.memory_bytes() + neighbors_.memory_bytes() + bytes(s.ball_state) +
-         bytes(s.ball_material) + bytes(s.ball_sum) + bytes(s.sweep_partner) +
-         bytes(s.crossing_pair) + bytes(s.reached_ball) + bytes(s.reach_mark) + bytes(s.pair_pack) +
-         bytes(s.wall_share) + bytes(s.wall_block_load) + bytes(s.wall_constants) +
-         bytes(s.wall_block_first) + s.near.memory_bytes();
+  // The force pass's records and sums (and the copies' slots after them), the sweep's partners
+  // (per near pair, rewritten at each thread's last blocks) and its crossing pairs (only with
+  // several threads), the wall candidates' results and the scratch: all per step.
+  add_memory_item(items, "pass: ball state", s.ball_state, true);
+  add_memory_item(items, "pass: ball material", s.ball_material, true);
+  add_memory_item(items, "pass: ball sum", s.ball_sum, true);
+  add_memory_item(items, "pass: sweep partner", s.sweep_partner, true);
+  add_memory_item(items, "pass: crossing pairs", s.crossing_pair, true);
+  add_memory_item(items, "pass: reached balls", s.reached_ball, true);
+  add_memory_item(items, "pass: reach marks", s.reach_mark, true);
+  add_memory_item(items, "pass: pair pack", s.pair_pack, true);
+  add_memory_item(items, "pass: wall shares", s.wall_share, true);
+  add_memory_item(items, "pass: wall block loads", s.wall_block_load, true);
+  add_memory_item(items, "pass: wall constants", s.wall_constants, true);
+  add_memory_item(items, "pass: wall block first", s.wall_block_first, true);
+  s.near.add_memory_items(items);
+  return items;
 }
 
 }  // namespace dem

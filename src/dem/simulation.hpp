@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem/material.hpp"
+#include "dem/memory_items.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
@@ -105,8 +106,11 @@ class Simulation {
   std::uint64_t lookahead_misses() const;
   // How often the force pass has sorted out its near pairs.
   std::uint64_t near_pair_sorts() const;
-  // Bytes held by the balls, the neighbour list and the force pass (their capacities).
+  // Bytes held by the balls, the neighbour list and the force pass (their capacities): in total,
+  // those of the arrays a step touches (MemoryItem::per_step), and array by array.
   std::size_t memory_bytes() const;
+  std::size_t step_memory_bytes() const;
+  std::vector<MemoryItem> memory_items() const;
   // Timing of step()'s parts (a clock read between passes; off by default).
   void set_profiling(bool on) { profiling_ = on; }
   const StepProfile& profile() const { return profile_; }

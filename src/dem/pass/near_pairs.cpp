@@ -12,18 +12,17 @@ namespace dem::pass {
 void NearPairs::put_back(NeighborList& nl) {
   if (!live) return;
   // (Not the storage: a copied Simulation holds a copy of the same list.)
-  if (build != nl.rebuild_count() || nl.shear_N.size() != is_near.size()) {
+  if (build != nl.rebuild_count() || nl.partner.size() != is_near.size()) {
     throw std::logic_error(
         "NearPairs::put_back: the neighbour list changed while the near pairs' histories were "
         "live");
   }
-  Vec3* to = nl.shear_N.data();
+  // The list let its histories go when these became live (go_live): every far pair's is zero.
+  const std::size_t pairs = nl.partner.size();
+  nl.shear_N.assign(pairs, Vec3{});
   const bool with_rolling = !rolling.empty();
-  if (with_rolling && nl.rolling_N_m.size() != nl.shear_N.size()) {
-    throw std::logic_error(
-        "NearPairs::put_back: the neighbour list lost its rolling histories while the near "
-        "pairs' were live");
-  }
+  if (with_rolling) nl.rolling_N_m.assign(pairs, Vec3{});
+  Vec3* to = nl.shear_N.data();
   Vec3* roll_to = nl.rolling_N_m.data();
   const std::int64_t count = static_cast<std::int64_t>(pair.size());
 #pragma omp parallel for schedule(static)
@@ -32,6 +31,13 @@ void NearPairs::put_back(NeighborList& nl) {
     if (with_rolling) roll_to[pair[k]] = rolling[k];
   }
   live = false;
+}
+
+void NearPairs::go_live(NeighborList& nl) {
+  if (live) return;
+  live = true;
+  std::vector<Vec3>().swap(nl.shear_N);
+  if (!rolling.empty()) std::vector<Vec3>().swap(nl.rolling_N_m);
 }
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double),
@@ -57,7 +63,7 @@ void NearPairs::sort_out(const BallPositions& balls, std::size_t n, NeighborList
   const std::size_t xs = balls.position_stride, rs = balls.radius_stride;
   const std::size_t blocks = (n + block - 1) / block;
   const std::size_t pairs = nl.partner.size();
-  is_near.resize(pairs);
+  resize_with_room(is_near, pairs);
   block_first.assign(blocks + 1, 0);
   block_reach.assign(blocks + 1, 0);
   position_m.resize(n);
@@ -111,12 +117,12 @@ void NearPairs::sort_out(const BallPositions& balls, std::size_t n, NeighborList
         }
       }
       total = count[blocks];
-      pair.resize(total);
-      owner.resize(total);
-      partner.resize(total);
-      shear.resize(total);
+      resize_with_room(pair, total);
+      resize_with_room(owner, total);
+      resize_with_room(partner, total);
+      resize_with_room(shear, total);
       if (with_rolling) {
-        rolling.resize(total);
+        resize_with_room(rolling, total);
       } else {
         rolling.clear();
       }
@@ -150,9 +156,23 @@ void NearPairs::sort_out(const BallPositions& balls, std::size_t n, NeighborList
 }
 
 std::size_t NearPairs::memory_bytes() const {
-  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(pair) + bytes(owner) + bytes(partner) + bytes(block_first) + bytes(block_reach) +
-         bytes(is_near) + bytes(position_m) + bytes(shear) + bytes(rolling);
+  std::vector<MemoryItem> items;
+  add_memory_items(items);
+  return memory_total(items);
+}
+
+// The pass reads the near pairs' copies, their histories and the positions at the sort (the
+// sort's trigger) every step; their places in the list and the flags only the sorts and put_back.
+void NearPairs::add_memory_items(std::vector<MemoryItem>& items) const {
+  add_memory_item(items, "near pairs: owner", owner, true);
+  add_memory_item(items, "near pairs: partner", partner, true);
+  add_memory_item(items, "near pairs: shear history", shear, true);
+  add_memory_item(items, "near pairs: rolling history", rolling, true);
+  add_memory_item(items, "near pairs: block first", block_first, true);
+  add_memory_item(items, "near pairs: block reach", block_reach, true);
+  add_memory_item(items, "near pairs: position at sort", position_m, true);
+  add_memory_item(items, "near pairs: place in list", pair, false);
+  add_memory_item(items, "near pairs: is near (per list pair)", is_near, false);
 }
 
 }  // namespace dem::pass

@@ -137,7 +137,9 @@ void size_pass_arrays(PassState& scratch, PassPlan& plan, std::size_t max_thread
     scratch.ball_material.resize(scratch.ball_state.size());
   }
   scratch.state_balls = n;
-  if (scratch.sweep_partner.size() < near.pair.size()) {
+  // The sweep's partners and the crossing pairs serve the runs of all threads but the last: a
+  // team of one needs none.
+  if (max_threads > 1 && scratch.sweep_partner.size() < near.pair.size()) {
     scratch.sweep_partner.resize(near.pair.size() + near.pair.size() / 8);
     scratch.crossing_pair.resize(scratch.sweep_partner.size());
   }

@@ -77,7 +77,7 @@ Moved finish_pass(const PassPlan& plan, std::vector<Wall>& walls, NeighborList& 
   scratch.state_current = true;
   scratch.state_build = nl.rebuild_count();
   scratch.particles_behind = true;
-  near.live = true;
+  near.go_live(nl);
   if (plan.move) {
     near.moved_m = std::sqrt(moved.since_near_m2);
     scratch.last_step_m = std::sqrt(moved.step_m2);
