@@ -1,8 +1,7 @@
 // The engine's footprint (Simulation::memory_items, `dssdem bench`'s B/ball and step_B): an honest
-// count of the arrays it holds, no shear history held twice while the force pass keeps the near
-// pairs' (the list lets its own go and gets them back when read), no rebuild scratch kept between
-// builds, capacities near the sizes; and a run that reads the list between steps (which brings
-// the histories back) steps on to the same bits as one that does not.
+// count of the arrays it holds, no rebuild scratch kept between builds, capacities near the
+// sizes; and a run that reads the list between steps (which brings the near pairs' histories back
+// into it) steps on to the same bits as one that does not.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -40,7 +39,7 @@ TEST(Footprint, TotalsAreTheSumsOfTheItems) {
   EXPECT_LT(per_step, total);
 }
 
-TEST(Footprint, HistoriesAreHeldOnceAndScratchIsLetGo) {
+TEST(Footprint, ScratchIsLetGoAndCapacitiesStayNearTheSizes) {
   dem::Simulation sim = column();
   sim.run(300);  // rebuilds and sorts of the near pairs on the way
   ASSERT_GT(sim.neighbors().rebuild_count(), 1u);
@@ -48,8 +47,6 @@ TEST(Footprint, HistoriesAreHeldOnceAndScratchIsLetGo) {
   ASSERT_GT(pairs, 0u);
   sim.run(5);
   const std::vector<dem::MemoryItem> items = sim.memory_items();
-  // The near pairs' histories are the current ones: the list holds none.
-  EXPECT_EQ(item_bytes(items, "list: shear history"), 0u);
   EXPECT_GT(item_bytes(items, "near pairs: shear history"), 0u);
   // At most an eighth more than the list's pairs (std::vector's growth would double them).
   EXPECT_LE(item_bytes(items, "near pairs: shear history"),

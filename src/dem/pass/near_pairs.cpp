@@ -12,17 +12,18 @@ namespace dem::pass {
 void NearPairs::put_back(NeighborList& nl) {
   if (!live) return;
   // (Not the storage: a copied Simulation holds a copy of the same list.)
-  if (build != nl.rebuild_count() || nl.partner.size() != is_near.size()) {
+  if (build != nl.rebuild_count() || nl.shear_N.size() != is_near.size()) {
     throw std::logic_error(
         "NearPairs::put_back: the neighbour list changed while the near pairs' histories were "
         "live");
   }
-  // The list let its histories go when these became live (go_live): every far pair's is zero.
-  const std::size_t pairs = nl.partner.size();
-  nl.shear_N.assign(pairs, Vec3{});
-  const bool with_rolling = !rolling.empty();
-  if (with_rolling) nl.rolling_N_m.assign(pairs, Vec3{});
   Vec3* to = nl.shear_N.data();
+  const bool with_rolling = !rolling.empty();
+  if (with_rolling && nl.rolling_N_m.size() != nl.shear_N.size()) {
+    throw std::logic_error(
+        "NearPairs::put_back: the neighbour list lost its rolling histories while the near "
+        "pairs' were live");
+  }
   Vec3* roll_to = nl.rolling_N_m.data();
   const std::int64_t count = static_cast<std::int64_t>(pair.size());
 #pragma omp parallel for schedule(static)
@@ -33,11 +34,11 @@ void NearPairs::put_back(NeighborList& nl) {
   live = false;
 }
 
-void NearPairs::go_live(NeighborList& nl) {
-  if (live) return;
+// The list keeps its histories' memory (a step does not touch it): letting it go here and taking
+// it afresh at each sort's put_back cost a sixth of the step time at 10^6 balls, where the near
+// pairs are sorted out every few steps.
+void NearPairs::go_live(NeighborList&) {
   live = true;
-  std::vector<Vec3>().swap(nl.shear_N);
-  if (!rolling.empty()) std::vector<Vec3>().swap(nl.rolling_N_m);
 }
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double),

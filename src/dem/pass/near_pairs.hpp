@@ -33,9 +33,9 @@ struct NearPairs {
   // (copies, so that the kernel reads them as contiguous runs).
   std::vector<std::uint32_t> pair, owner, partner;
   // Their shear histories, in the same order: while `live`, these are the current ones and the
-  // list holds none (the kernel reads and writes this contiguous copy instead of the list's
-  // scattered entries, which cost the kernel much of its time); put_back() returns them to the
-  // list.
+  // list's own entries for near pairs are stale (the kernel reads and writes this contiguous copy
+  // instead of the list's scattered entries, which cost the kernel much of its time);
+  // put_back() returns them to the list.
   std::vector<Vec3> shear;
   // With rolling resistance (the list holds rolling histories), their spring torques likewise;
   // empty without.
@@ -81,14 +81,12 @@ struct NearPairs {
     sort_out(BallPositions::of(p), p.size(), nl, block, margin);
   }
 
-  // Makes these histories the current ones (after a pass has moved them on): the list lets its
-  // own go (its entries of near pairs would be stale, those of far pairs are zero), so that the
-  // histories are held once.
+  // Makes these histories the current ones (after a pass has moved them on): the list's entries
+  // of near pairs are stale from then on (those of far pairs are zero) until put_back().
   void go_live(NeighborList& nl);
   // Writes the live histories back into the list they came from (before it is rebuilt, read or
-  // changed): its histories made afresh, zero for the far pairs; nothing to do when they are not
-  // live. A list rebuilt while they were live would lose them: that is a programming error and
-  // throws std::logic_error.
+  // changed); nothing to do when they are not live. A list rebuilt while they were live would
+  // lose them: that is a programming error and throws std::logic_error.
   void put_back(NeighborList& nl);
 
   // Bytes held by the arrays (their capacities), in total and array by array.
