@@ -436,12 +436,6 @@ void NeighborList::set_rolling_history(bool keep) {
   }
 }
 
-std::size_t NeighborList::memory_bytes() const {
-  std::vector<MemoryItem> items;
-  add_memory_items(items);
-  return memory_total(items);
-}
-
 // A step reads the wall candidates (the wall kernel) and the positions at the build (the
 // displacement trigger); the pair lists serve the sorts of the near pairs, which copy what the
 // pass needs, and the rest the rebuilds and the outputs.

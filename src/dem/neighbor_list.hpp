@@ -68,9 +68,8 @@ class NeighborList {
 
   double skin_m() const { return skin_m_; }
   std::size_t rebuild_count() const { return rebuilds_; }
-  // Bytes held by the lists, the history and the build scratch (their capacities), in total and
-  // array by array.
-  std::size_t memory_bytes() const;
+  // Bytes held by the lists, the history and the build scratch (their capacities), array by
+  // array.
   void add_memory_items(std::vector<MemoryItem>& items) const;
 
   // Pair list in CSR form over owner index i: partners of i are partner[offset[i] .. offset[i+1]).

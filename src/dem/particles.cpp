@@ -62,12 +62,6 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply_order(material, order, tm);
 }
 
-std::size_t Particles::memory_bytes() const {
-  std::vector<MemoryItem> items;
-  add_memory_items(items);
-  return memory_total(items);
-}
-
 // While the force pass keeps the balls' state in its records, a step reads only the masses and
 // inverse inertias here (the leapfrog step); the rest is brought up to date when read.
 void Particles::add_memory_items(std::vector<MemoryItem>& items) const {

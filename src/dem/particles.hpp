@@ -37,8 +37,7 @@ struct Particles {
   // Reorders every array so that new index k holds old index order[k].
   void permute(const std::vector<std::uint32_t>& order);
 
-  // Bytes held by the arrays (their capacities), in total and array by array.
-  std::size_t memory_bytes() const;
+  // Bytes held by the arrays (their capacities), array by array.
   void add_memory_items(std::vector<MemoryItem>& items) const;
 };
 

@@ -156,12 +156,6 @@ void NearPairs::sort_out(const BallPositions& balls, std::size_t n, NeighborList
   ++sorts;
 }
 
-std::size_t NearPairs::memory_bytes() const {
-  std::vector<MemoryItem> items;
-  add_memory_items(items);
-  return memory_total(items);
-}
-
 // The pass reads the near pairs' copies, their histories and the positions at the sort (the
 // sort's trigger) every step; their places in the list and the flags only the sorts and put_back.
 void NearPairs::add_memory_items(std::vector<MemoryItem>& items) const {

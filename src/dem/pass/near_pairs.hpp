@@ -89,8 +89,7 @@ struct NearPairs {
   // lose them: that is a programming error and throws std::logic_error.
   void put_back(NeighborList& nl);
 
-  // Bytes held by the arrays (their capacities), in total and array by array.
-  std::size_t memory_bytes() const;
+  // Bytes held by the arrays (their capacities), array by array.
   void add_memory_items(std::vector<MemoryItem>& items) const;
 };
 
