@@ -66,6 +66,50 @@ double solid_volume_m3(const dem::Particles& p) {
   return sum;
 }
 
+// Adds batch `batch` of the rain to the engine's balls.
+void insert_batch(dem::Simulation& sim, const CaseSpec& spec, const RainPlan& plan,
+                  const std::vector<double>& diameters_m, const std::vector<std::int64_t>& starts,
+                  std::int64_t batch) {
+  const dem::Particles added =
+      rain_batch(std::as_const(sim).particles(), spec, plan, diameters_m, starts, batch);
+  if (added.size() == 0) return;
+  dem::Particles& p = sim.particles();
+  for (std::size_t k = 0; k < added.size(); ++k) {
+    p.add(added.id[k], added.position_m[k], added.radius_m[k], spec.specimen.density_kg_m3(), 0,
+          added.velocity_m_s[k]);
+  }
+  sim.neighbors().invalidate();
+}
+
+// Removes the balls whose centres lie above z_m (the levelling; tags renumbered 0..N-1 in the
+// old tag order, ids kept); returns how many were removed.
+std::int64_t remove_balls_above(dem::Simulation& sim, double z_m) {
+  const dem::Particles& p = std::as_const(sim).particles();
+  std::vector<std::int64_t> by_tag(p.size(), -1);
+  for (std::size_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = static_cast<std::int64_t>(i);
+  dem::Particles kept;
+  for (std::int64_t i : by_tag) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (p.position_m[k].z > z_m) continue;
+    kept.id.push_back(p.id[k]);
+    kept.tag.push_back(static_cast<std::uint32_t>(kept.tag.size()));
+    kept.position_m.push_back(p.position_m[k]);
+    kept.velocity_m_s.push_back(p.velocity_m_s[k]);
+    kept.spin_rad_s.push_back(p.spin_rad_s[k]);
+    kept.force_N.push_back(p.force_N[k]);
+    kept.torque_N_m.push_back(p.torque_N_m[k]);
+    kept.radius_m.push_back(p.radius_m[k]);
+    kept.mass_kg.push_back(p.mass_kg[k]);
+    kept.inv_mass_per_kg.push_back(p.inv_mass_per_kg[k]);
+    kept.inv_inertia_per_kg_m2.push_back(p.inv_inertia_per_kg_m2[k]);
+    kept.material.push_back(p.material[k]);
+  }
+  const auto removed = static_cast<std::int64_t>(p.size() - kept.size());
+  sim.particles() = std::move(kept);
+  sim.neighbors().invalidate();
+  return removed;
+}
+
 }  // namespace
 
 std::int64_t PluviateStage::landing_steps() const {
@@ -111,7 +155,7 @@ void PluviateStage::start() {
   std::get<dem::PlaneWall>(walls[kTopCap].shape).point_m.z = plan_.lid_m;
   // The grains as they are: the case's contact law, friction and rolling friction.
   run_.sim_ = std::make_unique<dem::Simulation>(
-      first_batch(spec, plan_, diameters_m_, starts_),
+      rain_batch(dem::Particles{}, spec, plan_, diameters_m_, starts_, 0),
       ball_materials(spec, spec.contact.friction, spec.contact.rolling_friction), std::move(walls),
       settings);
   const ConsolidationSpec& c = spec.consolidation;

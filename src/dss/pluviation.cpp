@@ -96,12 +96,10 @@ std::vector<std::int64_t> batch_starts(const CaseSpec& spec, const RainPlan& pla
   return starts;
 }
 
-namespace {
-
-// The batch's balls at free places of the zone, given the balls already there.
-void place_batch(dem::Particles& out, const dem::Particles& present, const CaseSpec& spec,
-                 const RainPlan& plan, const std::vector<double>& diameters_m,
-                 const std::vector<std::int64_t>& starts, std::int64_t batch) {
+dem::Particles rain_batch(const dem::Particles& present, const CaseSpec& spec, const RainPlan& plan,
+                          const std::vector<double>& diameters_m,
+                          const std::vector<std::int64_t>& starts, std::int64_t batch) {
+  dem::Particles out;
   const SpecimenSpec& s = spec.specimen;
   const double r_max = 0.5 * largest_diameter_m(s);
   // The balls that may reach into the zone (bounces, a deposit grown too high).
@@ -147,57 +145,7 @@ void place_batch(dem::Particles& out, const dem::Particles& present, const CaseS
           i + 1, batch, plan.zone_bottom_m * 1e3, plan.zone_top_m * 1e3));
     }
   }
-}
-
-}  // namespace
-
-void insert_batch(dem::Simulation& sim, const CaseSpec& spec, const RainPlan& plan,
-                  const std::vector<double>& diameters_m, const std::vector<std::int64_t>& starts,
-                  std::int64_t batch) {
-  dem::Particles added;
-  place_batch(added, std::as_const(sim).particles(), spec, plan, diameters_m, starts, batch);
-  if (added.size() == 0) return;
-  dem::Particles& p = sim.particles();
-  for (std::size_t k = 0; k < added.size(); ++k) {
-    p.add(added.id[k], added.position_m[k], added.radius_m[k], spec.specimen.density_kg_m3(), 0,
-          added.velocity_m_s[k]);
-  }
-  sim.neighbors().invalidate();
-}
-
-dem::Particles first_batch(const CaseSpec& spec, const RainPlan& plan,
-                           const std::vector<double>& diameters_m,
-                           const std::vector<std::int64_t>& starts) {
-  dem::Particles out;
-  place_batch(out, dem::Particles{}, spec, plan, diameters_m, starts, 0);
   return out;
-}
-
-std::int64_t remove_balls_above(dem::Simulation& sim, double z_m) {
-  const dem::Particles& p = std::as_const(sim).particles();
-  std::vector<std::int64_t> by_tag(p.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = static_cast<std::int64_t>(i);
-  dem::Particles kept;
-  for (std::int64_t i : by_tag) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    if (p.position_m[k].z > z_m) continue;
-    kept.id.push_back(p.id[k]);
-    kept.tag.push_back(static_cast<std::uint32_t>(kept.tag.size()));
-    kept.position_m.push_back(p.position_m[k]);
-    kept.velocity_m_s.push_back(p.velocity_m_s[k]);
-    kept.spin_rad_s.push_back(p.spin_rad_s[k]);
-    kept.force_N.push_back(p.force_N[k]);
-    kept.torque_N_m.push_back(p.torque_N_m[k]);
-    kept.radius_m.push_back(p.radius_m[k]);
-    kept.mass_kg.push_back(p.mass_kg[k]);
-    kept.inv_mass_per_kg.push_back(p.inv_mass_per_kg[k]);
-    kept.inv_inertia_per_kg_m2.push_back(p.inv_inertia_per_kg_m2[k]);
-    kept.material.push_back(p.material[k]);
-  }
-  const auto removed = static_cast<std::int64_t>(p.size() - kept.size());
-  sim.particles() = std::move(kept);
-  sim.neighbors().invalidate();
-  return removed;
 }
 
 }  // namespace dss

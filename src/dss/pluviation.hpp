@@ -6,13 +6,15 @@
 // height are removed (the lab's vacuum) and the top cap is placed on the highest ball left.
 //
 // Everything here is a function of the case and the batch number: a run resumed from a
-// checkpoint inserts the same balls at the same steps (no random state to keep).
+// checkpoint inserts the same balls at the same steps (no random state to keep). The engine is
+// not touched here (src/dss/pluviate_stage.cpp adds and removes the balls), so the case checks
+// can plan the rain without it.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "dem/simulation.hpp"
+#include "dem/particles.hpp"
 #include "dss/case_spec.hpp"
 
 namespace dss {
@@ -58,20 +60,11 @@ std::vector<double> rain_diameters(const CaseSpec& spec, const RainPlan& plan);
 std::vector<std::int64_t> batch_starts(const CaseSpec& spec, const RainPlan& plan,
                                        const std::vector<double>& diameters_m);
 
-// Adds batch `batch` to the engine's balls (ids from 1 in the order of the rain), each at a random
-// place of the zone clear of every other ball, moving down at fall_speed_m_s. Throws
-// SimulationFailure if the zone has no room (the deposit reached it).
-void insert_batch(dem::Simulation& sim, const CaseSpec& spec, const RainPlan& plan,
-                  const std::vector<double>& diameters_m, const std::vector<std::int64_t>& starts,
-                  std::int64_t batch);
-
-// The first batch as the engine's first balls.
-dem::Particles first_batch(const CaseSpec& spec, const RainPlan& plan,
-                           const std::vector<double>& diameters_m,
-                           const std::vector<std::int64_t>& starts);
-
-// Removes the balls whose centres lie above z_m (tags renumbered 0..N-1 in the old tag order,
-// ids kept); returns how many were removed.
-std::int64_t remove_balls_above(dem::Simulation& sim, double z_m);
+// Batch `batch` of the rain (ids from 1 in the order of the rain, tags from 0), each ball at a
+// random place of the zone clear of every other ball, `present` ones included, moving down at
+// fall_speed_m_s. Throws SimulationFailure if the zone has no room (the deposit reached it).
+dem::Particles rain_batch(const dem::Particles& present, const CaseSpec& spec, const RainPlan& plan,
+                          const std::vector<double>& diameters_m,
+                          const std::vector<std::int64_t>& starts, std::int64_t batch);
 
 }  // namespace dss

@@ -88,7 +88,7 @@ TEST(Pluviation, RainOverfillsAndFallsFromTheHopper) {
   }
   // The first batch: inside the zone and the mould, clear of each other, each moving straight
   // down at sqrt(2 g (h_drop - (z - z_top))).
-  const dem::Particles first = dss::first_batch(spec, plan, diameters, starts);
+  const dem::Particles first = dss::rain_batch(dem::Particles{}, spec, plan, diameters, starts, 0);
   ASSERT_EQ(static_cast<std::int64_t>(first.size()), starts[1]);
   for (std::size_t i = 0; i < first.size(); ++i) {
     const dem::Vec3& x = first.position_m[i];
