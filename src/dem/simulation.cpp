@@ -218,14 +218,17 @@ std::vector<MemoryItem> Simulation::memory_items() const {
   particles_.add_memory_items(items);
   neighbors_.add_memory_items(items);
   const pass::PassState& s = *pass_;
-  // The force pass's records and sums (and the copies' slots after them), the sweep's partners
-  // (per near pair, rewritten at each thread's last blocks) and its crossing pairs (only with
+  // The force pass's records and sums (and the copies' slots after them), the threads' crossing
+  // zones (the sweep's partners and the crossing pairs at each thread's last blocks, only with
   // several threads), the wall candidates' results and the scratch: all per step.
   add_memory_item(items, "pass: ball state", s.ball_state, true);
   add_memory_item(items, "pass: ball material", s.ball_material, true);
   add_memory_item(items, "pass: ball sum", s.ball_sum, true);
-  add_memory_item(items, "pass: sweep partner", s.sweep_partner, true);
-  add_memory_item(items, "pass: crossing pairs", s.crossing_pair, true);
+  std::size_t zone_bytes = 0;
+  for (const pass::CrossingZone& z : s.crossing_zone) {
+    zone_bytes += (z.sweep_partner.capacity() + z.crossing_pair.capacity()) * sizeof(std::uint32_t);
+  }
+  items.push_back({"pass: crossing zones", zone_bytes, true});
   add_memory_item(items, "pass: reached balls", s.reached_ball, true);
   add_memory_item(items, "pass: reach marks", s.reach_mark, true);
   add_memory_item(items, "pass: pair pack", s.pair_pack, true);

@@ -125,7 +125,6 @@ void match_rolling_history(bool rolling, NeighborList& nl, PassState& scratch) {
 // per-thread arrays and flags, for `max_threads` threads; and the pass's number.
 void size_pass_arrays(PassState& scratch, PassPlan& plan, std::size_t max_threads) {
   const std::size_t n = plan.n;
-  const NearPairs& near = scratch.near;
   plan.slots = max_threads;
   scratch.pair_pack.resize(max_threads * kScratchDoubles + 8);
   scratch.state_current = false;
@@ -137,12 +136,9 @@ void size_pass_arrays(PassState& scratch, PassPlan& plan, std::size_t max_thread
     scratch.ball_material.resize(scratch.ball_state.size());
   }
   scratch.state_balls = n;
-  // The sweep's partners and the crossing pairs serve the runs of all threads but the last: a
-  // team of one needs none.
-  if (max_threads > 1 && scratch.sweep_partner.size() < near.pair.size()) {
-    scratch.sweep_partner.resize(near.pair.size() + near.pair.size() / 8);
-    scratch.crossing_pair.resize(scratch.sweep_partner.size());
-  }
+  // The crossing zones serve the runs of all threads but the last, each thread sizing its own (a
+  // team of one leaves them empty). Never fewer: a kept scan (crossing_layout) holds for its zone.
+  if (scratch.crossing_zone.size() < max_threads) scratch.crossing_zone.resize(max_threads);
   scratch.reached_ball.resize(max_threads * plan.copy_width);
   scratch.reach_mark.resize(max_threads * (plan.copy_width + 1));
   scratch.crossing_layout.resize(max_threads);

@@ -32,6 +32,16 @@ struct CrossingLayout {
   std::uint32_t copies = 0;  // balls they reach
 };
 
+// A thread's own arrays for the near pairs of its run's last blocks, from block b_cross on (the
+// crossing zone, where pairs may reach balls of a later thread's run), grown by the thread
+// itself as its zone needs: for each pair of the zone, the partner as the sweep reads it (the
+// slot of its copy where the partner is in a later thread's run), and the zone's crossing pairs.
+// Sized by the zone, not by all the near pairs, as the zone is a slab of cells of the run's end.
+struct alignas(64) CrossingZone {
+  std::vector<std::uint32_t> sweep_partner;
+  std::vector<std::uint32_t> crossing_pair;
+};
+
 // A ball's running sum of its pair forces during the force pass: one cache line, so that the
 // pass adds a pair's force and torque to it with one SIMD instruction.
 struct alignas(64) BallSum {
@@ -86,13 +96,12 @@ struct PassState {
   double near_margin_of_skin = 0.125;  // NearPairs::margin_m as a fraction of the skin
   // Where each wall's candidates of each block of balls start (remade after each rebuild).
   std::vector<std::uint32_t> wall_block_first;
-  // Per near pair, at a thread's last blocks: the partner as the sweep reads it (the slot of its
-  // copy where the partner is in a later thread's run).
-  std::vector<std::uint32_t> sweep_partner;
-  // Per thread: its crossing pairs (at its blocks' places in crossing_pair), the balls they reach
-  // (as offsets from the thread's run end, copy_width places each in reached_ball; reach_mark is
-  // the scan's scratch), and for which near pairs and run they were found.
-  std::vector<std::uint32_t> crossing_pair, reached_ball;
+  // Per thread: the near pairs of its last blocks as its sweep reads them and its crossing pairs
+  // (CrossingZone), the balls they reach (as offsets from the thread's run end, copy_width places
+  // each in reached_ball; reach_mark is the scan's scratch), and for which near pairs and run they
+  // were found.
+  std::vector<CrossingZone> crossing_zone;
+  std::vector<std::uint32_t> reached_ball;
   std::vector<std::uint8_t> reach_mark;
   std::vector<CrossingLayout> crossing_layout;
   SpinFlags crossing_done;  // per thread: the last pass whose crossing pairs it has summed

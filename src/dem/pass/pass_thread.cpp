@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dem/memory_items.hpp"
 #include "dem/pass/ball_moves.hpp"
 #include "dem/pass/lane_records.hpp"
 #include "dem/pass/near_pairs.hpp"
@@ -162,24 +163,30 @@ void wait_for_pass_before(const PassPlan& plan, const PassState& scratch, Thread
 
 // Which pairs of the run's last blocks (from b_cross on) cross and which balls they reach change
 // only with the near pairs and the run, which mostly stays from pass to pass: the scan for them
-// is kept (the crossing pairs in crossing_pair from the first pair of block b_cross on, the
-// reached balls in reached_ball from the thread's first slot on; both fit there) and made again
-// only where it no longer holds. It also writes the partners as the sweep reads them
-// (sweep_partner: a crossing pair's partner as its copy, from `slot` on).
+// is kept (in the thread's crossing zone, and the reached balls in reached_ball from the thread's
+// first slot on) and made again only where it no longer holds. It also writes the partners as
+// the sweep reads them (the zone's sweep_partner: a crossing pair's partner as its copy, from
+// `slot` on). The zone is only the thread's own, so a kept scan stays valid whatever other
+// threads' runs did in between.
 const CrossingLayout& scan_crossing_pairs(const PassPlan& plan, PassState& scratch,
                                           const ThreadRun& run, std::uint32_t slot) {
   const NearPairs& near = scratch.near;
   const std::uint32_t* partner = near.partner.data();
   const std::uint32_t* block_first = near.block_first.data();
   const std::uint32_t end_ball = run.end_ball;
-  std::uint32_t* sweep_partner = scratch.sweep_partner.data();
   CrossingLayout& layout = scratch.crossing_layout[run.me];
-  std::uint32_t* crossing = scratch.crossing_pair.data() + block_first[run.b_cross];
-  std::uint32_t* reached = scratch.reached_ball.data() + run.me * plan.copy_width;
   if (layout.sorts == near.sorts && layout.b_begin == run.b_begin && layout.b_end == run.b_end &&
       layout.slot == slot) {
     return layout;
   }
+  CrossingZone& zone = scratch.crossing_zone[run.me];
+  const std::uint32_t zone_begin = block_first[run.b_cross];
+  const std::size_t zone_pairs = block_first[run.b_end] - zone_begin;
+  resize_with_room(zone.sweep_partner, zone_pairs);
+  resize_with_room(zone.crossing_pair, zone_pairs);
+  std::uint32_t* sweep_partner = zone.sweep_partner.data();
+  std::uint32_t* crossing = zone.crossing_pair.data();
+  std::uint32_t* reached = scratch.reached_ball.data() + run.me * plan.copy_width;
   // Marks of the reached balls (one spare, written by the pairs that do not cross), the pairs
   // scanned without a branch on whether they cross (about half do).
   std::uint8_t* mark = scratch.reach_mark.data() + run.me * (plan.copy_width + 1);
@@ -189,7 +196,7 @@ const CrossingLayout& scan_crossing_pairs(const PassPlan& plan, PassState& scrat
   for (std::uint32_t k = block_first[run.b_cross]; k < block_first[run.b_end]; ++k) {
     const std::uint32_t j = partner[k];
     const bool crosses = j >= end_ball;
-    sweep_partner[k] = crosses ? slot + (j - end_ball) : j;
+    sweep_partner[k - zone_begin] = crosses ? slot + (j - end_ball) : j;
     mark[crosses ? j - end_ball : width] = 1;
     crossing[count] = k;
     count += crosses;
@@ -215,8 +222,10 @@ void sum_crossing_pairs(const PassPlan& plan, PassState& scratch, const ThreadRu
   const std::uint32_t* partner = near.partner.data();
   std::uint16_t* material = scratch.ball_material.data();
   BallState* state = scratch.ball_state.data();
-  const std::uint32_t* sweep_partner = scratch.sweep_partner.data();
-  const std::uint32_t* crossing = scratch.crossing_pair.data() + near.block_first[run.b_cross];
+  const CrossingZone& zone = scratch.crossing_zone[run.me];
+  const std::uint32_t* sweep_partner = zone.sweep_partner.data();
+  const std::uint32_t* crossing = zone.crossing_pair.data();
+  const std::uint32_t zone_begin = near.block_first[run.b_cross];
   const std::uint32_t* reached = scratch.reached_ball.data() + run.me * plan.copy_width;
   const std::uint32_t end_ball = run.end_ball;
   for (std::uint32_t r = 0; r < layout.copies; ++r) {
@@ -235,7 +244,7 @@ void sum_crossing_pairs(const PassPlan& plan, PassState& scratch, const ThreadRu
     for (std::uint32_t c = 0; c < count; ++c) {
       const std::uint32_t k = crossing[c0 + c];
       gathered_owner[c] = owner[k];
-      gathered_slot[c] = sweep_partner[k];
+      gathered_slot[c] = sweep_partner[k - zone_begin];
       gathered_partner[c] = partner[k];
       gathered_shear[c] = shear[k];
       if (plan.rolling) gathered_rolling[c] = rolling[k];
@@ -258,25 +267,6 @@ void take_crossing_pairs(const PassPlan& plan, PassState& scratch, ThreadRun& ru
   const CrossingLayout& layout = scan_crossing_pairs(plan, scratch, run, slot);
   sum_crossing_pairs(plan, scratch, run, layout, slot);
   scratch.crossing_done.raise(run.me, plan.number);
-}
-
-// The last thread scans nothing, and earlier threads may write its blocks' sweep_partner
-// entries: its kept scan, from a pass where it was not last, is no longer valid. The same holds
-// for the threads not in this team (where the runtime gave a team smaller than
-// omp_get_max_threads(); a smaller maximum drops their scans in make_pass_plan), which thread 0
-// drops. (Written only when there is a scan to drop: the layouts share cache lines.)
-void drop_stale_scans(PassState& scratch, const ThreadRun& run) {
-  if (run.me + 1 == run.threads &&
-      scratch.crossing_layout[run.me].sorts != CrossingLayout{}.sorts) {
-    scratch.crossing_layout[run.me] = CrossingLayout{};
-  }
-  if (run.me == 0) {
-    for (std::size_t t = run.threads; t < scratch.crossing_layout.size(); ++t) {
-      if (scratch.crossing_layout[t].sorts != CrossingLayout{}.sorts) {
-        scratch.crossing_layout[t] = CrossingLayout{};
-      }
-    }
-  }
 }
 
 // The ball-wall contacts of this run's balls, all at time t (none has moved yet), into their
@@ -328,7 +318,16 @@ Moved sweep_blocks(const PassPlan& plan, const Particles& p, const std::vector<W
   std::uint16_t* material = scratch.ball_material.data();
   WallShare* wall_share = scratch.wall_share.data();
   BallState* state = scratch.ball_state.data();
-  const std::uint32_t* sweep_partner = scratch.sweep_partner.data();
+  // The zone's partners as the sweep reads them, indexed as the near pairs are (from the zone's
+  // first pair on; the address is formed as an integer, since the zone's first pair is not the
+  // array's first).
+  const std::uint32_t* sweep_partner =
+      run.b_cross < run.b_end
+          ? reinterpret_cast<const std::uint32_t*>(
+                reinterpret_cast<std::uintptr_t>(
+                    scratch.crossing_zone[run.me].sweep_partner.data()) -
+                std::uintptr_t{block_first[run.b_cross]} * sizeof(std::uint32_t))
+          : partner;
   const LeapfrogSettings* move = plan.move;
   const PairKernel kernel = run.kernel;
   const double sqrt_m_eff = run.sqrt_m_eff;
@@ -396,7 +395,6 @@ void run_pass_thread(const PassPlan& plan, Particles& p, std::vector<Wall>& wall
   scratch.progress.raise(me, (plan.number << 32) + run.b_begin);
   if (plan.previous != 0 && threads > 1) wait_for_pass_before(plan, scratch, run);
   if (me + 1 < threads) take_crossing_pairs(plan, scratch, run);
-  drop_stale_scans(scratch, run);
   find_wall_contacts(plan, p, walls, nl, scratch, run);
   if (run.received_end > run.first_ball) wait_for_crossing(plan, scratch, run, me - 1);
   const Moved moved = sweep_blocks(plan, p, walls, nl, scratch, run);
