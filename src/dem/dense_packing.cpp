@@ -183,9 +183,9 @@ std::vector<Vec3> jammed_block(std::uint64_t seed, const std::vector<double>& f,
 
 // Relaxes x (ball i of radius r f[i]) inside the cylinder of radius R between the planes z = 0
 // and z = H, the walls pushing balls back in, for `count` sweeps; returns the largest overlap
-// left.
-double relax_in_cylinder(std::vector<Vec3>& x, const std::vector<double>& f, double r, double R,
-                         double H, int count) {
+// left. The balls (x and f) come out reordered, in the cells' order.
+double relax_in_cylinder(std::vector<Vec3>& x, std::vector<double>& f, double r, double R, double H,
+                         int count) {
   const double f_max = *std::max_element(f.begin(), f.end());
   const double f_min = *std::min_element(f.begin(), f.end());
   const bool mixed = f_min < f_max;  // then finer cells, as in relax_periodic
@@ -201,17 +201,31 @@ double relax_in_cylinder(std::vector<Vec3>& x, const std::vector<double>& f, dou
                                       index(p.x, -R, nxy));
   };
   const std::int64_t n = static_cast<std::int64_t>(x.size());
-  std::vector<Vec3> next(x.size()), previous(x);
-  std::vector<std::uint32_t> start, ball(x.size());
+  std::vector<Vec3> next(x.size()), previous(x), sorted_x(x.size()), sorted_previous(x.size());
+  std::vector<double> sorted_f(x.size());
+  std::vector<std::uint32_t> start, ball_cell(x.size());
   double worst = 0.0;
   for (int s = 0; s < count; ++s) {
+    // The balls in cell order at every sweep (a stable counting sort; the copies of the block
+    // come tile by tile): a cell's balls are then consecutive, and its neighbours' close by.
     start.assign(static_cast<std::size_t>(nxy) * nxy * nz + 1, 0);
-    for (const Vec3& p : x) ++start[cell_of(p) + 1];
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      ball_cell[i] = cell_of(x[i]);
+      ++start[ball_cell[i] + 1];
+    }
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
     {
       std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::uint32_t i = 0; i < x.size(); ++i) ball[fill[cell_of(x[i])]++] = i;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const std::uint32_t k = fill[ball_cell[i]]++;
+        sorted_x[k] = x[i];
+        sorted_previous[k] = previous[i];
+        sorted_f[k] = f[i];
+      }
     }
+    x.swap(sorted_x);
+    previous.swap(sorted_previous);
+    f.swap(sorted_f);
     worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -224,9 +238,8 @@ double relax_in_cylinder(std::vector<Vec3>& x, const std::vector<double>& f, dou
       for (int z = std::max(cz - sc, 0); z <= std::min(cz + sc, nz - 1); ++z) {
         for (int y = std::max(cy - sc, 0); y <= std::min(cy + sc, nxy - 1); ++y) {
           const std::size_t row = (static_cast<std::size_t>(z) * nxy + y) * nxy;
-          for (std::uint32_t k = start[row + std::max(cx - sc, 0)];
-               k < start[row + std::min(cx + sc, nxy - 1) + 1]; ++k) {
-            const std::uint32_t j = ball[k];
+          for (std::uint32_t j = start[row + std::max(cx - sc, 0)];
+               j < start[row + std::min(cx + sc, nxy - 1) + 1]; ++j) {
             if (j == i) continue;
             const Vec3 d = x[j] - xi;
             const double d2 = norm2(d);
@@ -240,7 +253,7 @@ double relax_in_cylinder(std::vector<Vec3>& x, const std::vector<double>& f, dou
       }
       if (xi.z < ri) push.z += ri - xi.z;
       if (xi.z > H - ri) push.z -= xi.z - (H - ri);
-      const double rho = std::hypot(xi.x, xi.y);
+      const double rho = std::sqrt(xi.x * xi.x + xi.y * xi.y);
       if (rho > R - ri) {
         push.x -= xi.x / rho * (rho - (R - ri));
         push.y -= xi.y / rho * (rho - (R - ri));
