@@ -69,9 +69,11 @@ class ConsoleControl : public RunControl {
   void progress(const ProgressReport& r) override {
     if (quiet_ || !progress_.due()) return;
     const dss::RunProgress& p = r.progress;
-    progress_.update(fmt::format("{:<11} {:5.1f} %  {}  {:.0f} steps/s  stage ETA {}",
-                                 dss::stage_name(p.stage), 100.0 * p.fraction, p.detail,
-                                 r.steps_per_s, format_duration(r.stage_eta_s)));
+    const std::string rate =
+        std::isfinite(r.steps_per_s) ? fmt::format("{:.0f}", r.steps_per_s) : std::string("?");
+    progress_.update(fmt::format("{:<11} {:5.1f} %  {}  {} steps/s  stage ETA {}",
+                                 dss::stage_name(p.stage), 100.0 * p.fraction, p.detail, rate,
+                                 format_duration(r.stage_eta_s)));
   }
   void end_progress() override { progress_.finish(); }
   void stepping(bool on) override {

@@ -62,14 +62,20 @@ class ControlledRecorder : public results::RunRecorder {
   void on_progress(const dss::RunProgress& p) override {
     // A stage's clock starts at its first report, so that its rate and ETA count all of it.
     const auto now = std::chrono::steady_clock::now();
-    if (p.stage != stage_) {
+    // A stage that starts part done (a resumed run, or a stage whose first report comes late)
+    // has its ETA from the fraction done since that report; before any step of it, no rate.
+    if (p.stage != stage_ || !started_) {
       stage_ = p.stage;
+      started_ = true;
       stage_start_ = now;
       stage_start_step_ = p.step;
+      stage_start_fraction_ = p.fraction;
     }
     const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
-    ProgressReport r{p, elapsed > 0 ? (p.step - stage_start_step_) / elapsed : 0.0,
-                     p.fraction > 0.01 ? elapsed * (1.0 - p.fraction) / p.fraction : NAN};
+    const double done = p.fraction - stage_start_fraction_;
+    const std::int64_t steps = p.step - stage_start_step_;
+    ProgressReport r{p, elapsed > 0 && steps > 0 ? static_cast<double>(steps) / elapsed : NAN,
+                     done > 0.01 ? elapsed * (1.0 - p.fraction) / done : NAN};
     control_.progress(r);
   }
 
@@ -77,7 +83,9 @@ class ControlledRecorder : public results::RunRecorder {
   RunControl& control_;
   std::chrono::steady_clock::time_point stage_start_;
   dss::Stage stage_ = dss::Stage::generate;
+  bool started_ = false;
   std::int64_t stage_start_step_ = 0;
+  double stage_start_fraction_ = 0.0;
 };
 
 // Runs (or goes on with) `run` to its end, a stop or a failure; writes summary.json and, at the

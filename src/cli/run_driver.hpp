@@ -17,8 +17,10 @@ namespace cli {
 // Where a run is at, for a progress display.
 struct ProgressReport {
   dss::RunProgress progress;
-  double steps_per_s = 0.0;  // over the stage so far
-  double stage_eta_s = 0.0;  // NaN until 1 % of the stage is done
+  // Over the stage since its first report; NaN at that report (no step of the stage timed yet).
+  double steps_per_s = 0.0;
+  // NaN until 1 % of the stage is done since its first report.
+  double stage_eta_s = 0.0;
 };
 
 class RunControl {

@@ -2,6 +2,7 @@
 
 import filecmp
 import json
+import math
 import os
 import signal
 import subprocess
@@ -65,6 +66,11 @@ def test_progress_reports(cli_and_python_runs):
         assert 0.0 <= r["percent"] <= 100.0
         assert set(r) >= {"stage", "percent", "step", "detail", "steps_per_s", "values"}
         assert "sigma_zz_kPa" in r["values"]
+        # A rate is measured or unknown (NaN at a stage's first report), never a zero.
+        assert math.isnan(r["steps_per_s"]) or r["steps_per_s"] > 0.0
+    # Each stage's first report has no rate yet: no step of the stage has been timed.
+    firsts = [r for k, r in enumerate(reports) if k == 0 or reports[k - 1]["stage"] != r["stage"]]
+    assert all(math.isnan(r["steps_per_s"]) for r in firsts)
 
 
 def test_snapshot_and_figures(cli_and_python_runs):
