@@ -215,6 +215,7 @@ void make_pass_plan(Particles& p, const MaterialTable& mt, std::vector<Wall>& wa
   const std::size_t blocks = (n + kBallBlock - 1) / kBallBlock;
   plan.n = n;
   plan.blocks = blocks;
+  plan.prefetch = n * (sizeof(BallState) + sizeof(BallSum)) > kPrefetchAboveBytes;
   if (scratch.layout_build != nl.rebuild_count() || scratch.layout_partner != nl.partner.data() ||
       scratch.wall_block_first.size() != nl.walls.size() * (blocks + 1)) {
     make_block_layout(nl, n, scratch);

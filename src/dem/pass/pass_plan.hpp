@@ -27,13 +27,22 @@ inline constexpr std::uint32_t kBallBlock = 128;  // balls per unit of work (abo
 inline constexpr std::size_t kScratchDoubles =
     (sizeof(PairChunk) + sizeof(WallChunk)) / sizeof(double);
 
+// The sweep prefetches the records and sums of the partners of the pairs this far ahead, where
+// the balls' records and sums (160 B a ball) pass 64 MiB, far beyond the last-level cache a core
+// gets (on the machine of docs/PERFORMANCE.md 4-8 MiB). Measured there: 12-14 % off a step at
+// 10^6 balls; at 10^5 (16 MB) 3-7 % more, and at 10^4 17 % more, where the partners come from the
+// cache anyway and the prefetches are only more instructions. Prefetching changes no value.
+inline constexpr std::int64_t kPrefetchPairs = 256;
+inline constexpr std::size_t kPrefetchAboveBytes = std::size_t{64} << 20;
+
 struct PassPlan {
   const MaterialTable* mt = nullptr;
   const LeapfrogSettings* move = nullptr;  // null: forces only
   double dt = 0.0;
-  std::size_t n = 0, blocks = 0;              // n == 0: nothing to do (no balls, or no list yet)
-  bool records_current = false;               // false: the sweeps first copy the balls' state
-  bool uniform = false;                       // one material
+  std::size_t n = 0, blocks = 0;  // n == 0: nothing to do (no balls, or no list yet)
+  bool records_current = false;   // false: the sweeps first copy the balls' state
+  bool prefetch = false;  // the sweep prefetches its partners' records and sums (kPrefetchPairs)
+  bool uniform = false;   // one material
   ContactModel model = ContactModel::linear;  // the contact law of every pair and wall
   // With rolling resistance (some pair of materials or some wall resists rolling): the list keeps
   // rolling histories and the kernels take them.

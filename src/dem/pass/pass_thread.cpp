@@ -335,6 +335,8 @@ Moved sweep_blocks(const PassPlan& plan, const Particles& p, const std::vector<W
   const std::size_t me = run.me, b_begin = run.b_begin, b_end = run.b_end, b_cross = run.b_cross;
   const std::uint32_t end_ball = run.end_ball;
   const std::uint64_t progress_base = plan.number << 32;
+  const std::int64_t prefetch_pairs = plan.prefetch ? kPrefetchPairs : 0;
+  const std::int64_t pairs_end = block_first[blocks];
   Moved moved;
   std::uint32_t cleared = run.received_end;
   for (std::size_t b = b_begin; b < b_end; ++b) {
@@ -345,6 +347,14 @@ Moved sweep_blocks(const PassPlan& plan, const Particles& p, const std::vector<W
     const std::uint32_t* block_partner = b >= b_cross ? sweep_partner : partner;
     for (std::int64_t k0 = block_first[b], k1 = block_first[b + 1]; k0 < k1; k0 += kChunk) {
       const std::int64_t count = std::min(kChunk, k1 - k0);
+      // The next chunk's partners, as the list has them (a crossing pair's copy is read instead,
+      // so its prefetch is wasted); prefetching changes no value.
+      for (std::int64_t k = k0 + count; k < std::min(k0 + count + prefetch_pairs, pairs_end); ++k) {
+        const BallState* record = &state[partner[k]];
+        __builtin_prefetch(record);
+        __builtin_prefetch(reinterpret_cast<const char*>(record) + 64);
+        __builtin_prefetch(&sum[partner[k]], 1);
+      }
       kernel(state, owner, block_partner, material, mt, dt, sqrt_m_eff, shear, rolling_history,
              chunk, k0, count);
       take_chunk(chunk, owner, block_partner, sum, end_ball, k0, count, rolling);
