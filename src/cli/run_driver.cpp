@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "cli/progress.hpp"
@@ -64,9 +65,8 @@ class ControlledRecorder : public results::RunRecorder {
     const auto now = std::chrono::steady_clock::now();
     // A stage that starts part done (a resumed run, or a stage whose first report comes late)
     // has its ETA from the fraction done since that report; before any step of it, no rate.
-    if (p.stage != stage_ || !started_) {
+    if (p.stage != stage_) {
       stage_ = p.stage;
-      started_ = true;
       stage_start_ = now;
       stage_start_step_ = p.step;
       stage_start_fraction_ = p.fraction;
@@ -82,8 +82,7 @@ class ControlledRecorder : public results::RunRecorder {
  private:
   RunControl& control_;
   std::chrono::steady_clock::time_point stage_start_;
-  dss::Stage stage_ = dss::Stage::generate;
-  bool started_ = false;
+  std::optional<dss::Stage> stage_;  // none before the first report
   std::int64_t stage_start_step_ = 0;
   double stage_start_fraction_ = 0.0;
 };

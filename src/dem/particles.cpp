@@ -36,7 +36,7 @@ void Particles::set_radius(std::size_t i, double radius, double density_kg_m3) {
 namespace {
 template <class T>
 void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
-  tmp.resize(v.size());
+  tmp.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
   v.swap(tmp);
 }

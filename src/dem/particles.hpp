@@ -34,7 +34,8 @@ struct Particles {
   // Sets a ball's radius, keeping its density (mass and inertia follow).
   void set_radius(std::size_t i, double radius, double density_kg_m3);
 
-  // Reorders every array so that new index k holds old index order[k].
+  // Reorders every array so that new index k holds old index order[k]; the balls whose indices
+  // `order` leaves out are dropped (tags are left as they were).
   void permute(const std::vector<std::uint32_t>& order);
 
   // Bytes held by the arrays (their capacities), array by array.

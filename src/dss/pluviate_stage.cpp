@@ -84,28 +84,16 @@ void insert_batch(dem::Simulation& sim, const CaseSpec& spec, const RainPlan& pl
 // Removes the balls whose centres lie above z_m (the levelling; tags renumbered 0..N-1 in the
 // old tag order, ids kept); returns how many were removed.
 std::int64_t remove_balls_above(dem::Simulation& sim, double z_m) {
-  const dem::Particles& p = std::as_const(sim).particles();
-  std::vector<std::int64_t> by_tag(p.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = static_cast<std::int64_t>(i);
-  dem::Particles kept;
-  for (std::int64_t i : by_tag) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    if (p.position_m[k].z > z_m) continue;
-    kept.id.push_back(p.id[k]);
-    kept.tag.push_back(static_cast<std::uint32_t>(kept.tag.size()));
-    kept.position_m.push_back(p.position_m[k]);
-    kept.velocity_m_s.push_back(p.velocity_m_s[k]);
-    kept.spin_rad_s.push_back(p.spin_rad_s[k]);
-    kept.force_N.push_back(p.force_N[k]);
-    kept.torque_N_m.push_back(p.torque_N_m[k]);
-    kept.radius_m.push_back(p.radius_m[k]);
-    kept.mass_kg.push_back(p.mass_kg[k]);
-    kept.inv_mass_per_kg.push_back(p.inv_mass_per_kg[k]);
-    kept.inv_inertia_per_kg_m2.push_back(p.inv_inertia_per_kg_m2[k]);
-    kept.material.push_back(p.material[k]);
+  dem::Particles& p = sim.particles();
+  std::vector<std::uint32_t> by_tag(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) by_tag[p.tag[i]] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t i : by_tag) {
+    if (p.position_m[i].z <= z_m) kept.push_back(i);
   }
   const auto removed = static_cast<std::int64_t>(p.size() - kept.size());
-  sim.particles() = std::move(kept);
+  p.permute(kept);
+  for (std::size_t k = 0; k < p.size(); ++k) p.tag[k] = static_cast<std::uint32_t>(k);
   sim.neighbors().invalidate();
   return removed;
 }

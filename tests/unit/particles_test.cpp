@@ -80,4 +80,29 @@ TEST(Particles, PermuteMovesEveryArrayTogether) {
   }
 }
 
+TEST(Particles, PermuteDropsTheBallsTheOrderLeavesOut) {
+  dem::Particles p;
+  for (int k = 0; k < 5; ++k) {
+    const double s = k + 1.0;
+    p.add(100 + k, {s, 0.0, 0.0}, 0.001 * s, 1000.0, static_cast<std::uint16_t>(k), {s, 0.0, 0.0});
+  }
+  const dem::Particles before = p;
+  const std::vector<std::uint32_t> order = {4, 1};
+  p.permute(order);
+  // Every array holds the two kept balls and nothing else.
+  ASSERT_EQ(p.size(), 2u);
+  for (const std::size_t n :
+       {p.id.size(), p.tag.size(), p.velocity_m_s.size(), p.spin_rad_s.size(), p.force_N.size(),
+        p.torque_N_m.size(), p.radius_m.size(), p.mass_kg.size(), p.inv_mass_per_kg.size(),
+        p.inv_inertia_per_kg_m2.size(), p.material.size()}) {
+    EXPECT_EQ(n, 2u);
+  }
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(p.id[k], before.id[order[k]]);
+    EXPECT_EQ(p.tag[k], before.tag[order[k]]);  // tags are left as they were
+    EXPECT_EQ(p.radius_m[k], before.radius_m[order[k]]);
+    EXPECT_EQ(p.velocity_m_s[k].x, before.velocity_m_s[order[k]].x);
+  }
+}
+
 }  // namespace

@@ -193,7 +193,7 @@ const CrossingLayout& scan_crossing_pairs(const PassPlan& plan, PassState& scrat
   const std::uint32_t width = run.reach_after > end_ball ? run.reach_after - end_ball : 0;
   std::fill(mark, mark + width + 1, std::uint8_t{0});
   std::uint32_t count = 0;
-  for (std::uint32_t k = block_first[run.b_cross]; k < block_first[run.b_end]; ++k) {
+  for (std::uint32_t k = zone_begin; k < block_first[run.b_end]; ++k) {
     const std::uint32_t j = partner[k];
     const bool crosses = j >= end_ball;
     sweep_partner[k - zone_begin] = crosses ? slot + (j - end_ball) : j;
